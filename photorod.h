@@ -1,0 +1,3177 @@
+/* SPDX-License-Identifier: MIT */
+/* photorod.h - light-driven elastic fibers in one C header           v0.1.0
+ *
+ * A Kirchhoff rod (inextensible, unshearable, with inertia and fluid drag)
+ * whose spontaneous curvature is driven by light through trans-cis
+ * photochemistry: pre-stressed liquid-crystal-elastomer fibers that flap,
+ * whirl and swim under steady light (Maghsoodi & Bhattacharya, "Light-induced
+ * swirling and locomotion"). The model, with every sign fixed, is PHYSICS.md;
+ * section numbers in the comments below refer to it.
+ *
+ * Do this:
+ *     #define PHOTOROD_IMPLEMENTATION
+ * before you include this file in ONE C or C++ file to create the
+ * implementation; every other file just includes it.
+ *
+ * QUICK START (compiles as is; link with -lm)
+ *
+ *     #define PHOTOROD_IMPLEMENTATION
+ *     #include "photorod.h"
+ *     #include <stdio.h>
+ *     int main(void) {
+ *         pr_scene sc = pr_scene_default();           // the seed's Fig. 2 scene
+ *         int err, k;
+ *         pr_scene_set(&sc, "Lb", "0.95");             // text keys, angles in degrees
+ *         pr_sim *sim = pr_sim_create(&sc, &err);      // or pr_sim_init on your memory
+ *         if (!sim || pr_prestress(sim) != PR_OK) return 1;
+ *         for (k = 0; k < 100; k++)
+ *             if ((err = pr_step(sim, sc.dt)) != PR_OK) { puts(pr_error_string(err)); break; }
+ *         printf("t = %g s\n", (double)pr_time(sim));
+ *         pr_sim_destroy(sim);
+ *         return 0;
+ *     }
+ *
+ * CONFIGURATION (define before including)
+ *     macro                    default          meaning
+ *     PHOTOROD_REAL            double           scalar type: double or float (the
+ *                                               microcontroller build); libm calls
+ *                                               follow (sqrtf ...), no hidden doubles
+ *     PHOTOROD_STATIC          (undefined)      give every function static linkage
+ *     PHOTOROD_MALLOC(size)    malloc(size)     allocator of pr_sim_create; define
+ *     PHOTOROD_FREE(ptr)       free(ptr)          both or neither; pr_sim_init on
+ *                                               caller memory needs no heap at all
+ *     PHOTOROD_ASSERT(cond)    nothing          checks of the library's own logic
+ *     PHOTOROD_TRACE_NEWTON(it, r, rmag, tol)   a debugging hook per Newton iteration
+ *
+ * UNITS AND CONVENTIONS
+ *     SI units; angles in radians everywhere except the text keys of
+ *     pr_scene_set, which take degrees. Lab frame X Y Z; the rod runs from
+ *     (0,0,0) toward +X with d3 = e_X, d1 = e_Y, d2 = e_Z in its reference
+ *     state (PHYSICS.md section 2). Quaternions pr_quat {w, x, y, z}: Hamilton
+ *     product, unit norm, active rotation (pr_q_rotate maps body to lab
+ *     components). Curvature kappa is the body-frame Darboux vector:
+ *     d_i' = kappa x d_i; kappa1, kappa2 bend, kappa3 twists.
+ *
+ * MEMORY
+ *     A pr_sim lives in one block of pr_sim_size(&scene) bytes, given by you
+ *     (pr_sim_init) or taken once through PHOTOROD_MALLOC (pr_sim_create).
+ *     Nothing is allocated after creation. No global mutable state.
+ *
+ * ERRORS
+ *     Every function returns an error code (PR_OK = 0, PR_ERR_* < 0) or
+ *     reports one through an int *err; pr_error_string() names it and
+ *     pr_last_error() gives the sim's last error with a short cause. The
+ *     library never prints, never aborts; a failed step leaves the state as
+ *     it was.
+ *
+ * THREADING
+ *     Each pr_sim is independent: run different sims on different threads.
+ *     One sim must not be used from two threads at once.
+ */
+#ifndef PHOTOROD_H
+#define PHOTOROD_H
+
+#define PHOTOROD_VERSION "0.1.0"
+
+
+#include <stddef.h>
+
+/* ---- configuration -------------------------------------------------------
+ * PHOTOROD_REAL      scalar type, double (default) or float
+ * PHOTOROD_STATIC    define to give every function static linkage
+ */
+#ifndef PHOTOROD_REAL
+#define PHOTOROD_REAL double
+#endif
+typedef PHOTOROD_REAL pr_real;
+
+#ifdef PHOTOROD_STATIC
+#if defined(__GNUC__) || defined(__clang__)
+#define PHOTOROD_DEF static __attribute__((unused)) /* a file may use only some */
+#else
+#define PHOTOROD_DEF static
+#endif
+#else
+#define PHOTOROD_DEF extern
+#endif
+
+/* literal in the working precision: PHOTOROD_R(0.5) */
+#define PHOTOROD_R(x) ((pr_real)(x))
+
+/* Error codes: every public function returns one (0 = success) or reports
+ * one through an int *err argument. pr_error_string() names each. */
+enum {
+    PR_OK = 0,
+    PR_ERR_ARG = -1,        /* a NULL pointer or an out-of-range argument */
+    PR_ERR_SINGULAR = -2,   /* a linear system is singular (zero pivot) */
+    PR_ERR_KEY = -3,        /* pr_scene_set: unknown key */
+    PR_ERR_VALUE = -4,      /* pr_scene_set: malformed or out-of-range value */
+    PR_ERR_SCENE = -5,      /* the scene is inconsistent (see pr_scene_check) */
+    PR_ERR_MEMORY = -6,     /* memory block too small, or allocation failed */
+    PR_ERR_NEWTON = -7,     /* a step did not converge, even in sub-steps */
+    PR_ERR_NONFINITE = -8,  /* a NaN or Inf appeared; the state was restored */
+    PR_ERR_BC = -9,         /* the operation needs other boundary conditions */
+    PR_ERR_DT = -10         /* dt not finite or not positive */
+};
+
+
+
+/* ---- vec3 and unit quaternions -------------------------------------------
+ * pr_quat is {w, x, y, z}, Hamilton product, unit norm, ACTIVE rotation:
+ * pr_q_rotate(q, v) = q v q* maps body components to lab components
+ * (for a frame q the directors are d_j = pr_q_rotate(q, e_j)).
+ * pr_q_exp(v) = (cos|v|, sin|v| v/|v|): a rotation by the angle 2|v| about v,
+ * so a body-frame rotation vector theta updates a frame by q * exp(theta/2). */
+typedef struct pr_vec3 { pr_real x, y, z; } pr_vec3;
+typedef struct pr_quat { pr_real w, x, y, z; } pr_quat;
+
+PHOTOROD_DEF pr_vec3 pr_v3(pr_real x, pr_real y, pr_real z);
+PHOTOROD_DEF pr_vec3 pr_v3_add(pr_vec3 a, pr_vec3 b);
+PHOTOROD_DEF pr_vec3 pr_v3_sub(pr_vec3 a, pr_vec3 b);
+PHOTOROD_DEF pr_vec3 pr_v3_scale(pr_vec3 a, pr_real s);
+PHOTOROD_DEF pr_real pr_v3_dot(pr_vec3 a, pr_vec3 b);
+PHOTOROD_DEF pr_vec3 pr_v3_cross(pr_vec3 a, pr_vec3 b);
+PHOTOROD_DEF pr_real pr_v3_norm(pr_vec3 a);
+PHOTOROD_DEF pr_quat pr_q_mul(pr_quat a, pr_quat b);
+PHOTOROD_DEF pr_quat pr_q_conj(pr_quat q);
+PHOTOROD_DEF pr_real pr_q_norm(pr_quat q);
+PHOTOROD_DEF pr_quat pr_q_normalize(pr_quat q);
+/* v -> q v q* (body to lab) and its transpose q* v q (lab to body) */
+PHOTOROD_DEF pr_vec3 pr_q_rotate(pr_quat q, pr_vec3 v);
+PHOTOROD_DEF pr_vec3 pr_q_rotate_T(pr_quat q, pr_vec3 v);
+/* exp of the pure quaternion (0, v); exact inverse of pr_q_log for |v| < pi */
+PHOTOROD_DEF pr_quat pr_q_exp(pr_vec3 v);
+/* log of a unit quaternion: v with exp(v) = q, |v| in [0, pi] */
+PHOTOROD_DEF pr_vec3 pr_q_log(pr_quat q);
+/* rotation vector (angle in [0, pi] times axis) of the rotation q stands for */
+PHOTOROD_DEF pr_vec3 pr_q_rotvec(pr_quat q);
+/* a rotation by angle about a unit axis */
+PHOTOROD_DEF pr_quat pr_q_axis_angle(pr_vec3 axis, pr_real angle);
+/* frame update q <- q * exp(theta/2) with theta in BODY components, renormalised */
+PHOTOROD_DEF pr_quat pr_q_update(pr_quat q, pr_vec3 theta);
+/* Curvature (Darboux) vector, body components, between frames qa at s and qb
+ * at s + ds: kappa = (2/ds) Im(qa* qb) (sign chosen so Re >= 0). For a
+ * rotation by angle a = |kappa| ds this is (2/ds) sin(a/2): exact to
+ * O(ds^2) at the midpoint s + ds/2 (PHYSICS.md section 2). */
+PHOTOROD_DEF pr_vec3 pr_q_curvature(pr_quat qa, pr_quat qb, pr_real ds);
+
+/* ---- banded linear solver: declarations ----------------------------------
+ * (to be pasted into the declaration part of photorod.h, after the error
+ * enum)
+ *
+ * LU factorization with partial pivoting of a general n x n band matrix with
+ * kl sub-diagonals and ku super-diagonals, in the layout of LAPACK's
+ * dgbtrf/dgbtrs, so that data can be exchanged with LAPACK directly:
+ *
+ *   column-major band storage with ldab >= 2 kl + ku + 1 rows;
+ *   A(i,j) (0-based) lives at  ab[(kl + ku + i - j) + j * ldab]
+ *   for max(0, j - ku) <= i <= min(n - 1, j + kl).
+ *
+ * The top kl rows of every column are workspace: row swaps during pivoting
+ * push U up to kl further super-diagonals ("fill-in"), and they land there.
+ * You do not have to clear them; pr_band_factor does.  Storage slots that do
+ * not correspond to a matrix entry (corners, extra rows when ldab is larger)
+ * are never read, so they may hold anything.
+ *
+ * Typical use:
+ *   int ldab = pr_band_ldab(kl, ku);         // ab: ldab * n reals, zeroed
+ *   pr_band_add(ab, ldab, n, kl, ku, i, j, v); ...   // assemble
+ *   if (pr_band_factor(n, kl, ku, ab, ldab, ipiv) == PR_OK)
+ *       pr_band_solve(n, kl, ku, ab, ldab, ipiv, b, n, 1);
+ *
+ * Partial pivoting makes this work for indefinite matrices too, e.g. the
+ * saddle-point (KKT) systems [[K, G^T], [G, 0]] of constrained rods, whose
+ * zero diagonal block would stop an elimination without row exchanges.
+ */
+
+/* Rows of band storage needed for pr_band_factor: 2 kl + ku + 1.
+ * Returns PR_ERR_ARG (negative) if kl < 0, ku < 0 or the result would not
+ * fit in an int. */
+PHOTOROD_DEF int pr_band_ldab(int kl, int ku);
+
+/* A(i,j) += v in band storage (0-based i, j).
+ * Returns PR_ERR_ARG, leaving ab untouched, if (i,j) is outside the matrix
+ * or outside the band (i - j > kl or j - i > ku; the fill-in workspace rows
+ * are not part of the band), if ab is NULL, or if n < 1, kl < 0, ku < 0 or
+ * ldab < 2 kl + ku + 1. */
+PHOTOROD_DEF int pr_band_add(pr_real *ab, int ldab, int n, int kl, int ku,
+                             int i, int j, pr_real v);
+
+/* LU-factor A in place: P A = L U with unit lower L (kl multipliers per
+ * column, stored below the diagonal) and upper U of bandwidth kl + ku (stored
+ * on and above the diagonal, including the fill-in rows).  ipiv[j] (0-based)
+ * is the row exchanged with row j at step j, j <= ipiv[j] <= min(j + kl, n-1).
+ *
+ * Returns
+ *   PR_OK            success; ab and ipiv are ready for pr_band_solve.
+ *   PR_ERR_ARG       n < 1, kl < 0, ku < 0, ldab < 2 kl + ku + 1, or a NULL
+ *                    pointer; nothing is touched.
+ *   PR_ERR_SINGULAR  A has a non-finite entry, or some pivot is zero, not
+ *                    finite, or |pivot| <= (kl + ku + 1) * eps * max|A(i,j)|
+ *                    (eps = PHOTOROD_EPS, the working precision's epsilon).
+ *                    The matrix is singular to working precision (or is so
+ *                    badly scaled/conditioned, cond(A) beyond ~1/(kl+ku+1)/eps,
+ *                    that no digit of a solution could be trusted).  ab and
+ *                    ipiv are then partly overwritten and must not be used.
+ * Why this threshold: rounding A to working precision and eliminating with
+ * at most kl + 1 rounded operations per entry changes each entry by about
+ * (kl + ku + 1) eps max|A|, so a pivot that small is indistinguishable from
+ * an exact zero (exactly singular matrices give such pivots after rounding).
+ * A pivot is never smaller than sigma_min(A) / ||L|| with ||L|| a small
+ * multiple of kl + 1, so well-conditioned matrices stay far above it; the
+ * threshold is relative, so scaling A by any power of ten changes nothing. */
+PHOTOROD_DEF int pr_band_factor(int n, int kl, int ku, pr_real *ab, int ldab,
+                                int *ipiv);
+
+/* pr_band_factor with the caller's threshold: a pivot with
+ * |pivot| <= rel_tol * max|A| (or not finite) is PR_ERR_SINGULAR. rel_tol = 0
+ * flags only exact zeros. For badly scaled matrices, where a legitimate pivot
+ * (a Schur complement of a stiff block, say) can be far below
+ * (kl + ku + 1) eps max|A|, the caller knows better than the default; the
+ * rod solver uses 0 and lets Newton judge its steps. PR_ERR_ARG for a
+ * negative or non-finite rel_tol. */
+PHOTOROD_DEF int pr_band_factor_tol(int n, int kl, int ku, pr_real *ab, int ldab,
+                                    int *ipiv, pr_real rel_tol);
+
+/* Solve A X = B using the factors from a successful pr_band_factor.  B has
+ * nrhs columns stored column-major with leading dimension ldb >= n and is
+ * overwritten by X.  nrhs == 0 is allowed and does nothing.
+ * Returns
+ *   PR_OK            success.
+ *   PR_ERR_ARG       n < 1, kl < 0, ku < 0, ldab too small, ldb < n,
+ *                    nrhs < 0, a NULL pointer, or an ipiv entry outside
+ *                    [j, min(j + kl, n - 1)] (not factors of this shape).
+ *   PR_ERR_SINGULAR  a zero or non-finite diagonal of U (the factorization
+ *                    had failed).
+ * On an error b is left untouched. */
+PHOTOROD_DEF int pr_band_solve(int n, int kl, int ku, const pr_real *ab,
+                               int ldab, const int *ipiv, pr_real *b, int ldb,
+                               int nrhs);
+
+/* ---- cross-sections: properties, photo-curvature, quadrature --------------
+ * A section is a circle of radius R or a rectangle of thickness h along d1
+ * and width b along d2 (a square is b == h). Body coordinates y1 along d1,
+ * y2 along d2, origin at the centroid. SI units throughout.
+ *
+ *   pr_section s = pr_section_circle(7.5e-6);
+ *   pr_section_props p;
+ *   pr_section_properties(&s, 0.56e-6, 1e-3, 0.05, &p);  -> p.I1, p.gamma1 ...
+ *
+ * Photo-curvature (PHYSICS.md section 4): under light of body components
+ * (Lambda1, Lambda2) [W/m^2] the reduced model's spontaneous curvature tends
+ * to kappa0 = (gamma1 Lambda2, -gamma2 Lambda1), gamma in m/W.
+ *
+ * Quadrature for the full (cis-density) model: pr_section_quad_points gives
+ * points y and weights w with sum_k w_k g(y_k) ~ int g dA, graded so that
+ * the Beer's-law skin of depth d is resolved along the whole boundary (light
+ * may come from any in-plane direction). Sizes: pr_section_quad_count.
+ * The caller owns every array; nothing here allocates. */
+enum { PR_SECTION_CIRCLE = 0, PR_SECTION_RECT = 1 };
+/* the largest Gauss-Legendre order a quadrature panel may use */
+enum { PR_SECTION_GL_MAX = 32 };
+/* the largest angular count of the circle rule */
+enum { PR_SECTION_THETA_MAX = 1048576 };
+
+typedef struct pr_section {
+    int shape;  /* PR_SECTION_CIRCLE or PR_SECTION_RECT */
+    pr_real R;  /* [m] circle radius (circle only) */
+    pr_real h;  /* [m] rectangle thickness along d1 (rectangle only) */
+    pr_real b;  /* [m] rectangle width along d2 (rectangle only; square: b = h) */
+} pr_section;
+
+typedef struct pr_section_props {
+    pr_real area;   /* [m^2] A */
+    pr_real I1;     /* [m^4] int y2^2 dA, bending about d1 (stiffness E I1) */
+    pr_real I2;     /* [m^4] int y1^2 dA, bending about d2 (stiffness E I2) */
+    pr_real J;      /* [m^4] torsion constant (twisting stiffness G J) */
+    pr_real gamma1; /* [m/W] kappa0_1 = gamma1 Lambda2 (light along d2) */
+    pr_real gamma2; /* [m/W] kappa0_2 = -gamma2 Lambda1 (light along d1) */
+} pr_section_props;
+
+/* Resolution of the 2D rule. Zero in a field means its default; a NULL
+ * pointer means all defaults.
+ *   field    default  range                     meaning
+ *   n_skin   6        1 .. PR_SECTION_GL_MAX    Gauss points per skin panel
+ *   n_core   6        1 .. PR_SECTION_GL_MAX    Gauss points per core panel
+ *   n_theta  64       4 .. PR_SECTION_THETA_MAX circle: angular points, even
+ * Each 1D rule runs from a lit face inward: skin panels of widths d, 2d,
+ * 4d, ... until the skin is 63 d deep (exp(-63) ~ 4e-28) or the next panel
+ * would reach the end (the middle of a rectangle side, the centre of a
+ * circle), then one core panel to the end. Points: circle
+ * (k n_skin + n_core) n_theta, rectangle 4 (k1 n_skin + n_core)(k2 n_skin +
+ * n_core), k <= 6 the skin panels per face (pr_section_quad_count).
+ * n_theta must be even: the grid is then symmetric under y -> -y, which
+ * makes the linear-law moments exact in theta despite the kink of the circle
+ * profile at the shadow boundary (see the implementation). n_theta is
+ * validated but unused for rectangles. Accuracy of the linear-law kappa0
+ * against the reduced model at the defaults: <= 4e-9 relative for
+ * d/size in [1e-3, 10], any light direction. */
+typedef struct pr_section_quad_opts {
+    int n_skin;   /* Gauss points per skin panel, 6 */
+    int n_core;   /* Gauss points in the core panel, 6 */
+    int n_theta;  /* circle: trapezoid points in theta (even), 64 */
+} pr_section_quad_opts;
+
+/* A circle of radius R, a rectangle h (along d1) by b (along d2). They do
+ * not validate; every function below does. */
+PHOTOROD_DEF pr_section pr_section_circle(pr_real R);
+PHOTOROD_DEF pr_section pr_section_rect(pr_real h, pr_real b);
+
+/* Area, second moments, torsion constant and the photo-curvature
+ * coefficients for penetration depth `depth` [m], cis production `alpha`
+ * [m^2/W] and cis strain `lambda` [-] (PHYSICS.md section 4):
+ *   gamma1 = -(alpha lambda / I1) int f_2 y2 dA,
+ *   gamma2 = -(alpha lambda / I2) int f_1 y1 dA,
+ * f_j the Beer's-law profile for light along +d_j, computed by graded
+ * Gauss-Legendre quadrature (relative error near rounding for depth/size
+ * from 1e-3 to 10). J: circle pi R^4 / 2; rectangle the Saint-Venant series.
+ * PR_ERR_ARG (and *out untouched) for NULL pointers, an unknown shape, sizes
+ * or depth not finite and positive, alpha or lambda not finite. */
+PHOTOROD_DEF int pr_section_properties(const pr_section *sec, pr_real depth,
+                                       pr_real alpha, pr_real lambda,
+                                       pr_section_props *out);
+
+/* opts with each zero field replaced by its default (opts may be NULL).
+ * Does not validate: pr_section_quad_count does. */
+PHOTOROD_DEF pr_section_quad_opts pr_section_quad_defaults(const pr_section_quad_opts *opts);
+
+/* The number of points pr_section_quad_points writes for this section, depth
+ * [m] and resolution (opts may be NULL), in *count. PR_ERR_ARG for a bad
+ * section, depth or opts field (out of the table's range, odd n_theta). */
+PHOTOROD_DEF int pr_section_quad_count(const pr_section *sec, pr_real depth,
+                                       const pr_section_quad_opts *opts, int *count);
+
+/* Fill y1[k], y2[k] [m] and w[k] [m^2], k < *count, with a rule for
+ * int g(y1, y2) dA over the section: all w > 0; exact (in exact arithmetic)
+ * for polynomials of degree <= 2 min(n_skin, n_core) - 1 in y1 and in y2
+ * (rectangle), or for g r a polynomial in r of that degree times a
+ * trigonometric polynomial of degree < n_theta in theta (circle; the area
+ * element r is inside w). So area, I1, I2 are exact for any valid opts.
+ *   rectangle: tensor product of 1D rules in y1 and y2, each graded toward
+ *              both faces; points ordered with y2 varying fastest.
+ *   circle:    polar grid, radial rule graded toward r = R times the
+ *              trapezoid rule at theta_j = 2 pi j / n_theta from +d1 toward
+ *              +d2; points ordered with theta varying fastest.
+ * capacity is the length of each array. PR_ERR_ARG, nothing written, for a
+ * NULL pointer (count may be NULL), bad arguments as for
+ * pr_section_quad_count, or capacity below the count. */
+PHOTOROD_DEF int pr_section_quad_points(const pr_section *sec, pr_real depth,
+                                        const pr_section_quad_opts *opts,
+                                        pr_real *y1, pr_real *y2, pr_real *w,
+                                        int capacity, int *count);
+
+/* The local intensity Lambda(y) [W/m^2] at the point (y1, y2) [m] of the
+ * section under light of body components (Lambda1, Lambda2) [W/m^2], signed
+ * (PHYSICS.md section 4), in *out (n_c = alpha Lambda(y) at steady state):
+ *   rectangle: |Lambda1| f_1(y1) + |Lambda2| f_2(y2); Lambda_j > 0 lights the
+ *              face at y_j = -h/2 (or -b/2), Lambda_j < 0 the opposite face;
+ *   circle:    Lambda_perp sin(theta) exp(-(R - r)/d) on the lit half (the
+ *              side the light comes from, y . Lambda < 0), 0 on the dark half;
+ *              theta from the diameter perpendicular to the light.
+ * Points outside the section are not rejected; the depth below the surface
+ * is clamped at 0 so that f stays in [0, 1]. The depth is recomputed from
+ * y, so in float it is known to ~eps size, a relative eps size/d of the
+ * skin (1e-4 at d/size = 1e-3). PR_ERR_ARG (*out = 0 if out is not NULL)
+ * for a bad section or depth, or a non-finite y or Lambda. */
+PHOTOROD_DEF int pr_section_intensity(const pr_section *sec, pr_real depth,
+                                      pr_real y1, pr_real y2,
+                                      pr_real Lambda1, pr_real Lambda2,
+                                      pr_real *out);
+
+/* ---- the scene: every parameter of a simulation ---------------------------
+ * A plain struct, SI units, angles in radians. pr_scene_default() fills it
+ * with PHYSICS.md section 8 values and the seed's Fig. 2 scene;
+ * pr_scene_set() sets any field by name from text (angles in degrees there). */
+enum { PR_BC_CLAMPED_CLAMPED = 0, PR_BC_CLAMPED_FREE = 1, PR_BC_FREE_FREE = 2 };
+enum { PR_STEPPER_EULER = 0, PR_STEPPER_BDF2 = 1, PR_STEPPER_TRAPEZOID = 2 };
+enum { PR_INERTIA_FULL = 0, PR_INERTIA_TRANSLATIONAL = 1, PR_INERTIA_NONE = 2 };
+enum { PR_LIGHT_REDUCED = 0, PR_LIGHT_FULL = 1, PR_LIGHT_OFF = 2 };
+enum { PR_KINETICS_LINEAR = 0, PR_KINETICS_SATURATING = 1 };
+
+typedef struct pr_scene {
+    int n;              /* segments (joints at their ends), 32; 2 .. 100000 */
+    pr_real L;          /* [m] fiber length, 15e-3 */
+    pr_real D;          /* [m] diameter of a circular section, 15e-6 */
+    int section;        /* PR_SECTION_CIRCLE or PR_SECTION_RECT, circle */
+    pr_real width;      /* [m] rectangle width b along d2, 15e-6 */
+    pr_real thickness;  /* [m] rectangle thickness h along d1, 15e-6 */
+    pr_real E;          /* [Pa] Young's modulus, 4e9 */
+    pr_real nu;         /* [-] Poisson ratio (G = E / (2 (1 + nu))), 0.5 */
+    pr_real rho;        /* [kg/m^3] density, 1200 */
+    pr_real Lb;         /* [-] end-to-end distance / L after pre-stress, 0.9 */
+    pr_real phi;        /* [rad] pre-twist of the s = L end about +X, 60 deg */
+    pr_real intensity;  /* [W/m^2] light intensity Lambda, 300 */
+    pr_real psi1;       /* [rad] light angle to +X, 30 deg */
+    pr_real psi2;       /* [rad] light azimuth about X from the XY plane, 20 deg */
+    pr_real alpha;      /* [m^2/W] cis production per intensity, 1e-3 */
+    pr_real tau;        /* [s] cis lifetime, 0.1 */
+    pr_real lambda;     /* [-] cis strain per cis fraction, 0.05 */
+    pr_real depth;      /* [m] Beer's-law penetration depth d, 0.56e-6 */
+    pr_real mu;         /* [Pa s] fluid viscosity (0 = vacuum), 1e-3 (water) */
+    pr_real bead_drag;  /* [N s/m] bead drag C_b (identity times this), 1 */
+    int bc;             /* PR_BC_*, clamped-clamped */
+    pr_real dt;         /* [s] time step the examples use, 1e-3 */
+    pr_real t_end;      /* [s] simulated time the examples run, 2 */
+    int stepper;        /* PR_STEPPER_*, bdf2 */
+    pr_real rho_inf;    /* [-] bdf2 only: spectral radius at infinite stiffness, 0
+                           (= BDF2, strongest damping of unresolved modes) .. 1
+                           (= trapezoid, none); second order for every value */
+    int inertia;        /* PR_INERTIA_*, full */
+    int light_model;    /* PR_LIGHT_*, reduced */
+    int kinetics;       /* PR_KINETICS_*, linear */
+    int newton_max;     /* Newton iterations per (sub-)step before it is split, 25 */
+    pr_real newton_tol; /* [-] Newton stops when the scaled update is below this;
+                           0 = automatic (1e-9 double, 1e-4 float) */
+    int substep_max;    /* halvings of a failing step before PR_ERR_NEWTON, 8 */
+    /* the light's time profile and mask (PHYSICS.md section 4 gives steady,
+     * uniform light: these default to that) */
+    pr_real light_t_on;     /* [s] the light switches on at this time, 0 */
+    pr_real light_duration; /* [s] and stays on this long; 0 = for ever */
+    pr_real light_ramp;     /* [s] linear ramp from 0 to full after switching on, 0 */
+    pr_real pulse_period;   /* [s] square pulses of this period; 0 = steady */
+    pr_real pulse_duty;     /* [-] fraction of each period the light is on, 0.5 */
+    pr_real spot_center;    /* [-] centre of a lit spot along s, as s/L, 0.5 */
+    pr_real spot_width;     /* [-] its width as a fraction of L; 0 = the whole fiber */
+    /* resolution of the cross-section rule of light_model full (see
+     * pr_section_quad_opts): Gauss points per skin panel, in the core, and
+     * angular points of a circle (even) */
+    int quad_skin;          /* 6 */
+    int quad_core;          /* 6 */
+    int quad_theta;         /* 16 */
+} pr_scene;
+
+PHOTOROD_DEF pr_scene pr_scene_default(void);
+/* Set one parameter from text: `key` as listed above (plus `bc` names
+ * clamped-clamped | clamped-free | free-free, `section` circle | square | rect,
+ * `stepper` euler | bdf2 | trapezoid, `inertia` full | translational | none,
+ * `light_model` reduced | full | off, `kinetics` linear | saturating); angles in
+ * degrees. Returns PR_OK, PR_ERR_KEY (unknown key), PR_ERR_VALUE (malformed,
+ * not finite, or out of range; the scene is left unchanged) or PR_ERR_ARG. */
+PHOTOROD_DEF int pr_scene_set(pr_scene *sc, const char *key, const char *value);
+/* Check the whole scene: PR_OK or PR_ERR_SCENE; *field (if not NULL) names
+ * the first offending field. */
+PHOTOROD_DEF int pr_scene_check(const pr_scene *sc, const char **field);
+/* The names pr_scene_set knows, NULL-terminated, for help texts. */
+PHOTOROD_DEF const char *const *pr_scene_keys(void);
+PHOTOROD_DEF const char *pr_error_string(int err);
+
+/* ---- the simulation ------------------------------------------------------
+ * Discretisation (PHYSICS.md sections 2, 3): n segments of length h = L/n,
+ * each with a unit-quaternion frame q_i at its midpoint; n+1 nodes x_i.
+ * Constraints x_{i+1} - x_i = h d3(q_i) (inextensible, unshearable) carry
+ * multipliers lambda_i = the internal force n in segment i (lab frame,
+ * positive = tension). Joints j = 1..n-1 between segments j-1 and j, and at
+ * a clamped end a half-length joint between the clamp frame and the end
+ * segment (j = 0 and j = n), carry m = B (kappa - kappa0). */
+typedef struct pr_sim pr_sim;
+
+/* Bytes pr_sim_init needs for this scene; 0 if the scene is invalid. */
+PHOTOROD_DEF size_t pr_sim_size(const pr_scene *sc);
+/* Build a simulation in caller memory (no heap): the rod straight along +X
+ * from the origin, d1 = e_Y, d2 = e_Z, d3 = e_X, at rest, t = 0. Returns NULL
+ * and sets *err (PR_ERR_ARG, PR_ERR_SCENE, PR_ERR_MEMORY) on failure. The
+ * memory must stay valid while the sim is used; nothing else is allocated. */
+PHOTOROD_DEF pr_sim *pr_sim_init(void *mem, size_t bytes, const pr_scene *sc, int *err);
+/* The same through PHOTOROD_MALLOC; release with pr_sim_destroy. */
+PHOTOROD_DEF pr_sim *pr_sim_create(const pr_scene *sc, int *err);
+PHOTOROD_DEF void pr_sim_destroy(pr_sim *sim);
+
+/* Pre-stress (PHYSICS.md section 5): quasi-static continuation from straight
+ * to end-to-end distance Lb L and twist phi, the s = L end moving, with an
+ * imperfection toward +Y; leaves the rod clamped at rest, t = 0. Needs
+ * clamped-clamped (PR_ERR_BC otherwise). On failure the sim is straight. */
+PHOTOROD_DEF int pr_prestress(pr_sim *sim);
+/* Advance by dt [s] (Newton on the banded system; a failing step is split
+ * into halves up to scene.substep_max times). On error the state is exactly
+ * as before the call. */
+PHOTOROD_DEF int pr_step(pr_sim *sim, pr_real dt);
+/* Static equilibrium with the current kappa0 and clamps (Newton from the
+ * current shape); velocities are zeroed. */
+PHOTOROD_DEF int pr_equilibrium(pr_sim *sim);
+
+PHOTOROD_DEF pr_real pr_time(const pr_sim *sim);
+PHOTOROD_DEF int pr_segments(const pr_sim *sim);
+PHOTOROD_DEF const pr_scene *pr_sim_scene(const pr_sim *sim);
+/* node positions [m], 3 (n+1) values x0 y0 z0 x1 ... */
+PHOTOROD_DEF int pr_nodes(const pr_sim *sim, pr_real *xyz);
+/* node velocities [m/s], 3 (n+1) values */
+PHOTOROD_DEF int pr_velocities(const pr_sim *sim, pr_real *v);
+/* segment frames, n quaternions (w x y z each) */
+PHOTOROD_DEF int pr_frames(const pr_sim *sim, pr_quat *q);
+/* internal force [N] of each segment, lab frame, n vectors */
+PHOTOROD_DEF int pr_internal_forces(const pr_sim *sim, pr_vec3 *f);
+/* curvature kappa and spontaneous curvature kappa0 [1/m] at the n+1 joint
+ * slots (body components; slots 0 and n are the clamp joints, zero at a free
+ * end); either pointer may be NULL */
+PHOTOROD_DEF int pr_curvatures(const pr_sim *sim, pr_vec3 *kappa, pr_vec3 *kappa0);
+/* set kappa0 at the n+1 joint slots (body components, 1/m) */
+PHOTOROD_DEF int pr_set_kappa0(pr_sim *sim, const pr_vec3 *kappa0);
+/* Force [N] and moment [N m] the clamps apply to the rod at s = 0 and s = L
+ * (lab frame; moments about the end node). Any pointer may be NULL. */
+PHOTOROD_DEF int pr_end_reactions(const pr_sim *sim, pr_vec3 *F0, pr_vec3 *M0, pr_vec3 *FL, pr_vec3 *ML);
+/* Move a clamp (end 0: s = 0, end 1: s = L) to position [m] and frame q; it
+ * takes effect at the end of the next step (prescribed motion). */
+PHOTOROD_DEF int pr_set_clamp(pr_sim *sim, int end, pr_vec3 pos, pr_quat q);
+/* Energies [J]: elastic (bending + twist), translational and rotational
+ * kinetic. Any pointer may be NULL. */
+PHOTOROD_DEF int pr_energies(const pr_sim *sim, pr_real *elastic, pr_real *kinetic_t, pr_real *kinetic_r);
+/* Replace positions, frames and velocities (3(n+1), n, 3(n+1), 3n values;
+ * v and w may be NULL for rest); the frames are renormalised, the history of
+ * the multistep method is reset. Positions must satisfy the constraints to
+ * the caller's accuracy (they are not projected). */
+PHOTOROD_DEF int pr_set_state(pr_sim *sim, const pr_real *xyz, const pr_quat *q, const pr_real *v, const pr_real *w);
+/* body angular velocities [rad/s], 3n values */
+PHOTOROD_DEF int pr_angular_velocities(const pr_sim *sim, pr_real *w);
+/* solver statistics of the last pr_step / pr_prestress / pr_equilibrium */
+typedef struct pr_stats {
+    int newton_iters;     /* Newton iterations of the last call, all sub-steps */
+    int substeps;         /* sub-steps taken by the last pr_step (1 = none) */
+    long total_newton;    /* since creation */
+    long total_steps;     /* accepted (sub-)steps since creation */
+    long total_substeps;  /* steps that had to be split */
+} pr_stats;
+PHOTOROD_DEF int pr_get_stats(const pr_sim *sim, pr_stats *st);
+/* Light (PHYSICS.md section 4): propagation direction e_L of the scene's
+ * (psi1, psi2), and the intensity factor in [0, 1] of the time profile and
+ * spot at time t and arc length s. */
+PHOTOROD_DEF pr_vec3 pr_light_direction(const pr_scene *sc);
+PHOTOROD_DEF pr_real pr_light_factor(const pr_scene *sc, pr_real t, pr_real s);
+/* photo-curvature coefficients gamma1, gamma2 [m/W] of the sim's section */
+PHOTOROD_DEF int pr_photo_gamma(const pr_sim *sim, pr_real *gamma1, pr_real *gamma2);
+/* the full model's cis fraction at the quadrature points of joint slot j
+ * (count values, count = pr_cis_points(sim)); PR_ERR_ARG if light_model is
+ * not full */
+PHOTOROD_DEF int pr_cis_points(const pr_sim *sim);
+PHOTOROD_DEF int pr_cis_fraction(const pr_sim *sim, int j, pr_real *nc);
+
+/* last error of this sim and a short static text naming its cause */
+PHOTOROD_DEF int pr_last_error(const pr_sim *sim, const char **detail);
+#endif /* PHOTOROD_H */
+
+#ifdef PHOTOROD_IMPLEMENTATION
+#ifndef PHOTOROD_IMPLEMENTATION_DONE
+#define PHOTOROD_IMPLEMENTATION_DONE
+#include <math.h>
+#include <string.h>
+
+/* Is pr_real float? Paste the type name onto a stem: only
+ * PHOTOROD__IS_FLOAT_float is defined, so the #if is 1 for float. */
+#define PHOTOROD__IS_FLOAT_float 1
+#define PHOTOROD__CAT2(a, b) a##b
+#define PHOTOROD__CAT(a, b) PHOTOROD__CAT2(a, b)
+#if PHOTOROD__CAT(PHOTOROD__IS_FLOAT_, PHOTOROD_REAL)
+#define PHOTOROD_SQRT(x) sqrtf(x)
+#define PHOTOROD_EXP(x) expf(x)
+#define PHOTOROD_LOG(x) logf(x)
+#define PHOTOROD_SIN(x) sinf(x)
+#define PHOTOROD_COS(x) cosf(x)
+#define PHOTOROD_ATAN2(y, x) atan2f(y, x)
+#define PHOTOROD_FABS(x) fabsf(x)
+#define PHOTOROD_TANH(x) tanhf(x)
+#define PHOTOROD_EXPM1(x) expm1f(x)
+#define PHOTOROD_EPS PHOTOROD_R(1.1920929e-7)
+#else
+#define PHOTOROD_SQRT(x) sqrt(x)
+#define PHOTOROD_EXP(x) exp(x)
+#define PHOTOROD_LOG(x) log(x)
+#define PHOTOROD_SIN(x) sin(x)
+#define PHOTOROD_COS(x) cos(x)
+#define PHOTOROD_ATAN2(y, x) atan2(y, x)
+#define PHOTOROD_FABS(x) fabs(x)
+#define PHOTOROD_TANH(x) tanh(x)
+#define PHOTOROD_EXPM1(x) expm1(x)
+#define PHOTOROD_EPS PHOTOROD_R(2.220446049250313e-16)
+#endif
+#define PHOTOROD_PI PHOTOROD_R(3.14159265358979323846)
+
+
+/* ==== vec3 and quaternions ================================================ */
+PHOTOROD_DEF pr_vec3 pr_v3(pr_real x, pr_real y, pr_real z) { pr_vec3 r; r.x = x; r.y = y; r.z = z; return r; }
+PHOTOROD_DEF pr_vec3 pr_v3_add(pr_vec3 a, pr_vec3 b) { return pr_v3(a.x + b.x, a.y + b.y, a.z + b.z); }
+PHOTOROD_DEF pr_vec3 pr_v3_sub(pr_vec3 a, pr_vec3 b) { return pr_v3(a.x - b.x, a.y - b.y, a.z - b.z); }
+PHOTOROD_DEF pr_vec3 pr_v3_scale(pr_vec3 a, pr_real s) { return pr_v3(a.x * s, a.y * s, a.z * s); }
+PHOTOROD_DEF pr_real pr_v3_dot(pr_vec3 a, pr_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+PHOTOROD_DEF pr_vec3 pr_v3_cross(pr_vec3 a, pr_vec3 b)
+{
+    return pr_v3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
+}
+PHOTOROD_DEF pr_real pr_v3_norm(pr_vec3 a) { return PHOTOROD_SQRT(pr_v3_dot(a, a)); }
+
+PHOTOROD_DEF pr_quat pr_q_mul(pr_quat a, pr_quat b)
+{
+    pr_quat r;
+    r.w = a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z;
+    r.x = a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y;
+    r.y = a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x;
+    r.z = a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w;
+    return r;
+}
+PHOTOROD_DEF pr_quat pr_q_conj(pr_quat q) { q.x = -q.x; q.y = -q.y; q.z = -q.z; return q; }
+PHOTOROD_DEF pr_real pr_q_norm(pr_quat q) { return PHOTOROD_SQRT(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z); }
+PHOTOROD_DEF pr_quat pr_q_normalize(pr_quat q)
+{
+    pr_real n = pr_q_norm(q), s = n > PHOTOROD_R(0) ? PHOTOROD_R(1) / n : PHOTOROD_R(0);
+    q.w *= s; q.x *= s; q.y *= s; q.z *= s;
+    return q;
+}
+/* v' = v + 2 w (u x v) + 2 u x (u x v), u the vector part: two cross products,
+ * no matrix. */
+PHOTOROD_DEF pr_vec3 pr_q_rotate(pr_quat q, pr_vec3 v)
+{
+    pr_vec3 u = pr_v3(q.x, q.y, q.z);
+    pr_vec3 t = pr_v3_scale(pr_v3_cross(u, v), PHOTOROD_R(2));
+    return pr_v3_add(pr_v3_add(v, pr_v3_scale(t, q.w)), pr_v3_cross(u, t));
+}
+PHOTOROD_DEF pr_vec3 pr_q_rotate_T(pr_quat q, pr_vec3 v) { return pr_q_rotate(pr_q_conj(q), v); }
+
+/* sin(a)/a, accurate at small a (Taylor series below a^2 < 1e-4: the next
+ * term a^6/5040 is then below 2e-16) */
+static pr_real pr__sinc(pr_real a)
+{
+    pr_real a2 = a * a;
+    if (a2 < PHOTOROD_R(1e-4))
+        return PHOTOROD_R(1) - a2 / PHOTOROD_R(6) * (PHOTOROD_R(1) - a2 / PHOTOROD_R(20));
+    return PHOTOROD_SIN(a) / a;
+}
+PHOTOROD_DEF pr_quat pr_q_exp(pr_vec3 v)
+{
+    pr_real a = pr_v3_norm(v), s = pr__sinc(a);
+    pr_quat q;
+    q.w = PHOTOROD_COS(a); q.x = s * v.x; q.y = s * v.y; q.z = s * v.z;
+    return q;
+}
+/* log: the angle is atan2(|u|, w), well conditioned at 0 and at pi alike;
+ * at tiny |u| the ratio angle/|u| tends to 1/w. */
+PHOTOROD_DEF pr_vec3 pr_q_log(pr_quat q)
+{
+    pr_vec3 u = pr_v3(q.x, q.y, q.z);
+    pr_real s = pr_v3_norm(u), k;
+    if (s < PHOTOROD_R(1e3) * PHOTOROD_EPS * PHOTOROD_FABS(q.w))
+        k = (PHOTOROD_R(1) - s * s / (PHOTOROD_R(3) * q.w * q.w)) / q.w;
+    else
+        k = PHOTOROD_ATAN2(s, q.w) / s;
+    return pr_v3_scale(u, k);
+}
+PHOTOROD_DEF pr_vec3 pr_q_rotvec(pr_quat q)
+{
+    if (q.w < PHOTOROD_R(0)) { q.w = -q.w; q.x = -q.x; q.y = -q.y; q.z = -q.z; }
+    return pr_v3_scale(pr_q_log(q), PHOTOROD_R(2));
+}
+PHOTOROD_DEF pr_quat pr_q_axis_angle(pr_vec3 axis, pr_real angle)
+{
+    pr_real n = pr_v3_norm(axis);
+    if (!(n > PHOTOROD_R(0))) { pr_quat one = {1, 0, 0, 0}; return one; }
+    return pr_q_exp(pr_v3_scale(axis, PHOTOROD_R(0.5) * angle / n));
+}
+PHOTOROD_DEF pr_quat pr_q_update(pr_quat q, pr_vec3 theta)
+{
+    return pr_q_normalize(pr_q_mul(q, pr_q_exp(pr_v3_scale(theta, PHOTOROD_R(0.5)))));
+}
+PHOTOROD_DEF pr_vec3 pr_q_curvature(pr_quat qa, pr_quat qb, pr_real ds)
+{
+    pr_quat p = pr_q_mul(pr_q_conj(qa), qb);
+    pr_real s = (p.w < PHOTOROD_R(0) ? PHOTOROD_R(-2) : PHOTOROD_R(2)) / ds;
+    return pr_v3(s * p.x, s * p.y, s * p.z);
+}
+
+/* ---- banded linear solver: implementation --------------------------------
+ * (to be pasted inside the PHOTOROD_IMPLEMENTATION block, after the math
+ * macros)
+ *
+ * Gaussian elimination with partial pivoting on band storage, the unblocked
+ * algorithm of LAPACK's dgbtf2 followed by dgbtrs.  With kv = kl + ku,
+ * A(i,j) sits at ab[kv + i - j + j*ldab]: column j of the matrix is a
+ * contiguous slice of column j of ab, and the diagonal is band row kv.
+ *
+ * Why ldab = 2 kl + ku + 1 and not kl + ku + 1: when step j exchanges row j
+ * with row j + p (p <= kl), row j inherits the entries of row j + p, which
+ * reach column j + p + ku.  So U can have up to kl + ku super-diagonals and
+ * the extra kl rows on top hold them.
+ *
+ * Cost: about 2 n kl (kl + ku) flops for the factorization and
+ * 2 n (2 kl + ku) per right-hand side for the solve, i.e. linear in n.
+ */
+#include <limits.h> /* INT_MAX, for pr_band_ldab */
+
+static int pr__band_imin(int a, int b) { return a < b ? a : b; }
+static int pr__band_imax(int a, int b) { return a > b ? a : b; }
+
+/* x is finite iff x - x is exactly 0: inf - inf and NaN - NaN are NaN.
+ * (Avoids isfinite(), whose float/double selection is a macro dance, and
+ * needs no <float.h> limits.  Not valid under -ffast-math.) */
+static int pr__band_finite(pr_real x) { return x - x == PHOTOROD_R(0.0); }
+
+/* Start of column j of the band storage.  size_t arithmetic so that
+ * j * ldab cannot overflow an int for big problems. */
+static pr_real *pr__band_col(pr_real *ab, int ldab, int j)
+{
+    return ab + (size_t)j * (size_t)ldab;
+}
+
+static const pr_real *pr__band_ccol(const pr_real *ab, int ldab, int j)
+{
+    return ab + (size_t)j * (size_t)ldab;
+}
+
+/* The shape checks shared by every entry point.  2 kl + ku + 1 is formed in
+ * long long so that absurd kl, ku cannot overflow; once it is known to be
+ * <= ldab (an int), kl + ku and every band offset below fit in an int. */
+static int pr__band_shape_ok(int n, int kl, int ku, int ldab)
+{
+    return n >= 1 && kl >= 0 && ku >= 0 &&
+           (long long)ldab >= 2LL * kl + ku + 1;
+}
+
+PHOTOROD_DEF int pr_band_ldab(int kl, int ku)
+{
+    long long need;
+    if (kl < 0 || ku < 0) return PR_ERR_ARG;
+    need = 2LL * kl + ku + 1;
+    return need > INT_MAX ? PR_ERR_ARG : (int)need;
+}
+
+PHOTOROD_DEF int pr_band_add(pr_real *ab, int ldab, int n, int kl, int ku,
+                             int i, int j, pr_real v)
+{
+    if (ab == NULL || !pr__band_shape_ok(n, kl, ku, ldab)) return PR_ERR_ARG;
+    if (i < 0 || j < 0 || i >= n || j >= n) return PR_ERR_ARG;
+    if (i - j > kl || j - i > ku) return PR_ERR_ARG;
+    pr__band_col(ab, ldab, j)[kl + ku + i - j] += v;
+    return PR_OK;
+}
+
+/* ---- factorization helpers ---- */
+
+/* max |A(i,j)| over the entries that exist (not over the workspace or the
+ * unused corners, which may hold garbage).  Returns -1 if an entry is inf or
+ * NaN: such a matrix has no meaningful solution. */
+static pr_real pr__band_maxabs(int n, int kl, int ku, const pr_real *ab,
+                               int ldab)
+{
+    int kv = kl + ku, i, j;
+    pr_real m = PHOTOROD_R(0.0);
+    for (j = 0; j < n; j++) {
+        const pr_real *col = pr__band_ccol(ab, ldab, j);
+        int i1 = j + pr__band_imin(kl, n - 1 - j);
+        for (i = pr__band_imax(0, j - ku); i <= i1; i++) {
+            pr_real a = PHOTOROD_FABS(col[kv + i - j]);
+            if (!pr__band_finite(a)) return PHOTOROD_R(-1.0);
+            if (a > m) m = a;
+        }
+    }
+    return m;
+}
+
+/* The fill-in rows 0..kl-1 start as zeros: they are U's super-diagonals
+ * ku+1..ku+kl, which are zero in A and only become nonzero through swaps. */
+static void pr__band_clear_fill(int n, int kl, pr_real *ab, int ldab)
+{
+    int i, j;
+    for (j = 0; j < n; j++) {
+        pr_real *col = pr__band_col(ab, ldab, j);
+        for (i = 0; i < kl; i++) col[i] = PHOTOROD_R(0.0);
+    }
+}
+
+/* Offset p in 0..km of the largest |x[p]| (first one on ties, as LAPACK's
+ * idamax).  Choosing the largest candidate keeps every multiplier <= 1 in
+ * magnitude, which is what makes elimination stable without symmetry or
+ * definiteness: a zero on the diagonal is simply never chosen. */
+static int pr__band_pivot(const pr_real *x, int km)
+{
+    int p = 0, r;
+    pr_real best = PHOTOROD_FABS(x[0]);
+    for (r = 1; r <= km; r++) {
+        pr_real a = PHOTOROD_FABS(x[r]);
+        if (a > best) {
+            best = a;
+            p = r;
+        }
+    }
+    return p;
+}
+
+/* Exchange rows j and j + p in columns j..ju.  Columns left of j hold only
+ * multipliers, which LAPACK (and pr_band_solve) keep in the order they were
+ * made, so they are not swapped. */
+static void pr__band_swap_rows(pr_real *ab, int ldab, int kv, int j, int p,
+                               int ju)
+{
+    int c;
+    for (c = j; c <= ju; c++) {
+        pr_real *col = pr__band_col(ab, ldab, c);
+        pr_real t = col[kv + j - c];
+        col[kv + j - c] = col[kv + j + p - c];
+        col[kv + j + p - c] = t;
+    }
+}
+
+/* One elimination step below pivot (j,j): the multipliers
+ * l_r = A(j+r,j) / A(j,j), r = 1..km, overwrite the entries they annihilate,
+ * then rows j+1..j+km of columns j+1..ju lose l_r times row j.  Column by
+ * column, so the inner loop runs over contiguous memory. */
+static void pr__band_eliminate(pr_real *ab, int ldab, int kv, int j, int km,
+                               int ju)
+{
+    pr_real *cj = pr__band_col(ab, ldab, j);
+    pr_real piv = cj[kv];
+    int c, r;
+    for (r = 1; r <= km; r++) cj[kv + r] /= piv;
+    for (c = j + 1; c <= ju; c++) {
+        pr_real *cc = pr__band_col(ab, ldab, c);
+        pr_real u = cc[kv + j - c]; /* U(j,c) */
+        if (u == PHOTOROD_R(0.0)) continue; /* common in sparse KKT bands */
+        for (r = 1; r <= km; r++) cc[kv + j + r - c] -= cj[kv + r] * u;
+    }
+}
+
+PHOTOROD_DEF int pr_band_factor(int n, int kl, int ku, pr_real *ab, int ldab,
+                                int *ipiv)
+{
+    if (kl < 0 || ku < 0 || kl > 1000000 || ku > 1000000)
+        return pr_band_factor_tol(n, kl, ku, ab, ldab, ipiv, PHOTOROD_R(0));
+    return pr_band_factor_tol(n, kl, ku, ab, ldab, ipiv, PHOTOROD_R(kl + ku + 1) * PHOTOROD_EPS);
+}
+
+PHOTOROD_DEF int pr_band_factor_tol(int n, int kl, int ku, pr_real *ab, int ldab,
+                                    int *ipiv, pr_real rel_tol)
+{
+    int kv, j, ju = 0;
+    pr_real amax, tiny;
+    if (ab == NULL || ipiv == NULL || !pr__band_shape_ok(n, kl, ku, ldab))
+        return PR_ERR_ARG;
+    kv = kl + ku; /* only now known not to overflow */
+    amax = pr__band_maxabs(n, kl, ku, ab, ldab);
+    if (amax < PHOTOROD_R(0.0)) return PR_ERR_SINGULAR; /* inf or NaN in A */
+    if (!(rel_tol >= PHOTOROD_R(0.0)) || !pr__band_finite(rel_tol)) return PR_ERR_ARG;
+    tiny = rel_tol * amax;
+    pr__band_clear_fill(n, kl, ab, ldab);
+    for (j = 0; j < n; j++) {
+        /* candidates: rows j..j+km of column j (the band ends km below) */
+        int km = pr__band_imin(kl, n - 1 - j);
+        pr_real *cj = pr__band_col(ab, ldab, j);
+        int p = pr__band_pivot(cj + kv, km);
+        pr_real apiv = PHOTOROD_FABS(cj[kv + p]);
+        ipiv[j] = j + p;
+        /* written as !(a > tiny) so that a NaN pivot also fails */
+        if (!(apiv > tiny) || !pr__band_finite(apiv)) return PR_ERR_SINGULAR;
+        /* ju = last column any U row so far reaches; row j now ends at
+         * j + p + ku (capped at n-1; the sum is formed so it cannot
+         * overflow) */
+        ju = pr__band_imax(ju, j + pr__band_imin(ku + p, n - 1 - j));
+        if (p != 0) pr__band_swap_rows(ab, ldab, kv, j, p, ju);
+        pr__band_eliminate(ab, ldab, kv, j, km, ju);
+    }
+    return PR_OK;
+}
+
+/* ---- solve helpers ---- */
+
+/* Reject factors that cannot have come from pr_band_factor for this shape,
+ * before b is touched: an out-of-range ipiv would make the solve write out
+ * of bounds, a zero diagonal would divide by zero. */
+static int pr__band_check_factors(int n, int kl, int ku, const pr_real *ab,
+                                  int ldab, const int *ipiv)
+{
+    int j;
+    for (j = 0; j < n; j++) {
+        pr_real d = pr__band_ccol(ab, ldab, j)[kl + ku];
+        if (ipiv[j] < j || ipiv[j] > n - 1 || ipiv[j] - j > kl)
+            return PR_ERR_ARG;
+        if (d == PHOTOROD_R(0.0) || !pr__band_finite(d))
+            return PR_ERR_SINGULAR;
+    }
+    return PR_OK;
+}
+
+/* x := L^{-1} P x, replaying the row exchanges and eliminations of the
+ * factorization in the same order on the right-hand side. */
+static void pr__band_forward(int n, int kl, int ku, const pr_real *ab,
+                             int ldab, const int *ipiv, pr_real *x)
+{
+    int kv = kl + ku, j, r;
+    for (j = 0; j < n - 1; j++) {
+        const pr_real *cj = pr__band_ccol(ab, ldab, j);
+        int km = pr__band_imin(kl, n - 1 - j), p = ipiv[j];
+        pr_real t = x[p];
+        x[p] = x[j];
+        x[j] = t;
+        if (t == PHOTOROD_R(0.0)) continue;
+        for (r = 1; r <= km; r++) x[j + r] -= cj[kv + r] * t;
+    }
+}
+
+/* x := U^{-1} x, back substitution by columns: once x[j] is known its
+ * multiple of column j of U (rows j-kv..j-1) is removed from the rows above,
+ * which again walks contiguous memory. */
+static void pr__band_backward(int n, int kl, int ku, const pr_real *ab,
+                              int ldab, pr_real *x)
+{
+    int kv = kl + ku, i, j;
+    for (j = n - 1; j >= 0; j--) {
+        const pr_real *cj = pr__band_ccol(ab, ldab, j);
+        pr_real t = x[j] / cj[kv];
+        x[j] = t;
+        if (t == PHOTOROD_R(0.0)) continue;
+        for (i = pr__band_imax(0, j - kv); i < j; i++) x[i] -= cj[kv + i - j] * t;
+    }
+}
+
+PHOTOROD_DEF int pr_band_solve(int n, int kl, int ku, const pr_real *ab,
+                               int ldab, const int *ipiv, pr_real *b, int ldb,
+                               int nrhs)
+{
+    int k, rc;
+    if (ab == NULL || ipiv == NULL || b == NULL ||
+        !pr__band_shape_ok(n, kl, ku, ldab) || ldb < n || nrhs < 0)
+        return PR_ERR_ARG;
+    rc = pr__band_check_factors(n, kl, ku, ab, ldab, ipiv);
+    if (rc != PR_OK) return rc;
+    /* each column of B is an independent right-hand side; solving one
+     * contiguous vector at a time keeps the inner loops stride-1 */
+    for (k = 0; k < nrhs; k++) {
+        pr_real *x = b + (size_t)k * (size_t)ldb;
+        pr__band_forward(n, kl, ku, ab, ldab, ipiv, x);
+        pr__band_backward(n, kl, ku, ab, ldab, x);
+    }
+    return PR_OK;
+}
+
+/* ==== cross-sections ========================================================
+ * Geometry (A, I1, I2, J), the photo-curvature coefficients gamma1, gamma2,
+ * the 2D quadrature rule the full cis-density model carries n_c on, and the
+ * local intensity Lambda(y). Conventions: PHYSICS.md sections 3 and 4.
+ *
+ * Why quadrature with graded panels: light is absorbed in a skin of depth d
+ * (Beer's law), d/R = 0.075 for the seed's fiber and as thin as 1e-3 in a
+ * sweep. A rule spread evenly over the section would put almost no points in
+ * the skin. So every 1D rule here is built from Gauss-Legendre panels whose
+ * widths grow geometrically from the lit face, d, 2d, 4d, ..., until the skin
+ * is 63 d deep (exp(-63) ~ 4e-28, nothing left to resolve) or the panels
+ * reach the middle; one "core" panel covers what remains. Each panel sees an
+ * exponential that decays by at most a factor e^(width/d) across it, and a
+ * panel that is wide sits deep, where the integrand is already small, so a
+ * fixed order per panel gives a uniform relative accuracy for any d.      */
+
+/* panels graded from one face: widths d, 2d, ..., 32 d; the skin is 63 d deep */
+enum { PR__SECTION_SKIN_PANELS = 6 };
+/* the most points a one-face ("half") rule can have */
+enum { PR__SECTION_HALF_MAX = (PR__SECTION_SKIN_PANELS + 1) * PR_SECTION_GL_MAX };
+/* Gauss order pr_section_properties uses in each panel. The n-point error
+ * bound for exp(-x) on a panel of width t is t^(2n+1) (n!)^4/((2n+1)(2n)!^3)
+ * times the value at the panel start; for n = 16 it is 2e-15 on the widest
+ * panel that still matters (16 d wide, 15 d deep): gamma to rounding. */
+enum { PR__SECTION_PROPS_ORDER = 16 };
+/* Defaults of pr_section_quad_opts. Measured: Gauss order 6 puts the
+ * 1D error below 4e-9 for d/size >= 1e-3 (6e-10 at the seed's d/R = 0.075);
+ * 64 angles leave the linear law exact (see pr_section_quad_points) and the
+ * saturating law within 4e-6 at alpha Lambda = 0.3. Seed fiber: 1536 points. */
+enum { PR__SECTION_N_SKIN = 6, PR__SECTION_N_CORE = 6, PR__SECTION_N_THETA = 64 };
+
+PHOTOROD_DEF pr_section pr_section_circle(pr_real R)
+{
+    pr_section s;
+    s.shape = PR_SECTION_CIRCLE; s.R = R; s.h = PHOTOROD_R(0); s.b = PHOTOROD_R(0);
+    return s;
+}
+PHOTOROD_DEF pr_section pr_section_rect(pr_real h, pr_real b)
+{
+    pr_section s;
+    s.shape = PR_SECTION_RECT; s.R = PHOTOROD_R(0); s.h = h; s.b = b;
+    return s;
+}
+
+/* Finite and positive. x - x is 0 for every finite x and NaN for Inf or NaN. */
+static int pr__section_positive(pr_real x)
+{
+    return (x - x) == PHOTOROD_R(0) && x > PHOTOROD_R(0);
+}
+static int pr__section_finite(pr_real x) { return (x - x) == PHOTOROD_R(0); }
+
+static int pr__section_valid(const pr_section *sec)
+{
+    if (!sec) return 0;
+    if (sec->shape == PR_SECTION_CIRCLE) return pr__section_positive(sec->R);
+    if (sec->shape == PR_SECTION_RECT)
+        return pr__section_positive(sec->h) && pr__section_positive(sec->b);
+    return 0;
+}
+
+/* Legendre polynomial P_n(z) and its derivative, by the three-term recurrence
+ * j P_j = (2j - 1) z P_{j-1} - (j - 1) P_{j-2}; P_n' = n (z P_n - P_{n-1}) / (z^2 - 1)
+ * (|z| < 1 at every root, so the division is safe). */
+static void pr__section_legendre(int n, pr_real z, pr_real *p, pr_real *dp)
+{
+    pr_real p0 = PHOTOROD_R(1), p1 = z;
+    int j;
+    for (j = 2; j <= n; j++) {
+        pr_real p2 = ((PHOTOROD_R(2) * (pr_real)j - PHOTOROD_R(1)) * z * p1
+                      - ((pr_real)j - PHOTOROD_R(1)) * p0) / (pr_real)j;
+        p0 = p1;
+        p1 = p2;
+    }
+    *p = p1;
+    *dp = (pr_real)n * (z * p1 - p0) / (z * z - PHOTOROD_R(1));
+}
+
+/* n-point Gauss-Legendre rule on [-1, 1], nodes ascending. Newton's method on
+ * P_n from the asymptotic guess cos(pi (i + 3/4) / (n + 1/2)) converges in a
+ * few steps for n <= 32; computing the positive roots and mirroring them makes
+ * the rule exactly symmetric, so odd moments vanish. Weights
+ * w = 2 / ((1 - z^2) P_n'(z)^2). */
+static void pr__section_gauss_legendre(int n, pr_real *x, pr_real *w)
+{
+    int m = n / 2, i, it;
+    pr_real p, dp;
+    for (i = 0; i < m; i++) {
+        pr_real z = PHOTOROD_COS(PHOTOROD_PI * ((pr_real)i + PHOTOROD_R(0.75))
+                                 / ((pr_real)n + PHOTOROD_R(0.5)));
+        for (it = 0; it < 100; it++) {
+            pr_real dz;
+            pr__section_legendre(n, z, &p, &dp);
+            dz = p / dp;
+            z -= dz;
+            if (PHOTOROD_FABS(dz) <= PHOTOROD_R(2) * PHOTOROD_EPS) break;
+        }
+        pr__section_legendre(n, z, &p, &dp);
+        x[n - 1 - i] = z;
+        x[i] = -z;
+        w[i] = w[n - 1 - i] = PHOTOROD_R(2) / ((PHOTOROD_R(1) - z * z) * dp * dp);
+    }
+    if (n % 2) { /* the middle root of an odd order is exactly 0 */
+        pr__section_legendre(n, PHOTOROD_R(0), &p, &dp);
+        x[m] = PHOTOROD_R(0);
+        w[m] = PHOTOROD_R(2) / (dp * dp);
+    }
+}
+
+/* How many skin panels fit in a 1D domain that extends `extent` from the lit
+ * face: panel k spans depths [(2^k - 1) d, (2^(k+1) - 1) d]; a panel is added
+ * only if it ends short of `extent`, so the core panel is never empty. */
+static int pr__section_skin_panels(pr_real extent, pr_real depth)
+{
+    pr_real edge = PHOTOROD_R(0), width = depth;
+    int k = 0;
+    while (k < PR__SECTION_SKIN_PANELS && edge + width < extent) {
+        edge += width;
+        width *= PHOTOROD_R(2);
+        k++;
+    }
+    return k;
+}
+
+static int pr__section_half_count(pr_real extent, pr_real depth, int n_skin, int n_core)
+{
+    return pr__section_skin_panels(extent, depth) * n_skin + n_core;
+}
+
+/* Gauss-Legendre on [a, b], appended at s + k, ws + k; returns the new k. */
+static int pr__section_panel(pr_real a, pr_real b, int n, const pr_real *gx,
+                             const pr_real *gw, pr_real *s, pr_real *ws, int k)
+{
+    pr_real mid = PHOTOROD_R(0.5) * (a + b), half = PHOTOROD_R(0.5) * (b - a);
+    int i;
+    for (i = 0; i < n; i++) {
+        s[k] = mid + half * gx[i];
+        ws[k] = half * gw[i];
+        k++;
+    }
+    return k;
+}
+
+/* The "half rule": a 1D rule for int_0^extent g(s) ds, s the depth below one
+ * lit face, graded toward s = 0 (see the top of this section). Writes
+ * pr__section_half_count(...) depths s[] and weights ws[]; returns that count. */
+static int pr__section_half_rule(pr_real extent, pr_real depth, int n_skin, int n_core,
+                                 pr_real *s, pr_real *ws)
+{
+    pr_real gx[PR_SECTION_GL_MAX], gw[PR_SECTION_GL_MAX];
+    pr_real edge = PHOTOROD_R(0), width = depth;
+    int npanel = pr__section_skin_panels(extent, depth), k = 0, p;
+    pr__section_gauss_legendre(n_skin, gx, gw);
+    for (p = 0; p < npanel; p++) {
+        k = pr__section_panel(edge, edge + width, n_skin, gx, gw, s, ws, k);
+        edge += width;
+        width *= PHOTOROD_R(2);
+    }
+    pr__section_gauss_legendre(n_core, gx, gw);
+    return pr__section_panel(edge, extent, n_core, gx, gw, s, ws, k);
+}
+
+/* Rectangle, light along +d1 (PHYSICS.md section 4): f_1 = exp(-u/d) with
+ * u = y1 + h/2 the depth below the lit face, and
+ *   M(h) = int_{-h/2}^{h/2} y1 f_1 dy1 = int_0^h (u - h/2) exp(-u/d) du  (< 0).
+ * For d >~ h the integrand nearly cancels (exp(-u/d) ~ 1 and the mean of
+ * u - h/2 is 0), losing digits, badly in float. Since int (u - h/2) du = 0 we
+ * may subtract the mid value, M = int v (exp(-u/d) - exp(-h/(2d))) du with
+ * v = u - h/2, and write the difference with expm1 so it is accurate:
+ *   v >= 0:  exp(-h/(2d)) expm1(-v/d)        (both factors <= 1)
+ *   v <  0: -exp(-u/d) expm1(v/d)            (never overflows)
+ * The integrand v (...) is then <= 0 everywhere: no cancellation at all. */
+static pr_real pr__section_rect_moment(pr_real h, pr_real depth)
+{
+    pr_real s[PR__SECTION_HALF_MAX], ws[PR__SECTION_HALF_MAX];
+    pr_real sum = PHOTOROD_R(0), half = PHOTOROD_R(0.5) * h;
+    pr_real emid = PHOTOROD_EXP(-half / depth);
+    int n = pr__section_half_rule(h, depth, PR__SECTION_PROPS_ORDER, PR__SECTION_PROPS_ORDER, s, ws);
+    int k;
+    for (k = 0; k < n; k++) {
+        pr_real v = s[k] - half, diff;
+        if (v >= PHOTOROD_R(0))
+            diff = emid * PHOTOROD_EXPM1(-v / depth);
+        else
+            diff = -PHOTOROD_EXP(-s[k] / depth) * PHOTOROD_EXPM1(v / depth);
+        sum += ws[k] * v * diff;
+    }
+    return sum;
+}
+
+/* Circle, light along +d1 (PHYSICS.md section 4, seed eq. s2): on the lit half
+ * y1 = -r sin(theta), theta in [0, pi], f = sin(theta) exp(-(R - r)/d), so
+ *   int f y1 dA = -int_0^pi sin^2(theta) dtheta int_0^R r^2 exp(-(R - r)/d) dr
+ *              = -(pi/2) K.
+ * The angular factor pi/2 is exact; K is the hard, skin-confined part, done
+ * with the half rule in the depth s = R - r. */
+static pr_real pr__section_circle_radial(pr_real R, pr_real depth)
+{
+    pr_real s[PR__SECTION_HALF_MAX], ws[PR__SECTION_HALF_MAX];
+    pr_real sum = PHOTOROD_R(0);
+    int n = pr__section_half_rule(R, depth, PR__SECTION_PROPS_ORDER, PR__SECTION_PROPS_ORDER, s, ws);
+    int k;
+    for (k = 0; k < n; k++) {
+        pr_real r = R - s[k];
+        sum += ws[k] * r * r * PHOTOROD_EXP(-s[k] / depth);
+    }
+    return sum;
+}
+
+/* Saint-Venant torsion constant of an a x c rectangle, a >= c (Timoshenko):
+ *   J = a c^3 [1/3 - (64/pi^5)(c/a) sum_{k odd} tanh(k pi a/(2c)) / k^5].
+ * The series converges only like 1/k^4; instead write tanh = 1 - (1 - tanh):
+ * sum_{k odd} 1/k^5 = (1 - 2^-5) zeta(5) = 1.0045237627951396..., and
+ * 1 - tanh(x) = 2 e^{-2x} / (1 + e^{-2x}) falls by e^{-2 pi a/c} <= 0.0019
+ * per term, so a handful of terms reach rounding. Square: 0.1405770 a^4. */
+static pr_real pr__section_rect_torsion(pr_real h, pr_real b)
+{
+    pr_real a = h > b ? h : b, c = h > b ? b : h, q = c / a;
+    pr_real tail = PHOTOROD_R(0);
+    int k;
+    for (k = 1; k < 200; k += 2) {
+        pr_real kr = (pr_real)k;
+        pr_real e = PHOTOROD_EXP(-kr * PHOTOROD_PI / q); /* e^{-2x}, x = k pi a/(2c) */
+        pr_real term = PHOTOROD_R(2) * e / (PHOTOROD_R(1) + e) / (kr * kr * kr * kr * kr);
+        tail += term;
+        if (term <= PHOTOROD_EPS * PHOTOROD_R(1e-3)) break;
+    }
+    return a * c * c * c * (PHOTOROD_R(1) / PHOTOROD_R(3)
+        - PHOTOROD_R(64) / (PHOTOROD_PI * PHOTOROD_PI * PHOTOROD_PI * PHOTOROD_PI * PHOTOROD_PI)
+          * q * (PHOTOROD_R(1.0045237627951396161) - tail));
+}
+
+PHOTOROD_DEF int pr_section_properties(const pr_section *sec, pr_real depth,
+                                       pr_real alpha, pr_real lambda,
+                                       pr_section_props *out)
+{
+    pr_section_props p;
+    pr_real al;
+    if (!pr__section_valid(sec) || !out || !pr__section_positive(depth)
+        || !pr__section_finite(alpha) || !pr__section_finite(lambda))
+        return PR_ERR_ARG;
+    al = alpha * lambda;
+    if (sec->shape == PR_SECTION_CIRCLE) {
+        pr_real R = sec->R, R2 = R * R;
+        p.area = PHOTOROD_PI * R2;
+        p.I1 = p.I2 = PHOTOROD_R(0.25) * PHOTOROD_PI * R2 * R2;
+        p.J = PHOTOROD_R(0.5) * PHOTOROD_PI * R2 * R2;
+        /* gamma = -(alpha lambda / I) int f y dA = (alpha lambda / I)(pi/2) K,
+         * the same about both axes by symmetry */
+        p.gamma1 = p.gamma2 = al * PHOTOROD_R(0.5) * PHOTOROD_PI
+                              * pr__section_circle_radial(R, depth) / p.I1;
+    } else {
+        pr_real h = sec->h, b = sec->b;
+        p.area = h * b;
+        p.I1 = h * b * b * b / PHOTOROD_R(12);
+        p.I2 = b * h * h * h / PHOTOROD_R(12);
+        p.J = pr__section_rect_torsion(h, b);
+        /* light along d1 varies across h only: int f_1 y1 dA = b M(h);
+         * light along d2 across b: int f_2 y2 dA = h M(b) */
+        p.gamma2 = -al * b * pr__section_rect_moment(h, depth) / p.I2;
+        p.gamma1 = -al * h * pr__section_rect_moment(b, depth) / p.I1;
+    }
+    *out = p;
+    return PR_OK;
+}
+
+PHOTOROD_DEF pr_section_quad_opts pr_section_quad_defaults(const pr_section_quad_opts *opts)
+{
+    pr_section_quad_opts o;
+    o.n_skin = o.n_core = o.n_theta = 0;
+    if (opts) o = *opts;
+    if (o.n_skin == 0) o.n_skin = PR__SECTION_N_SKIN;
+    if (o.n_core == 0) o.n_core = PR__SECTION_N_CORE;
+    if (o.n_theta == 0) o.n_theta = PR__SECTION_N_THETA;
+    return o;
+}
+
+/* Validate and count; *o gets the resolved opts. Counts stay far below
+ * INT_MAX: at most 224 radial points times 2^20 angles, or 448^2. */
+static int pr__section_quad_setup(const pr_section *sec, pr_real depth,
+                                  const pr_section_quad_opts *opts,
+                                  pr_section_quad_opts *o, int *count)
+{
+    *o = pr_section_quad_defaults(opts);
+    if (!pr__section_valid(sec) || !pr__section_positive(depth)) return PR_ERR_ARG;
+    if (o->n_skin < 1 || o->n_skin > PR_SECTION_GL_MAX
+        || o->n_core < 1 || o->n_core > PR_SECTION_GL_MAX
+        || o->n_theta < 4 || o->n_theta > PR_SECTION_THETA_MAX || o->n_theta % 2)
+        return PR_ERR_ARG;
+    if (sec->shape == PR_SECTION_CIRCLE)
+        *count = pr__section_half_count(sec->R, depth, o->n_skin, o->n_core) * o->n_theta;
+    else
+        *count = 4 * pr__section_half_count(PHOTOROD_R(0.5) * sec->h, depth, o->n_skin, o->n_core)
+                   * pr__section_half_count(PHOTOROD_R(0.5) * sec->b, depth, o->n_skin, o->n_core);
+    return PR_OK;
+}
+
+PHOTOROD_DEF int pr_section_quad_count(const pr_section *sec, pr_real depth,
+                                       const pr_section_quad_opts *opts, int *count)
+{
+    pr_section_quad_opts o;
+    int n = 0, err;
+    if (!count) return PR_ERR_ARG;
+    err = pr__section_quad_setup(sec, depth, opts, &o, &n);
+    *count = err == PR_OK ? n : 0;
+    return err;
+}
+
+/* A full 1D rule over [-H, H] graded toward both faces: the half rule of
+ * extent H mirrored, y = -H + s for the face at -H and y = H - s for the face
+ * at +H (each face keeps its own full resolution). Returns the count. */
+static int pr__section_two_face_rule(pr_real H, pr_real depth, int n_skin, int n_core,
+                                     pr_real *y, pr_real *wy)
+{
+    pr_real s[PR__SECTION_HALF_MAX], ws[PR__SECTION_HALF_MAX];
+    int n = pr__section_half_rule(H, depth, n_skin, n_core, s, ws), k;
+    for (k = 0; k < n; k++) {
+        y[k] = s[k] - H;
+        y[2 * n - 1 - k] = H - s[k];
+        wy[k] = wy[2 * n - 1 - k] = ws[k];
+    }
+    return 2 * n;
+}
+
+PHOTOROD_DEF int pr_section_quad_points(const pr_section *sec, pr_real depth,
+                                        const pr_section_quad_opts *opts,
+                                        pr_real *y1, pr_real *y2, pr_real *w,
+                                        int capacity, int *count)
+{
+    pr_section_quad_opts o;
+    int n = 0, err, i, j;
+    if (count) *count = 0;
+    if (!y1 || !y2 || !w) return PR_ERR_ARG;
+    err = pr__section_quad_setup(sec, depth, opts, &o, &n);
+    if (err != PR_OK) return err;
+    if (capacity < n) return PR_ERR_ARG;
+
+    if (sec->shape == PR_SECTION_RECT) {
+        /* tensor product: light from any direction is a sum of two face
+         * profiles, each varying along one axis only (PHYSICS.md section 4) */
+        pr_real a[2 * PR__SECTION_HALF_MAX], wa[2 * PR__SECTION_HALF_MAX];
+        pr_real c[2 * PR__SECTION_HALF_MAX], wc[2 * PR__SECTION_HALF_MAX];
+        int na = pr__section_two_face_rule(PHOTOROD_R(0.5) * sec->h, depth, o.n_skin, o.n_core, a, wa);
+        int nc = pr__section_two_face_rule(PHOTOROD_R(0.5) * sec->b, depth, o.n_skin, o.n_core, c, wc);
+        for (i = 0; i < na; i++)
+            for (j = 0; j < nc; j++) {
+                y1[i * nc + j] = a[i];
+                y2[i * nc + j] = c[j];
+                w[i * nc + j] = wa[i] * wc[j];
+            }
+    } else {
+        /* polar grid: r = R - s from the half rule in the depth s, times the
+         * trapezoid rule in theta, which is spectrally accurate for smooth
+         * periodic integrands; the area element is r dr dtheta.
+         * The circle's Lambda(y) has a kink at the shadow boundary, which
+         * moves with the light, and a kink costs the trapezoid rule its
+         * spectral accuracy (O(1/n^2) for odd n_theta, measured). But with
+         * n_theta even the grid is symmetric under y -> -y (the second half
+         * of the angles stored as exact negatives of the first), so a first
+         * moment sums pairs w (Lambda(y) - Lambda(-y)) y, and since
+         * max(0, x) - max(0, -x) = x,
+         *   Lambda(y) - Lambda(-y) = -(y1 Lambda1 + y2 Lambda2)/r e^{-(R-r)/d},
+         * a smooth function: the linear-law kappa0 is exact in theta for any
+         * even n_theta >= 4. A nonlinear n_c (the saturating law) keeps a
+         * kink and converges like 1/n_theta^3. */
+        pr_real s[PR__SECTION_HALF_MAX], ws[PR__SECTION_HALF_MAX];
+        int nr = pr__section_half_rule(sec->R, depth, o.n_skin, o.n_core, s, ws);
+        int nt = o.n_theta, half = nt / 2;
+        pr_real dtheta = PHOTOROD_R(2) * PHOTOROD_PI / (pr_real)nt;
+        /* unit circle in row 0 first, then each row i >= 1 scaled from it,
+         * row 0 last */
+        for (j = 0; j < half; j++) {
+            pr_real t = dtheta * (pr_real)j;
+            y1[j] = PHOTOROD_COS(t);
+            y2[j] = PHOTOROD_SIN(t);
+            y1[j + half] = -y1[j];
+            y2[j + half] = -y2[j];
+        }
+        for (i = nr - 1; i >= 0; i--) {
+            pr_real r = sec->R - s[i], wi = ws[i] * r * dtheta;
+            for (j = 0; j < nt; j++) {
+                y1[i * nt + j] = r * y1[j];
+                y2[i * nt + j] = r * y2[j];
+                w[i * nt + j] = wi;
+            }
+        }
+    }
+    if (count) *count = n;
+    return PR_OK;
+}
+
+/* Beer's law below a face: exp(-s/d), the depth s clamped at 0 so f <= 1
+ * for points on the surface that rounding put marginally outside. */
+static pr_real pr__section_beer(pr_real s, pr_real depth)
+{
+    return PHOTOROD_EXP(-(s > PHOTOROD_R(0) ? s : PHOTOROD_R(0)) / depth);
+}
+
+PHOTOROD_DEF int pr_section_intensity(const pr_section *sec, pr_real depth,
+                                      pr_real y1, pr_real y2,
+                                      pr_real Lambda1, pr_real Lambda2,
+                                      pr_real *out)
+{
+    pr_real L = PHOTOROD_R(0);
+    if (out) *out = PHOTOROD_R(0);
+    if (!out || !pr__section_valid(sec) || !pr__section_positive(depth)
+        || !pr__section_finite(y1) || !pr__section_finite(y2)
+        || !pr__section_finite(Lambda1) || !pr__section_finite(Lambda2))
+        return PR_ERR_ARG;
+    if (sec->shape == PR_SECTION_RECT) {
+        /* PHYSICS.md section 4: sum_j |Lambda_j| f_j; light along +d_j
+         * (Lambda_j > 0) enters through the face at -h/2 (or -b/2) */
+        pr_real H = PHOTOROD_R(0.5) * sec->h, B = PHOTOROD_R(0.5) * sec->b;
+        if (Lambda1 > PHOTOROD_R(0)) L += Lambda1 * pr__section_beer(y1 + H, depth);
+        else if (Lambda1 < PHOTOROD_R(0)) L -= Lambda1 * pr__section_beer(H - y1, depth);
+        if (Lambda2 > PHOTOROD_R(0)) L += Lambda2 * pr__section_beer(y2 + B, depth);
+        else if (Lambda2 < PHOTOROD_R(0)) L -= Lambda2 * pr__section_beer(B - y2, depth);
+    } else {
+        /* PHYSICS.md section 4: Lambda_perp sin(theta) exp(-(R - r)/d) on the
+         * lit half. With e = (Lambda1, Lambda2)/Lambda_perp the in-plane light
+         * direction, the lit half is y . e < 0 and sin(theta) = -(y . e)/r, so
+         * Lambda_perp sin(theta) = -(y1 Lambda1 + y2 Lambda2)/r: no angle, no
+         * normalisation needed. At r = 0 the angle is undefined; return 0. */
+        pr_real r = PHOTOROD_SQRT(y1 * y1 + y2 * y2);
+        pr_real proj = -(y1 * Lambda1 + y2 * Lambda2);
+        if (proj > PHOTOROD_R(0) && r > PHOTOROD_R(0))
+            L = proj / r * pr__section_beer(sec->R - r, depth);
+    }
+    *out = L;
+    return PR_OK;
+}
+
+/* ==== small 3x3 matrices (row-major), for the Jacobian blocks ============= */
+typedef struct pr__m3 { pr_real a[3][3]; } pr__m3;
+
+static pr__m3 pr__m3_zero(void) { pr__m3 m; memset(&m, 0, sizeof m); return m; }
+static pr__m3 pr__m3_diag(pr_real x, pr_real y, pr_real z)
+{
+    pr__m3 m = pr__m3_zero();
+    m.a[0][0] = x; m.a[1][1] = y; m.a[2][2] = z;
+    return m;
+}
+/* [v]x, the matrix of v x (.) */
+static pr__m3 pr__m3_skew(pr_vec3 v)
+{
+    pr__m3 m = pr__m3_zero();
+    m.a[0][1] = -v.z; m.a[0][2] = v.y;
+    m.a[1][0] = v.z;  m.a[1][2] = -v.x;
+    m.a[2][0] = -v.y; m.a[2][1] = v.x;
+    return m;
+}
+static pr__m3 pr__m3_mul(pr__m3 x, pr__m3 y)
+{
+    pr__m3 m;
+    int i, j;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            m.a[i][j] = x.a[i][0] * y.a[0][j] + x.a[i][1] * y.a[1][j] + x.a[i][2] * y.a[2][j];
+    return m;
+}
+static pr__m3 pr__m3_add(pr__m3 x, pr__m3 y)
+{
+    int i, j;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) x.a[i][j] += y.a[i][j];
+    return x;
+}
+static pr__m3 pr__m3_scale(pr__m3 x, pr_real s)
+{
+    int i, j;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) x.a[i][j] *= s;
+    return x;
+}
+static pr__m3 pr__m3_T(pr__m3 x)
+{
+    pr__m3 m;
+    int i, j;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) m.a[i][j] = x.a[j][i];
+    return m;
+}
+/* a b^T */
+static pr__m3 pr__m3_outer(pr_vec3 a, pr_vec3 b)
+{
+    pr__m3 m;
+    pr_real u[3], w[3];
+    int i, j;
+    u[0] = a.x; u[1] = a.y; u[2] = a.z; w[0] = b.x; w[1] = b.y; w[2] = b.z;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) m.a[i][j] = u[i] * w[j];
+    return m;
+}
+static pr_vec3 pr__m3_apply(pr__m3 m, pr_vec3 v)
+{
+    return pr_v3(m.a[0][0] * v.x + m.a[0][1] * v.y + m.a[0][2] * v.z,
+                 m.a[1][0] * v.x + m.a[1][1] * v.y + m.a[1][2] * v.z,
+                 m.a[2][0] * v.x + m.a[2][1] * v.y + m.a[2][2] * v.z);
+}
+/* rotation matrix of q: its columns are the directors d1, d2, d3 */
+static pr__m3 pr__m3_rot(pr_quat q)
+{
+    pr__m3 m;
+    pr_vec3 c[3];
+    int i;
+    c[0] = pr_q_rotate(q, pr_v3(1, 0, 0));
+    c[1] = pr_q_rotate(q, pr_v3(0, 1, 0));
+    c[2] = pr_q_rotate(q, pr_v3(0, 0, 1));
+    for (i = 0; i < 3; i++) { m.a[0][i] = c[i].x; m.a[1][i] = c[i].y; m.a[2][i] = c[i].z; }
+    return m;
+}
+static pr_vec3 pr__v3_mulc(pr_vec3 a, const pr_real *b) { return pr_v3(a.x * b[0], a.y * b[1], a.z * b[2]); }
+static int pr__finite(pr_real x) { return x == x && x - x == PHOTOROD_R(0); }
+static int pr__v3_finite(pr_vec3 v) { return pr__finite(v.x) && pr__finite(v.y) && pr__finite(v.z); }
+
+/* ==== memory hooks ========================================================= */
+#if defined(PHOTOROD_MALLOC) != defined(PHOTOROD_FREE)
+#error "photorod: define both PHOTOROD_MALLOC and PHOTOROD_FREE, or neither"
+#endif
+#ifndef PHOTOROD_MALLOC
+#include <stdlib.h> /* only for the default allocator */
+#define PHOTOROD_MALLOC(size) malloc(size)
+#define PHOTOROD_FREE(ptr) free(ptr)
+#endif
+/* a debugging hook: called with (iteration, max scaled residual, largest
+ * residual term, step tolerance) at each Newton iteration; nothing by default */
+#ifndef PHOTOROD_TRACE_NEWTON
+#define PHOTOROD_TRACE_NEWTON(it, rmax, rmag, tol) ((void)0)
+#endif
+#ifndef PHOTOROD_ASSERT
+#define PHOTOROD_ASSERT(c) ((void)0)
+#endif
+
+/* ==== errors ============================================================== */
+PHOTOROD_DEF const char *pr_error_string(int err)
+{
+    switch (err) {
+    case PR_OK: return "ok";
+    case PR_ERR_ARG: return "invalid argument (NULL pointer or out of range)";
+    case PR_ERR_SINGULAR: return "singular linear system";
+    case PR_ERR_KEY: return "unknown parameter name";
+    case PR_ERR_VALUE: return "malformed or out-of-range parameter value";
+    case PR_ERR_SCENE: return "inconsistent scene";
+    case PR_ERR_MEMORY: return "memory block too small or allocation failed";
+    case PR_ERR_NEWTON: return "Newton iteration did not converge, even in sub-steps";
+    case PR_ERR_NONFINITE: return "non-finite value in the state";
+    case PR_ERR_BC: return "operation not possible with these boundary conditions";
+    case PR_ERR_DT: return "time step not finite or not positive";
+    default: return "unknown error code";
+    }
+}
+
+/* ==== the scene =========================================================== */
+#define PHOTOROD__DEG (PHOTOROD_PI / PHOTOROD_R(180))
+
+PHOTOROD_DEF pr_scene pr_scene_default(void)
+{
+    pr_scene s;
+    memset(&s, 0, sizeof s);
+    s.n = 32;
+    s.L = PHOTOROD_R(15e-3);
+    s.D = PHOTOROD_R(15e-6);
+    s.section = PR_SECTION_CIRCLE;
+    s.width = PHOTOROD_R(15e-6);
+    s.thickness = PHOTOROD_R(15e-6);
+    s.E = PHOTOROD_R(4e9);
+    s.nu = PHOTOROD_R(0.5);
+    s.rho = PHOTOROD_R(1200);
+    s.Lb = PHOTOROD_R(0.9);
+    s.phi = PHOTOROD_R(60) * PHOTOROD__DEG;
+    s.intensity = PHOTOROD_R(300);
+    s.psi1 = PHOTOROD_R(30) * PHOTOROD__DEG;
+    s.psi2 = PHOTOROD_R(20) * PHOTOROD__DEG;
+    s.alpha = PHOTOROD_R(1e-3);
+    s.tau = PHOTOROD_R(0.1);
+    s.lambda = PHOTOROD_R(0.05);
+    s.depth = PHOTOROD_R(0.56e-6);
+    s.mu = PHOTOROD_R(1e-3);
+    s.bead_drag = PHOTOROD_R(1);
+    s.bc = PR_BC_CLAMPED_CLAMPED;
+    s.dt = PHOTOROD_R(1e-3);
+    s.t_end = PHOTOROD_R(2);
+    s.stepper = PR_STEPPER_BDF2;
+    s.rho_inf = PHOTOROD_R(0);
+    s.inertia = PR_INERTIA_FULL;
+    s.light_model = PR_LIGHT_REDUCED;
+    s.kinetics = PR_KINETICS_LINEAR;
+    s.newton_max = 25;
+    s.newton_tol = PHOTOROD_R(0);
+    s.substep_max = 8;
+    s.light_t_on = PHOTOROD_R(0);
+    s.light_duration = PHOTOROD_R(0);
+    s.light_ramp = PHOTOROD_R(0);
+    s.pulse_period = PHOTOROD_R(0);
+    s.pulse_duty = PHOTOROD_R(0.5);
+    s.spot_center = PHOTOROD_R(0.5);
+    s.spot_width = PHOTOROD_R(0);
+    s.quad_skin = 6;
+    s.quad_core = 6;
+    s.quad_theta = 16;
+    return s;
+}
+
+/* Keys: a table of name, kind, field offset, range. Parsing needs no libc
+ * beyond string.h: pr__parse_number reads decimal text into a double. */
+enum { PR__K_REAL, PR__K_ANGLE, PR__K_INT, PR__K_ENUM };
+typedef struct pr__key {
+    const char *name;
+    int kind;
+    size_t offset;
+    double lo, hi;        /* allowed range (inclusive unless noted) */
+    int lo_open;          /* 1: lo itself is not allowed */
+    const char *names;    /* PR__K_ENUM: the value names, '|'-separated, in enum order */
+} pr__key;
+
+#define PHOTOROD__OFF(f) offsetof(pr_scene, f)
+static const pr__key pr__keys[] = {
+    {"n", PR__K_INT, PHOTOROD__OFF(n), 2, 100000, 0, 0},
+    {"L", PR__K_REAL, PHOTOROD__OFF(L), 0, 1e3, 1, 0},
+    {"D", PR__K_REAL, PHOTOROD__OFF(D), 0, 1, 1, 0},
+    {"section", PR__K_ENUM, PHOTOROD__OFF(section), 0, 0, 0, "circle|rect|square"},
+    {"width", PR__K_REAL, PHOTOROD__OFF(width), 0, 1, 1, 0},
+    {"thickness", PR__K_REAL, PHOTOROD__OFF(thickness), 0, 1, 1, 0},
+    {"E", PR__K_REAL, PHOTOROD__OFF(E), 0, 1e13, 1, 0},
+    {"nu", PR__K_REAL, PHOTOROD__OFF(nu), -1, 0.5, 1, 0},
+    {"rho", PR__K_REAL, PHOTOROD__OFF(rho), 0, 1e5, 0, 0},
+    {"Lb", PR__K_REAL, PHOTOROD__OFF(Lb), 0, 1, 1, 0},
+    {"phi", PR__K_ANGLE, PHOTOROD__OFF(phi), -36000, 36000, 0, 0},
+    {"intensity", PR__K_REAL, PHOTOROD__OFF(intensity), 0, 1e9, 0, 0},
+    {"psi1", PR__K_ANGLE, PHOTOROD__OFF(psi1), -360, 360, 0, 0},
+    {"psi2", PR__K_ANGLE, PHOTOROD__OFF(psi2), -360, 360, 0, 0},
+    {"alpha", PR__K_REAL, PHOTOROD__OFF(alpha), 0, 1e6, 0, 0},
+    {"tau", PR__K_REAL, PHOTOROD__OFF(tau), 0, 1e9, 1, 0},
+    {"lambda", PR__K_REAL, PHOTOROD__OFF(lambda), -1e3, 1e3, 0, 0},
+    {"depth", PR__K_REAL, PHOTOROD__OFF(depth), 0, 1, 1, 0},
+    {"mu", PR__K_REAL, PHOTOROD__OFF(mu), 0, 1e6, 0, 0},
+    {"bead_drag", PR__K_REAL, PHOTOROD__OFF(bead_drag), 0, 1e12, 1, 0},
+    {"bc", PR__K_ENUM, PHOTOROD__OFF(bc), 0, 0, 0, "clamped-clamped|clamped-free|free-free"},
+    {"dt", PR__K_REAL, PHOTOROD__OFF(dt), 0, 1e6, 1, 0},
+    {"t_end", PR__K_REAL, PHOTOROD__OFF(t_end), 0, 1e9, 0, 0},
+    {"stepper", PR__K_ENUM, PHOTOROD__OFF(stepper), 0, 0, 0, "euler|bdf2|trapezoid"},
+    {"rho_inf", PR__K_REAL, PHOTOROD__OFF(rho_inf), 0, 1, 0, 0},
+    {"inertia", PR__K_ENUM, PHOTOROD__OFF(inertia), 0, 0, 0, "full|translational|none"},
+    {"light_model", PR__K_ENUM, PHOTOROD__OFF(light_model), 0, 0, 0, "reduced|full|off"},
+    {"kinetics", PR__K_ENUM, PHOTOROD__OFF(kinetics), 0, 0, 0, "linear|saturating"},
+    {"newton_max", PR__K_INT, PHOTOROD__OFF(newton_max), 1, 1000, 0, 0},
+    {"newton_tol", PR__K_REAL, PHOTOROD__OFF(newton_tol), 0, 1, 0, 0},
+    {"substep_max", PR__K_INT, PHOTOROD__OFF(substep_max), 0, 30, 0, 0},
+    {"light_t_on", PR__K_REAL, PHOTOROD__OFF(light_t_on), -1e9, 1e9, 0, 0},
+    {"light_duration", PR__K_REAL, PHOTOROD__OFF(light_duration), 0, 1e9, 0, 0},
+    {"light_ramp", PR__K_REAL, PHOTOROD__OFF(light_ramp), 0, 1e9, 0, 0},
+    {"pulse_period", PR__K_REAL, PHOTOROD__OFF(pulse_period), 0, 1e9, 0, 0},
+    {"pulse_duty", PR__K_REAL, PHOTOROD__OFF(pulse_duty), 0, 1, 1, 0},
+    {"spot_center", PR__K_REAL, PHOTOROD__OFF(spot_center), -1, 2, 0, 0},
+    {"spot_width", PR__K_REAL, PHOTOROD__OFF(spot_width), 0, 10, 0, 0},
+    {"quad_skin", PR__K_INT, PHOTOROD__OFF(quad_skin), 1, 32, 0, 0},
+    {"quad_core", PR__K_INT, PHOTOROD__OFF(quad_core), 1, 32, 0, 0},
+    {"quad_theta", PR__K_INT, PHOTOROD__OFF(quad_theta), 4, 4096, 0, 0},
+};
+#define PHOTOROD__NKEYS ((int)(sizeof pr__keys / sizeof pr__keys[0]))
+
+PHOTOROD_DEF const char *const *pr_scene_keys(void)
+{
+    static const char *const names[] = {
+        "n", "L", "D", "section", "width", "thickness", "E", "nu", "rho", "Lb", "phi",
+        "intensity", "psi1", "psi2", "alpha", "tau", "lambda", "depth", "mu", "bead_drag",
+        "bc", "dt", "t_end", "stepper", "rho_inf", "inertia", "light_model", "kinetics",
+        "newton_max", "newton_tol", "substep_max", "light_t_on", "light_duration", "light_ramp",
+        "pulse_period", "pulse_duty", "spot_center", "spot_width", "quad_skin", "quad_core", "quad_theta", 0};
+    return names;
+}
+
+/* Decimal text to double: [space][sign]digits[.digits][(e|E)[sign]digits],
+ * nothing after it but spaces. Returns 1 on success. Exact for integers
+ * below 2^53; otherwise within a few ulp (enough for parameters). */
+static int pr__parse_number(const char *s, double *out)
+{
+    double mant = 0, scale;
+    int sign = 1, exp10 = 0, digits = 0, esign = 1, e = 0, edigits = 0;
+    while (*s == ' ' || *s == '\t') s++;
+    if (*s == '+' || *s == '-') { if (*s == '-') sign = -1; s++; }
+    for (; *s >= '0' && *s <= '9'; s++, digits++) {
+        if (mant < 1e300) mant = mant * 10 + (*s - '0'); else exp10++;
+    }
+    if (*s == '.') {
+        for (s++; *s >= '0' && *s <= '9'; s++, digits++) {
+            if (mant < 1e300) { mant = mant * 10 + (*s - '0'); exp10--; }
+        }
+    }
+    if (digits == 0) return 0;
+    if (*s == 'e' || *s == 'E') {
+        s++;
+        if (*s == '+' || *s == '-') { if (*s == '-') esign = -1; s++; }
+        for (; *s >= '0' && *s <= '9'; s++, edigits++)
+            if (e < 10000) e = e * 10 + (*s - '0');
+        if (edigits == 0) return 0;
+    }
+    while (*s == ' ' || *s == '\t') s++;
+    if (*s != '\0') return 0;
+    exp10 += esign * e;
+    if (exp10 > 400 || exp10 < -400) { if (mant != 0 && exp10 > 0) return 0; mant = 0; exp10 = 0; }
+    /* scale by powers of ten, dividing for negative exponents (10^k is exact
+     * up to k = 22, so the common cases round once) */
+    scale = 1;
+    if (exp10 >= 0) { while (exp10-- > 0) scale *= 10; mant *= scale; }
+    else { while (exp10++ < 0) scale *= 10; mant /= scale; }
+    if (!(mant - mant == 0)) return 0;
+    *out = sign * mant;
+    return 1;
+}
+
+static int pr__enum_index(const char *names, const char *value)
+{
+    int idx = 0;
+    size_t len = strlen(value);
+    const char *p = names;
+    while (*p) {
+        const char *bar = strchr(p, '|');
+        size_t n = bar ? (size_t)(bar - p) : strlen(p);
+        if (n == len && strncmp(p, value, n) == 0) return idx;
+        idx++;
+        if (!bar) break;
+        p = bar + 1;
+    }
+    return -1;
+}
+
+PHOTOROD_DEF int pr_scene_set(pr_scene *sc, const char *key, const char *value)
+{
+    int i;
+    double x;
+    if (!sc || !key || !value) return PR_ERR_ARG;
+    for (i = 0; i < PHOTOROD__NKEYS; i++)
+        if (strcmp(pr__keys[i].name, key) == 0) break;
+    if (i == PHOTOROD__NKEYS) return PR_ERR_KEY;
+    {
+        const pr__key *k = &pr__keys[i];
+        char *field = (char *)sc + k->offset;
+        if (k->kind == PR__K_ENUM) {
+            int e = pr__enum_index(k->names, value);
+            if (e < 0) return PR_ERR_VALUE;
+            if (strcmp(key, "section") == 0) {
+                /* "square" is a rectangle whose width is its thickness */
+                if (e == 2) { sc->width = sc->thickness; e = PR_SECTION_RECT; }
+                else e = (e == 0) ? PR_SECTION_CIRCLE : PR_SECTION_RECT;
+            }
+            memcpy(field, &e, sizeof e);
+            return PR_OK;
+        }
+        if (!pr__parse_number(value, &x)) return PR_ERR_VALUE;
+        if (x < k->lo || x > k->hi || (k->lo_open && x == k->lo)) return PR_ERR_VALUE;
+        if (k->kind == PR__K_INT) {
+            int v = (int)x;
+            if ((double)v != x) return PR_ERR_VALUE;
+            memcpy(field, &v, sizeof v);
+        } else {
+            pr_real v = (pr_real)x;
+            if (k->kind == PR__K_ANGLE) v *= PHOTOROD__DEG;
+            if (!pr__finite(v) || (k->lo_open && !(v > PHOTOROD_R(0)) && k->lo == 0)) return PR_ERR_VALUE;
+            memcpy(field, &v, sizeof v);
+        }
+    }
+    return PR_OK;
+}
+
+PHOTOROD_DEF int pr_scene_check(const pr_scene *sc, const char **field)
+{
+    int i;
+    const char *bad = 0;
+    if (field) *field = 0;
+    if (!sc) return PR_ERR_ARG;
+    for (i = 0; i < PHOTOROD__NKEYS && !bad; i++) {
+        const pr__key *k = &pr__keys[i];
+        const char *f = (const char *)sc + k->offset;
+        if (k->kind == PR__K_INT || k->kind == PR__K_ENUM) {
+            int v;
+            memcpy(&v, f, sizeof v);
+            if (k->kind == PR__K_INT && (v < k->lo || v > k->hi)) bad = k->name;
+        } else {
+            pr_real v;
+            double d;
+            memcpy(&v, f, sizeof v);
+            d = (double)v;
+            if (k->kind == PR__K_ANGLE) d /= (double)PHOTOROD__DEG;
+            if (!pr__finite(v) || d < k->lo * 1.0000001 - 1e-300 || d > k->hi * 1.0000001 ||
+                (k->lo_open && !(d > k->lo)))
+                bad = k->name;
+        }
+    }
+    if (!bad && sc->section != PR_SECTION_CIRCLE && sc->section != PR_SECTION_RECT) bad = "section";
+    if (!bad && (sc->bc < 0 || sc->bc > 2)) bad = "bc";
+    if (!bad && (sc->stepper < 0 || sc->stepper > 2)) bad = "stepper";
+    if (!bad && (sc->inertia < 0 || sc->inertia > 2)) bad = "inertia";
+    if (!bad && (sc->light_model < 0 || sc->light_model > 2)) bad = "light_model";
+    if (!bad && (sc->kinetics < 0 || sc->kinetics > 1)) bad = "kinetics";
+    if (!bad && sc->section == PR_SECTION_CIRCLE && sc->quad_theta % 2) bad = "quad_theta";
+    /* the drag law needs L > D (PHYSICS.md section 6: ln(L/D) - 0.2 > 0) */
+    if (!bad && sc->mu > PHOTOROD_R(0)) {
+        pr_real dd = sc->section == PR_SECTION_CIRCLE ? sc->D
+                     : PHOTOROD_SQRT(PHOTOROD_R(4) * sc->width * sc->thickness / PHOTOROD_PI);
+        if (!(PHOTOROD_LOG(sc->L / dd) > PHOTOROD_R(0.25))) bad = "D";
+    }
+    if (field) *field = bad;
+    return bad ? PR_ERR_SCENE : PR_OK;
+}
+
+/* ==== the simulation object =============================================== */
+/* Everything pr_step may change lives in one contiguous "state" region, so
+ * that a failed step is undone by one memcpy from the backup region. */
+typedef struct pr__head {
+    pr_real t;          /* [s] time */
+    pr_real dt_prev;    /* [s] last accepted step (variable-step BDF2) */
+    int have_prev;      /* the history x1, v1, q1, w1 is valid */
+    int have_light;     /* lb_prev holds the body light of the previous step */
+    pr_vec3 xc[2];      /* [m] clamp positions at s = 0, L */
+    pr_quat qc[2];      /* clamp frames at s = 0, L */
+} pr__head;
+
+struct pr_sim {
+    pr_scene sc;
+    int n;               /* segments */
+    int N;               /* unknowns of the Newton system, 9 n + 3 */
+    int kl, ku, ldab;    /* band of the Newton matrix */
+    int err;             /* last error */
+    const char *detail;  /* its cause */
+    int heap;            /* 1 if made by pr_sim_create */
+    int mem_offset;      /* bytes from the malloc'ed pointer to the struct */
+    int clamped[2];      /* end 0 / end 1 clamped */
+    pr_real h;           /* [m] segment length */
+    pr_real area, I1, I2, J;   /* section [m^2], [m^4] */
+    pr_real B[3];        /* [N m^2] E I1, E I2, G J */
+    pr_real mline;       /* [kg/m] rho A (0 with inertia none) */
+    pr_real jline[3];    /* [kg m] rho (I1, I2, I1 + I2) (0 unless inertia full) */
+    pr_real Cn, Ct;      /* [Pa s] resistive-force coefficients */
+    pr_real gamma1, gamma2; /* [m/W] photo-curvature coefficients */
+    pr_real sF, sT, sG;  /* row scales: node force, torque, constraint rows */
+    pr_real cX, cL;      /* column scales: positions, multipliers */
+    pr_real tol;         /* Newton tolerance on the scaled update */
+    pr_real creg;        /* Jacobian-only compliance of the constraints, see pr__assemble */
+    pr_real sreg;        /* Jacobian-only rotational stiffness of static solves */
+    int use_creg;        /* dynamic steps: creg on (only after a failed attempt) */
+    pr_real rmag[3];     /* largest scaled term of the last residual assembly, per
+                            row kind: node force, torque, constraint */
+    pr_real rtol;        /* Newton also stops when the scaled residual is below this */
+    pr_real F_imp;       /* [N] pre-stress imperfection at the mid node, +Y */
+    pr_vec3 xcs[2], xcu[2]; /* clamp positions at the start of pr_step / for this solve */
+    pr_quat qcs[2], qcu[2]; /* clamp frames likewise */
+    pr_stats st;
+    /* state region */
+    unsigned char *state, *backup;
+    size_t state_bytes;
+    pr__head *hd;
+    pr_vec3 *x, *v, *w, *lam, *x1, *v1, *w1, *Fnc, *Tnc, *kappa0, *xc_to, *lb_prev;
+    pr_real *nc;         /* full model: cis fraction, npts per joint slot */
+    pr_quat *q, *q1, *qc_to;
+    /* work */
+    pr_vec3 *xt, *lt, *Fnew, *Tnew, *kt, *lb_now;
+    pr_vec3 *k0;         /* the kappa0 the assembly uses: kappa0, or kt in a step */
+    pr_real *nct, *qy1, *qy2, *qw; /* full model: trial n_c; the section rule */
+    int npts;            /* full model: points per joint slot (0: reduced) */
+    pr_quat *qt;
+    pr_real *ab, *r;
+    int *ipiv;
+};
+
+#define PHOTOROD__ALIGN(b) (((b) + 15u) & ~(size_t)15u)
+
+/* byte offsets of every array in the block: one function computes them for
+ * pr_sim_size and pr_sim_init alike */
+typedef struct pr__layout {
+    size_t state, backup, state_bytes, x, v, w, lam, x1, v1, w1, Fnc, Tnc, kappa0, q, q1,
+        xt, lt, Fnew, Tnew, qt, ab, r, ipiv, xc_to, qc_to, lb_prev, nc, kt, lb_now, nct, qy1, qy2, qw, total;
+} pr__layout;
+
+static size_t pr__take(size_t *at, size_t bytes)
+{
+    size_t o = *at;
+    *at = PHOTOROD__ALIGN(*at + bytes);
+    return o;
+}
+
+static int pr__band_width(void) { return 11; }
+
+static pr__layout pr__layout_for(int n, int npts)
+{
+    pr__layout L;
+    size_t at = PHOTOROD__ALIGN(sizeof(pr_sim)), s0;
+    size_t nn = (size_t)n + 1, ns = (size_t)n, v3 = sizeof(pr_vec3), qq = sizeof(pr_quat);
+    size_t N = 9 * (size_t)n + 3;
+    int kl = pr__band_width(), ku = kl;
+    size_t ldab = (size_t)(2 * kl + ku + 1);
+    memset(&L, 0, sizeof L);
+    s0 = at;
+    L.state = pr__take(&at, sizeof(pr__head));
+    L.x = pr__take(&at, nn * v3);
+    L.v = pr__take(&at, nn * v3);
+    L.x1 = pr__take(&at, nn * v3);
+    L.v1 = pr__take(&at, nn * v3);
+    L.Fnc = pr__take(&at, nn * v3);
+    L.kappa0 = pr__take(&at, nn * v3);
+    L.w = pr__take(&at, ns * v3);
+    L.w1 = pr__take(&at, ns * v3);
+    L.lam = pr__take(&at, ns * v3);
+    L.Tnc = pr__take(&at, ns * v3);
+    L.q = pr__take(&at, ns * qq);
+    L.q1 = pr__take(&at, ns * qq);
+    L.lb_prev = pr__take(&at, nn * v3);
+    L.nc = pr__take(&at, nn * (size_t)npts * sizeof(pr_real));
+    L.xc_to = pr__take(&at, 2 * v3);
+    L.qc_to = pr__take(&at, 2 * qq);
+    L.state_bytes = at - s0;
+    L.backup = pr__take(&at, L.state_bytes);
+    L.xt = pr__take(&at, nn * v3);
+    L.Fnew = pr__take(&at, nn * v3);
+    L.lt = pr__take(&at, ns * v3);
+    L.Tnew = pr__take(&at, ns * v3);
+    L.qt = pr__take(&at, ns * qq);
+    L.kt = pr__take(&at, nn * v3);
+    L.lb_now = pr__take(&at, nn * v3);
+    L.nct = pr__take(&at, nn * (size_t)npts * sizeof(pr_real));
+    L.qy1 = pr__take(&at, (size_t)npts * sizeof(pr_real));
+    L.qy2 = pr__take(&at, (size_t)npts * sizeof(pr_real));
+    L.qw = pr__take(&at, (size_t)npts * sizeof(pr_real));
+    L.r = pr__take(&at, N * sizeof(pr_real));
+    L.ab = pr__take(&at, N * ldab * sizeof(pr_real));
+    L.ipiv = pr__take(&at, N * sizeof(int));
+    L.total = at;
+    return L;
+}
+
+/* the scene's cross-section as a pr_section, and the full model's rule */
+static pr_section pr__scene_section(const pr_scene *sc)
+{
+    pr_section sec;
+    memset(&sec, 0, sizeof sec);
+    sec.shape = sc->section;
+    if (sc->section == PR_SECTION_CIRCLE) sec.R = sc->D / PHOTOROD_R(2);
+    else { sec.h = sc->thickness; sec.b = sc->width; }
+    return sec;
+}
+static pr_section_quad_opts pr__scene_quad_opts(const pr_scene *sc)
+{
+    pr_section_quad_opts o;
+    o.n_skin = sc->quad_skin; o.n_core = sc->quad_core; o.n_theta = sc->quad_theta;
+    return o;
+}
+/* quadrature points per joint the full model carries (0 otherwise) */
+static int pr__cis_count(const pr_scene *sc)
+{
+    pr_section sec = pr__scene_section(sc);
+    pr_section_quad_opts o = pr__scene_quad_opts(sc);
+    int count = 0;
+    if (sc->light_model != PR_LIGHT_FULL) return 0;
+    if (pr_section_quad_count(&sec, sc->depth, &o, &count) != PR_OK) return 0;
+    return count;
+}
+
+PHOTOROD_DEF size_t pr_sim_size(const pr_scene *sc)
+{
+    if (!sc || pr_scene_check(sc, 0) != PR_OK) return 0;
+    return pr__layout_for(sc->n, pr__cis_count(sc)).total + 16; /* + 16: room to align the block */
+}
+
+/* section properties and the derived constants of PHYSICS.md sections 3, 6 */
+static int pr__derive(pr_sim *s)
+{
+    const pr_scene *sc = &s->sc;
+    pr_section sec = pr__scene_section(sc);
+    pr_section_props pp;
+    pr_real G = sc->E / (PHOTOROD_R(2) * (PHOTOROD_R(1) + sc->nu)), deq, lnr, Bref;
+    if (pr_section_properties(&sec, sc->depth, sc->alpha, sc->lambda, &pp) != PR_OK) return PR_ERR_SCENE;
+    s->area = pp.area; s->I1 = pp.I1; s->I2 = pp.I2; s->J = pp.J;
+    s->gamma1 = pp.gamma1; s->gamma2 = pp.gamma2;
+    s->B[0] = sc->E * s->I1; s->B[1] = sc->E * s->I2; s->B[2] = G * s->J;
+    s->h = sc->L / (pr_real)s->n;
+    s->mline = sc->inertia == PR_INERTIA_NONE ? PHOTOROD_R(0) : sc->rho * s->area;
+    if (sc->inertia == PR_INERTIA_FULL) {
+        s->jline[0] = sc->rho * s->I1; s->jline[1] = sc->rho * s->I2;
+        s->jline[2] = sc->rho * (s->I1 + s->I2);
+    } else s->jline[0] = s->jline[1] = s->jline[2] = PHOTOROD_R(0);
+    /* resistive-force theory, PHYSICS.md section 6; area-equivalent diameter */
+    deq = PHOTOROD_SQRT(PHOTOROD_R(4) * s->area / PHOTOROD_PI);
+    if (sc->mu > PHOTOROD_R(0)) {
+        lnr = PHOTOROD_LOG(sc->L / deq);
+        s->Cn = PHOTOROD_R(4) * PHOTOROD_PI * sc->mu / (lnr + PHOTOROD_R(0.84));
+        s->Ct = PHOTOROD_R(2) * PHOTOROD_PI * sc->mu / (lnr - PHOTOROD_R(0.2));
+    } else s->Cn = s->Ct = PHOTOROD_R(0);
+    /* scales that make the Newton matrix O(1): lengths in L, forces in
+     * B/L^2, moments in B/L */
+    Bref = s->B[0] < s->B[1] ? s->B[0] : s->B[1];
+    s->sF = sc->L * sc->L / Bref;
+    s->sT = sc->L / Bref;
+    s->sG = PHOTOROD_R(1) / sc->L;
+    s->cX = sc->L;
+    s->cL = Bref / (sc->L * sc->L);
+    s->tol = sc->newton_tol > PHOTOROD_R(0) ? sc->newton_tol
+             : (PHOTOROD_EPS < PHOTOROD_R(1e-10) ? PHOTOROD_R(1e-9) : PHOTOROD_R(1e-6));
+    s->creg = PHOTOROD_EPS < PHOTOROD_R(1e-10) ? PHOTOROD_R(1e-10) : PHOTOROD_R(1e-5);
+    s->sreg = PHOTOROD_EPS < PHOTOROD_R(1e-10) ? PHOTOROD_R(1e-8) : PHOTOROD_R(1e-4);
+    s->rtol = PHOTOROD_R(8) * PHOTOROD_EPS;
+    s->clamped[0] = sc->bc != PR_BC_FREE_FREE;
+    s->clamped[1] = sc->bc == PR_BC_CLAMPED_CLAMPED;
+    return PR_OK;
+}
+
+/* the reference frame: d1 = e_Y, d2 = e_Z, d3 = e_X (PHYSICS.md section 2),
+ * the rotation by 120 degrees about (1,1,1) */
+static pr_quat pr__q_reference(void)
+{
+    pr_quat q;
+    q.w = q.x = q.y = q.z = PHOTOROD_R(0.5);
+    return q;
+}
+
+static void pr__set_straight(pr_sim *s)
+{
+    int i;
+    pr__head *hd = s->hd;
+    memset(s->state, 0, s->state_bytes);
+    for (i = 0; i <= s->n; i++) s->x[i] = pr_v3(s->h * (pr_real)i, 0, 0);
+    for (i = 0; i < s->n; i++) s->q[i] = s->q1[i] = pr__q_reference();
+    for (i = 0; i <= s->n; i++) s->x1[i] = s->x[i];
+    hd->xc[0] = pr_v3(0, 0, 0);
+    hd->xc[1] = pr_v3(s->sc.L, 0, 0);
+    hd->qc[0] = hd->qc[1] = pr__q_reference();
+    s->xc_to[0] = hd->xc[0]; s->xc_to[1] = hd->xc[1];
+    s->qc_to[0] = hd->qc[0]; s->qc_to[1] = hd->qc[1];
+}
+
+PHOTOROD_DEF pr_sim *pr_sim_init(void *mem, size_t bytes, const pr_scene *sc, int *err)
+{
+    pr__layout L;
+    unsigned char *base;
+    pr_sim *s;
+    int e = PR_OK;
+    if (!err) err = &e;
+    *err = PR_OK;
+    if (!mem || !sc) { *err = PR_ERR_ARG; return 0; }
+    if (pr_scene_check(sc, 0) != PR_OK) { *err = PR_ERR_SCENE; return 0; }
+    if (bytes < pr_sim_size(sc)) { *err = PR_ERR_MEMORY; return 0; }
+    base = (unsigned char *)mem;
+    base += (16u - ((size_t)base & 15u)) & 15u;
+    L = pr__layout_for(sc->n, pr__cis_count(sc));
+    memset(base, 0, L.total);
+    s = (pr_sim *)(void *)base;
+    s->sc = *sc;
+    s->n = sc->n;
+    s->N = 9 * sc->n + 3;
+    s->kl = s->ku = pr__band_width();
+    s->ldab = 2 * s->kl + s->ku + 1;
+    if (pr__derive(s) != PR_OK) { *err = PR_ERR_SCENE; return 0; }
+#define PHOTOROD__AT(T, off) ((T *)(void *)(base + (off)))
+    s->state = base + L.state;
+    s->backup = base + L.backup;
+    s->state_bytes = L.state_bytes;
+    s->hd = PHOTOROD__AT(pr__head, L.state);
+    s->x = PHOTOROD__AT(pr_vec3, L.x);   s->v = PHOTOROD__AT(pr_vec3, L.v);
+    s->x1 = PHOTOROD__AT(pr_vec3, L.x1); s->v1 = PHOTOROD__AT(pr_vec3, L.v1);
+    s->Fnc = PHOTOROD__AT(pr_vec3, L.Fnc); s->kappa0 = PHOTOROD__AT(pr_vec3, L.kappa0);
+    s->w = PHOTOROD__AT(pr_vec3, L.w);   s->w1 = PHOTOROD__AT(pr_vec3, L.w1);
+    s->lam = PHOTOROD__AT(pr_vec3, L.lam); s->Tnc = PHOTOROD__AT(pr_vec3, L.Tnc);
+    s->q = PHOTOROD__AT(pr_quat, L.q);   s->q1 = PHOTOROD__AT(pr_quat, L.q1);
+    s->xc_to = PHOTOROD__AT(pr_vec3, L.xc_to); s->qc_to = PHOTOROD__AT(pr_quat, L.qc_to);
+    s->xt = PHOTOROD__AT(pr_vec3, L.xt); s->Fnew = PHOTOROD__AT(pr_vec3, L.Fnew);
+    s->lt = PHOTOROD__AT(pr_vec3, L.lt); s->Tnew = PHOTOROD__AT(pr_vec3, L.Tnew);
+    s->qt = PHOTOROD__AT(pr_quat, L.qt);
+    s->lb_prev = PHOTOROD__AT(pr_vec3, L.lb_prev);
+    s->nc = PHOTOROD__AT(pr_real, L.nc);
+    s->kt = PHOTOROD__AT(pr_vec3, L.kt);
+    s->lb_now = PHOTOROD__AT(pr_vec3, L.lb_now);
+    s->nct = PHOTOROD__AT(pr_real, L.nct);
+    s->qy1 = PHOTOROD__AT(pr_real, L.qy1);
+    s->qy2 = PHOTOROD__AT(pr_real, L.qy2);
+    s->qw = PHOTOROD__AT(pr_real, L.qw);
+    s->k0 = s->kappa0;
+    s->npts = pr__cis_count(sc);
+    if (s->npts > 0) {
+        pr_section sec = pr__scene_section(sc);
+        pr_section_quad_opts o = pr__scene_quad_opts(sc);
+        int cnt = 0;
+        if (pr_section_quad_points(&sec, sc->depth, &o, s->qy1, s->qy2, s->qw, s->npts, &cnt) != PR_OK ||
+            cnt != s->npts) { *err = PR_ERR_SCENE; return 0; }
+    }
+    s->r = PHOTOROD__AT(pr_real, L.r);
+    s->ab = PHOTOROD__AT(pr_real, L.ab);
+    s->ipiv = PHOTOROD__AT(int, L.ipiv);
+#undef PHOTOROD__AT
+    pr__set_straight(s);
+    return s;
+}
+
+PHOTOROD_DEF pr_sim *pr_sim_create(const pr_scene *sc, int *err)
+{
+    size_t bytes;
+    void *mem;
+    pr_sim *s;
+    int e = PR_OK;
+    if (!err) err = &e;
+    if (!sc) { *err = PR_ERR_ARG; return 0; }
+    bytes = pr_sim_size(sc);
+    if (bytes == 0) { *err = PR_ERR_SCENE; return 0; }
+    mem = PHOTOROD_MALLOC(bytes);
+    if (!mem) { *err = PR_ERR_MEMORY; return 0; }
+    s = pr_sim_init(mem, bytes, sc, err);
+    if (!s) { PHOTOROD_FREE(mem); return 0; }
+    s->heap = 1;
+    /* pr_sim_init may have moved the struct up to 15 bytes for alignment */
+    s->mem_offset = (int)((unsigned char *)s - (unsigned char *)mem);
+    return s;
+}
+
+PHOTOROD_DEF void pr_sim_destroy(pr_sim *s)
+{
+    if (s && s->heap) PHOTOROD_FREE((unsigned char *)s - s->mem_offset);
+}
+
+/* ==== the discrete rod: residual and Jacobian ==============================
+ * Unknowns, in band order, segment by segment: [x_i (3), theta_i (3),
+ * lambda_i (3)] for i = 0..n-1, then x_n (3). theta_i is a BODY-frame
+ * rotation increment of the current iterate (q_i <- q_i exp(theta_i / 2)).
+ * Rows in the same order: node force balance (or x_i = clamp position),
+ * segment torque balance (body frame), constraint x_{i+1} - x_i - h d3_i.
+ * Every coupling is to the neighbouring segment, so the matrix is banded with
+ * kl = ku = 11. Rows and columns are scaled (lengths by L, forces by B/L^2,
+ * moments by B/L) so that partial pivoting sees O(1) entries. */
+#define PHOTOROD__IX(i) (9 * (i))
+#define PHOTOROD__ITH(i) (9 * (i) + 3)
+#define PHOTOROD__ILA(i) (9 * (i) + 6)
+
+/* One time step of a linear two-step method on every first-order equation
+ * y' = f:  a2 y_{n+1} + a1 y_n + a0 y_{n-1} = dt (b2 f_{n+1} + b1 f_n).
+ * Static solves set dynamic = 0 (no inertia, no drag, f at the new state). */
+typedef struct pr__coef { pr_real a2, a1, a0, b2, b1, dt; int dynamic; } pr__coef;
+
+static pr__coef pr__coef_static(void)
+{
+    pr__coef c;
+    c.a2 = c.b2 = PHOTOROD_R(1); c.a1 = c.a0 = c.b1 = c.dt = PHOTOROD_R(0); c.dynamic = 0;
+    return c;
+}
+
+/* euler: backward Euler (first order, L-stable).
+ * bdf2: c BDF2 + (1 - c) trapezoid with c = (1 - rho_inf)/(1 + rho_inf): every
+ * member is second order; its amplification at infinite stiffness is
+ * -(1 - c)/(1 + c) = -rho_inf, so rho_inf sets the damping of unresolved modes
+ * (0: BDF2, 1: trapezoid, energy-neutral). BDF2 uses the variable-step
+ * coefficients with w = dt / dt_prev; the first step (no history) takes the
+ * one-step member (c Euler + (1 - c) trapezoid). */
+static pr__coef pr__coef_dynamic(const pr_sim *s, pr_real dt)
+{
+    pr__coef c;
+    pr_real cb = PHOTOROD_R(0), w;
+    c.dt = dt; c.dynamic = 1;
+    if (s->sc.stepper == PR_STEPPER_EULER) cb = PHOTOROD_R(1);
+    else if (s->sc.stepper == PR_STEPPER_BDF2)
+        cb = (PHOTOROD_R(1) - s->sc.rho_inf) / (PHOTOROD_R(1) + s->sc.rho_inf);
+    /* trapezoid part */
+    c.a2 = PHOTOROD_R(1) - cb; c.a1 = -(PHOTOROD_R(1) - cb); c.a0 = PHOTOROD_R(0);
+    c.b2 = PHOTOROD_R(0.5) * (PHOTOROD_R(1) - cb); c.b1 = c.b2;
+    if (s->sc.stepper == PR_STEPPER_BDF2 && s->hd->have_prev) {
+        w = dt / s->hd->dt_prev;
+        c.a2 += cb * (PHOTOROD_R(1) + PHOTOROD_R(2) * w) / (PHOTOROD_R(1) + w);
+        c.a1 += -cb * (PHOTOROD_R(1) + w);
+        c.a0 += cb * w * w / (PHOTOROD_R(1) + w);
+    } else {
+        c.a2 += cb; c.a1 += -cb; /* backward Euler part */
+    }
+    c.b2 += cb;
+    return c;
+}
+
+/* velocity at the new time from the positions: the method's x-equation */
+static pr_vec3 pr__new_velocity(const pr_sim *s, const pr__coef *c, int i)
+{
+    pr_vec3 u = pr_v3_add(pr_v3_scale(s->xt[i], c->a2), pr_v3_scale(s->x[i], c->a1));
+    if (c->a0 != PHOTOROD_R(0)) u = pr_v3_add(u, pr_v3_scale(s->x1[i], c->a0));
+    u = pr_v3_sub(u, pr_v3_scale(s->v[i], c->dt * c->b1));
+    return pr_v3_scale(u, PHOTOROD_R(1) / (c->dt * c->b2));
+}
+
+/* body angular velocity at the new time: the same equation in the local
+ * chart y = rotation vector from q_n, whose rate is dy/dt = Jr(y)^-1 omega;
+ * omega = Jr(y) y' with Jr(y) u = u - y x u / 2 + y x (y x u) / 6 (to the
+ * order the second-order methods need). */
+static pr_vec3 pr__new_omega(const pr_sim *s, const pr__coef *c, int i)
+{
+    pr_quat qn_conj = pr_q_conj(s->q[i]);
+    pr_vec3 y = pr_q_rotvec(pr_q_mul(qn_conj, s->qt[i])), u, yu;
+    u = pr_v3_scale(y, c->a2);
+    if (c->a0 != PHOTOROD_R(0))
+        u = pr_v3_add(u, pr_v3_scale(pr_q_rotvec(pr_q_mul(qn_conj, s->q1[i])), c->a0));
+    u = pr_v3_sub(u, pr_v3_scale(s->w[i], c->dt * c->b1));
+    u = pr_v3_scale(u, PHOTOROD_R(1) / (c->dt * c->b2));
+    yu = pr_v3_cross(y, u);
+    return pr_v3_add(pr_v3_sub(u, pr_v3_scale(yu, PHOTOROD_R(0.5))),
+                     pr_v3_scale(pr_v3_cross(y, yu), PHOTOROD_R(1) / PHOTOROD_R(6)));
+}
+
+/* d/d theta of the rotational-inertia terms of segment i's torque row,
+ * b2 (-w x J w) - (a2/dt) J w, through w = Jr(y) u(y), u = cv y + u0 and the
+ * chart y = rotvec(q_n* q): dy/dtheta = Jr(y)^-1 ~ I + [y]/2 + [y]^2/12.
+ *   d(Jr u)/dy = cv Jr + [u]/2 - ([y x u] + [y][u]) / 6   (Jr to second order)
+ *   d(-w x Jw)/dw = [Jw] - [w] J */
+static pr__m3 pr__rot_inertia_jacobian(const pr_sim *s, const pr__coef *c, int i, pr_vec3 w, const pr_real *Jd)
+{
+    pr_quat qn_conj = pr_q_conj(s->q[i]);
+    pr_vec3 y = pr_q_rotvec(pr_q_mul(qn_conj, s->qt[i])), u;
+    pr_real cv = c->a2 / (c->dt * c->b2);
+    pr__m3 I = pr__m3_diag(1, 1, 1), Y = pr__m3_skew(y), Y2 = pr__m3_mul(Y, Y), U, Jr, dfdy, dydth, J, dg;
+    u = pr_v3_scale(y, c->a2);
+    if (c->a0 != PHOTOROD_R(0))
+        u = pr_v3_add(u, pr_v3_scale(pr_q_rotvec(pr_q_mul(qn_conj, s->q1[i])), c->a0));
+    u = pr_v3_sub(u, pr_v3_scale(s->w[i], c->dt * c->b1));
+    u = pr_v3_scale(u, PHOTOROD_R(1) / (c->dt * c->b2));
+    U = pr__m3_skew(u);
+    Jr = pr__m3_add(pr__m3_add(I, pr__m3_scale(Y, PHOTOROD_R(-0.5))), pr__m3_scale(Y2, PHOTOROD_R(1) / PHOTOROD_R(6)));
+    dfdy = pr__m3_add(pr__m3_add(pr__m3_scale(Jr, cv), pr__m3_scale(U, PHOTOROD_R(0.5))),
+                      pr__m3_scale(pr__m3_add(pr__m3_skew(pr_v3_cross(y, u)), pr__m3_mul(Y, U)),
+                                   PHOTOROD_R(-1) / PHOTOROD_R(6)));
+    dydth = pr__m3_add(pr__m3_add(I, pr__m3_scale(Y, PHOTOROD_R(0.5))), pr__m3_scale(Y2, PHOTOROD_R(1) / PHOTOROD_R(12)));
+    J = pr__m3_diag(Jd[0], Jd[1], Jd[2]);
+    dg = pr__m3_add(pr__m3_skew(pr__v3_mulc(w, Jd)), pr__m3_scale(pr__m3_mul(pr__m3_skew(w), J), -1));
+    return pr__m3_mul(pr__m3_add(pr__m3_scale(dg, c->b2), pr__m3_scale(J, -c->a2 / c->dt)), pr__m3_mul(dfdy, dydth));
+}
+
+/* band entry A(i, j), LAPACK layout */
+#define PHOTOROD__AB(s, i, j) ((s)->ab[((s)->kl + (s)->ku + (i) - (j)) + (size_t)(j) * (size_t)(s)->ldab])
+
+static void pr__jadd(pr_sim *s, int row0, int col0, pr__m3 M, pr_real scale)
+{
+    int i, j;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) PHOTOROD__AB(s, row0 + i, col0 + j) += scale * M.a[i][j];
+}
+/* the row kind of row r: 0 node force, 1 torque, 2 constraint */
+static void pr__rmag(pr_sim *s, int row, pr_real a)
+{
+    int kind = (row % 9) / 3;
+    if (a > s->rmag[kind]) s->rmag[kind] = a;
+}
+/* add a term to three residual rows; remember the largest term, whose
+ * rounding sets the floor below which the residual is noise */
+static void pr__radd(pr_sim *s, int row0, pr_vec3 v, pr_real scale)
+{
+    pr_real a = PHOTOROD_FABS(scale) * (PHOTOROD_FABS(v.x) + PHOTOROD_FABS(v.y) + PHOTOROD_FABS(v.z));
+    s->r[row0] += scale * v.x; s->r[row0 + 1] += scale * v.y; s->r[row0 + 2] += scale * v.z;
+    pr__rmag(s, row0, a);
+}
+
+/* Bending and twist at one joint (PHYSICS.md section 3): frames qa (lower s)
+ * and qb, distance ell, energy ell/2 (kappa - kappa0)^T B (kappa - kappa0) with
+ * kappa = (2/ell) Im(qa* qb). Ta, Tb are the torques (body components of each
+ * frame, = minus the gradient in the body rotation increments) and Txy their
+ * derivatives d T_x / d theta_y. */
+typedef struct pr__joint {
+    pr_vec3 Ta, Tb, kappa, m;
+    pr__m3 Taa, Tab, Tba, Tbb;
+    pr_real energy;
+} pr__joint;
+
+static void pr__joint_eval(const pr_sim *s, pr_quat qa, pr_quat qb, pr_real ell, pr_vec3 k0, int jac,
+                           pr__joint *o)
+{
+    pr_quat p = pr_q_mul(pr_q_conj(qa), qb);
+    pr_vec3 pv, e, m;
+    pr_real pw;
+    if (p.w < PHOTOROD_R(0)) { p.w = -p.w; p.x = -p.x; p.y = -p.y; p.z = -p.z; }
+    pv = pr_v3(p.x, p.y, p.z); pw = p.w;
+    o->kappa = pr_v3_scale(pv, PHOTOROD_R(2) / ell);
+    e = pr_v3_sub(o->kappa, k0);
+    m = pr__v3_mulc(e, s->B);
+    o->m = m;
+    o->energy = PHOTOROD_R(0.5) * ell * pr_v3_dot(e, m);
+    /* variations: dp from theta_b is p (0, theta_b/2); from theta_a it is
+     * (0, -theta_a/2) p, hence the moments -pw m + pv x m on b, pw m + pv x m on a */
+    o->Tb = pr_v3_add(pr_v3_scale(m, -pw), pr_v3_cross(pv, m));
+    o->Ta = pr_v3_add(pr_v3_scale(m, pw), pr_v3_cross(pv, m));
+    if (jac) {
+        pr__m3 I = pr__m3_diag(1, 1, 1), S = pr__m3_skew(pv), Sm = pr__m3_skew(m);
+        pr__m3 Bk = pr__m3_diag(PHOTOROD_R(2) / ell * s->B[0], PHOTOROD_R(2) / ell * s->B[1],
+                                PHOTOROD_R(2) / ell * s->B[2]);
+        /* d pv / d theta and d pw / d theta for x = a, b */
+        pr__m3 Pb = pr__m3_scale(pr__m3_add(pr__m3_scale(I, pw), S), PHOTOROD_R(0.5));
+        pr__m3 Pa = pr__m3_scale(pr__m3_add(pr__m3_scale(I, pw), pr__m3_scale(S, -1)), PHOTOROD_R(-0.5));
+        pr_vec3 wb = pr_v3_scale(pv, PHOTOROD_R(-0.5)), wa = pr_v3_scale(pv, PHOTOROD_R(0.5));
+        pr__m3 Mb = pr__m3_mul(pr__m3_add(pr__m3_scale(I, -pw), S), Bk);
+        pr__m3 Ma = pr__m3_mul(pr__m3_add(pr__m3_scale(I, pw), S), Bk);
+        pr__m3 SmPa = pr__m3_mul(Sm, Pa), SmPb = pr__m3_mul(Sm, Pb);
+        o->Tba = pr__m3_add(pr__m3_add(pr__m3_scale(pr__m3_outer(m, wa), -1), pr__m3_scale(SmPa, -1)),
+                            pr__m3_mul(Mb, Pa));
+        o->Tbb = pr__m3_add(pr__m3_add(pr__m3_scale(pr__m3_outer(m, wb), -1), pr__m3_scale(SmPb, -1)),
+                            pr__m3_mul(Mb, Pb));
+        o->Taa = pr__m3_add(pr__m3_add(pr__m3_outer(m, wa), pr__m3_scale(SmPa, -1)), pr__m3_mul(Ma, Pa));
+        o->Tab = pr__m3_add(pr__m3_add(pr__m3_outer(m, wb), pr__m3_scale(SmPb, -1)), pr__m3_mul(Ma, Pb));
+    }
+}
+
+/* Joint slot j (0..n): its frames (ia/ib = segment index, -1 = clamp frame),
+ * their distance, and whether it exists (a free end has no joint). */
+static int pr__joint_slot(const pr_sim *s, const pr_quat *q, const pr_quat *qc, int j, pr_quat *qa, pr_quat *qb, int *ia,
+                          int *ib, pr_real *ell)
+{
+    int n = s->n;
+    if (j == 0) {
+        if (!s->clamped[0]) return 0;
+        *ia = -1; *qa = qc[0]; *ib = 0; *qb = q[0]; *ell = PHOTOROD_R(0.5) * s->h;
+        return 1;
+    }
+    if (j == n) {
+        if (!s->clamped[1]) return 0;
+        *ia = n - 1; *qa = q[n - 1]; *ib = -1; *qb = qc[1]; *ell = PHOTOROD_R(0.5) * s->h;
+        return 1;
+    }
+    *ia = j - 1; *qa = q[j - 1]; *ib = j; *qb = q[j]; *ell = s->h;
+    return 1;
+}
+
+/* resistive-force drag on a segment moving at vbar with tangent d3,
+ * PHYSICS.md section 6: f = -h [Cn (v - (v.d3) d3) + Ct (v.d3) d3] */
+static pr_vec3 pr__segment_drag(const pr_sim *s, pr_vec3 vbar, pr_vec3 d3)
+{
+    pr_real vt = pr_v3_dot(vbar, d3);
+    return pr_v3_scale(pr_v3_add(pr_v3_scale(vbar, s->Cn), pr_v3_scale(d3, (s->Ct - s->Cn) * vt)), -s->h);
+}
+
+static int pr__node_clamped(const pr_sim *s, int i)
+{
+    return (i == 0 && s->clamped[0]) || (i == s->n && s->clamped[1]);
+}
+
+/* node mass: rho A h, half at the ends (lumped) */
+static pr_real pr__node_mass(const pr_sim *s, int i)
+{
+    return s->mline * s->h * ((i == 0 || i == s->n) ? PHOTOROD_R(0.5) : PHOTOROD_R(1));
+}
+
+static void pr__assemble(pr_sim *s, const pr__coef *c, int jac)
+{
+    const int n = s->n;
+    const pr_real h = s->h, b1 = c->b1, b2 = c->b2;
+    const pr_vec3 e3 = pr_v3(0, 0, 1);
+    const pr__m3 E3 = pr__m3_skew(e3), I = pr__m3_diag(1, 1, 1);
+    pr_real cv = c->dynamic ? c->a2 / (c->dt * c->b2) : PHOTOROD_R(0);
+    int i, j, k, taut = s->clamped[0] && s->clamped[1] &&
+                        pr_v3_norm(pr_v3_sub(s->xcu[1], s->xcu[0])) > s->sc.L * (PHOTOROD_R(1) - PHOTOROD_R(1e-6));
+    memset(s->r, 0, (size_t)s->N * sizeof(pr_real));
+    if (jac) memset(s->ab, 0, (size_t)s->N * (size_t)s->ldab * sizeof(pr_real));
+    s->rmag[0] = s->rmag[1] = s->rmag[2] = PHOTOROD_R(0);
+    for (i = 0; i <= n; i++) s->Fnew[i] = pr_v3(0, 0, 0);
+    for (i = 0; i < n; i++) s->Tnew[i] = pr_v3(0, 0, 0);
+
+    for (i = 0; i < n; i++) {
+        const int ix0 = PHOTOROD__IX(i), ith = PHOTOROD__ITH(i), ila = PHOTOROD__ILA(i), ix1 = PHOTOROD__IX(i + 1);
+        pr__m3 R = pr__m3_rot(s->qt[i]), RT = pr__m3_T(R), RE3 = pr__m3_mul(R, E3);
+        pr_vec3 d3 = pr_v3(R.a[0][2], R.a[1][2], R.a[2][2]);
+        pr_vec3 lam = s->lt[i], lb = pr__m3_apply(RT, lam);
+        /* constraint: x_{i+1} - x_i - h d3 = 0 */
+        pr__radd(s, ila, pr_v3_sub(pr_v3_sub(s->xt[i + 1], s->xt[i]), pr_v3_scale(d3, h)), s->sG);
+        {   /* the difference of positions of size |x| rounds at eps |x| */
+            pr__rmag(s, ila, s->sG * (pr_v3_norm(s->xt[i + 1]) + pr_v3_norm(s->xt[i])));
+        }
+        /* the multiplier pulls node i along +lambda, node i+1 along -lambda */
+        pr__radd(s, ix0, lam, s->sF);
+        pr__radd(s, ix1, pr_v3_scale(lam, -1), s->sF);
+        /* its torque about the segment centre, body frame: h e3 x (R^T lambda),
+         * weighted like the other forces (at n+1 by b2, at n by b1) */
+        pr__radd(s, ith, pr_v3_cross(e3, lb), s->sT * h * b2);
+        if (b1 != PHOTOROD_R(0))
+            pr__radd(s, ith, pr_v3_cross(e3, pr_q_rotate_T(s->q[i], lam)), s->sT * h * b1);
+        if (jac) {
+            pr__jadd(s, ila, ix1, I, s->sG * s->cX);
+            pr__jadd(s, ila, ix0, I, -s->sG * s->cX);
+            pr__jadd(s, ila, ith, RE3, s->sG * h);
+            /* A straight rod between two clamps has an indeterminate tension
+             * (an inextensible rod carries any axial force without moving), a
+             * singular Jacobian. A tiny compliance -creg in the JACOBIAN only
+             * (never in the residual) picks the smallest change of tension;
+             * Newton still converges to the exact constraints. It is used
+             * when the clamps hold the rod taut (end-to-end distance L) and
+             * on a retry after a failed solve: in a slightly bent rod the
+             * tension is determined, but so weakly (near a clamp, behind
+             * inertia, or in float) that creg would take over the step. */
+            if (s->use_creg || taut)
+                for (k = 0; k < 3; k++) PHOTOROD__AB(s, ila + k, ila + k) -= taut ? PHOTOROD_R(1e-3) : s->creg;
+            pr__jadd(s, ix0, ila, I, s->sF * s->cL);
+            pr__jadd(s, ix1, ila, I, -s->sF * s->cL);
+            pr__jadd(s, ith, ila, pr__m3_mul(E3, RT), s->sT * h * b2 * s->cL);
+            pr__jadd(s, ith, ith, pr__m3_mul(E3, pr__m3_skew(lb)), s->sT * h * b2);
+            if (b1 != PHOTOROD_R(0))
+                pr__jadd(s, ith, ila, pr__m3_mul(E3, pr__m3_T(pr__m3_rot(s->q[i]))), s->sT * h * b1 * s->cL);
+        }
+        if (!c->dynamic) continue;
+        /* drag on the segment at its mean velocity, half to each node */
+        if (s->Cn > PHOTOROD_R(0)) {
+            pr_vec3 vbar = pr_v3_scale(pr_v3_add(pr__new_velocity(s, c, i), pr__new_velocity(s, c, i + 1)),
+                                       PHOTOROD_R(0.5));
+            pr_vec3 f = pr__segment_drag(s, vbar, d3);
+            {   /* the same rounding of velocities, through the drag */
+                pr__rmag(s, ix0, s->sF * b2 * h * s->Cn * cv * (pr_v3_norm(s->xt[i]) + h));
+            }
+            s->Fnew[i] = pr_v3_add(s->Fnew[i], pr_v3_scale(f, PHOTOROD_R(0.5)));
+            s->Fnew[i + 1] = pr_v3_add(s->Fnew[i + 1], pr_v3_scale(f, PHOTOROD_R(0.5)));
+            if (jac) {
+                pr_real vt = pr_v3_dot(vbar, d3);
+                pr__m3 Dv = pr__m3_scale(pr__m3_add(pr__m3_scale(I, s->Cn),
+                                                    pr__m3_scale(pr__m3_outer(d3, d3), s->Ct - s->Cn)), -h);
+                pr__m3 Dq = pr__m3_scale(pr__m3_mul(pr__m3_add(pr__m3_outer(d3, vbar), pr__m3_scale(I, vt)), RE3),
+                                         h * (s->Ct - s->Cn));
+                pr_real sv = s->sF * s->cX * b2 * cv * PHOTOROD_R(0.25);
+                pr__jadd(s, ix0, ix0, Dv, sv); pr__jadd(s, ix0, ix1, Dv, sv);
+                pr__jadd(s, ix1, ix0, Dv, sv); pr__jadd(s, ix1, ix1, Dv, sv);
+                pr__jadd(s, ix0, ith, Dq, s->sF * b2 * PHOTOROD_R(0.5));
+                pr__jadd(s, ix1, ith, Dq, s->sF * b2 * PHOTOROD_R(0.5));
+            }
+        }
+        /* rotational inertia: J omega' = T - omega x J omega (body frame) */
+        if (s->jline[0] > PHOTOROD_R(0)) {
+            pr_vec3 wn = pr__new_omega(s, c, i), Jw, dJw;
+            pr_real Jd[3];
+            for (k = 0; k < 3; k++) Jd[k] = s->jline[k] * h;
+            Jw = pr__v3_mulc(wn, Jd);
+            s->Tnew[i] = pr_v3_sub(s->Tnew[i], pr_v3_cross(wn, Jw));
+            dJw = pr_v3_add(pr_v3_scale(Jw, c->a2), pr__v3_mulc(pr_v3_scale(s->w[i], c->a1), Jd));
+            if (c->a0 != PHOTOROD_R(0)) dJw = pr_v3_add(dJw, pr__v3_mulc(pr_v3_scale(s->w1[i], c->a0), Jd));
+            pr__radd(s, ith, dJw, -s->sT / c->dt);
+            {   /* the chart y = rotvec(q_n* q) rounds at eps absolute */
+                pr__rmag(s, ith, s->sT * Jd[2] * c->a2 * cv / c->dt);
+            }
+            if (jac) pr__jadd(s, ith, ith, pr__rot_inertia_jacobian(s, c, i, wn, Jd), s->sT);
+        }
+    }
+
+    /* A static solve of a round rod between clamps on the X axis has an exact
+     * null mode: turning the buckle about X while each frame turns back about
+     * its own tangent changes no curvature magnitude (B1 = B2) and moves no
+     * clamp. Its Jacobian is singular; a tiny rotational stiffness -sreg in
+     * the Jacobian only keeps Newton steps out of that mode (the residual, and
+     * so the solution, is exact). Dynamic steps have inertia or drag there. */
+    if (jac && !c->dynamic)
+        for (i = 0; i < n; i++)
+            for (k = 0; k < 3; k++) PHOTOROD__AB(s, PHOTOROD__ITH(i) + k, PHOTOROD__ITH(i) + k) -= s->sreg;
+
+    /* bending and twist at the joints */
+    for (j = 0; j <= n; j++) {
+        pr_quat qa, qb;
+        int ia, ib;
+        pr_real ell;
+        pr__joint jt;
+        if (!pr__joint_slot(s, s->qt, s->qcu, j, &qa, &qb, &ia, &ib, &ell)) continue;
+        pr__joint_eval(s, qa, qb, ell, s->k0[j], jac, &jt);
+        if (ia >= 0) s->Tnew[ia] = pr_v3_add(s->Tnew[ia], jt.Ta);
+        if (ib >= 0) s->Tnew[ib] = pr_v3_add(s->Tnew[ib], jt.Tb);
+        {   /* rounding floor of the joint moments: they cancel in the sums,
+             * and kappa = (2/ell) Im(qa* qb) carries an error eps 2/ell from
+             * the product of O(1) quaternion components */
+            pr_real Bmax = s->B[2] > s->B[0] ? s->B[2] : s->B[0];
+            pr__rmag(s, PHOTOROD__ITH(0), s->sT * b2 * (PHOTOROD_FABS(jt.Ta.x) + PHOTOROD_FABS(jt.Ta.y) +
+                                                       PHOTOROD_FABS(jt.Ta.z) + Bmax * PHOTOROD_R(2) / ell));
+        }
+        if (jac) {
+            pr_real w = s->sT * b2;
+            if (ia >= 0) pr__jadd(s, PHOTOROD__ITH(ia), PHOTOROD__ITH(ia), jt.Taa, w);
+            if (ia >= 0 && ib >= 0) pr__jadd(s, PHOTOROD__ITH(ia), PHOTOROD__ITH(ib), jt.Tab, w);
+            if (ia >= 0 && ib >= 0) pr__jadd(s, PHOTOROD__ITH(ib), PHOTOROD__ITH(ia), jt.Tba, w);
+            if (ib >= 0) pr__jadd(s, PHOTOROD__ITH(ib), PHOTOROD__ITH(ib), jt.Tbb, w);
+        }
+    }
+
+    /* torque rows: b2 T(n+1) + b1 T(n) (elastic, gyroscopic) */
+    for (i = 0; i < n; i++) {
+        pr__radd(s, PHOTOROD__ITH(i), s->Tnew[i], s->sT * b2);
+        if (b1 != PHOTOROD_R(0)) pr__radd(s, PHOTOROD__ITH(i), s->Tnc[i], s->sT * b1);
+    }
+    /* node rows: drag, inertia, the imperfection; clamped nodes: x = clamp */
+    for (i = 0; i <= n; i++) {
+        const int ix = PHOTOROD__IX(i);
+        if (pr__node_clamped(s, i)) {
+            int col, lo = ix - s->kl < 0 ? 0 : ix - s->kl;
+            for (k = 0; k < 3; k++) {
+                int hi = ix + k + s->ku > s->N - 1 ? s->N - 1 : ix + k + s->ku;
+                if (jac) {
+                    for (col = lo; col <= hi; col++)
+                        if (col >= ix + k - s->kl) PHOTOROD__AB(s, ix + k, col) = PHOTOROD_R(0);
+                    PHOTOROD__AB(s, ix + k, ix + k) = s->sG * s->cX;
+                }
+                s->r[ix + k] = PHOTOROD_R(0);
+            }
+            pr__radd(s, ix, pr_v3_sub(s->xt[i], s->xcu[i == 0 ? 0 : 1]), s->sG);
+            continue;
+        }
+        pr__radd(s, ix, s->Fnew[i], s->sF * b2);
+        if (c->dynamic && b1 != PHOTOROD_R(0)) pr__radd(s, ix, s->Fnc[i], s->sF * b1);
+        if (!c->dynamic && i == n / 2 && s->F_imp != PHOTOROD_R(0)) pr__radd(s, ix, pr_v3(0, s->F_imp, 0), s->sF);
+        if (c->dynamic && s->mline > PHOTOROD_R(0)) {
+            pr_real M = pr__node_mass(s, i);
+            pr_vec3 dp = pr_v3_add(pr_v3_scale(pr__new_velocity(s, c, i), c->a2), pr_v3_scale(s->v[i], c->a1));
+            if (c->a0 != PHOTOROD_R(0)) dp = pr_v3_add(dp, pr_v3_scale(s->v1[i], c->a0));
+            pr__radd(s, ix, dp, -s->sF * M / c->dt);
+            {   /* v comes from differences of positions of size |x|: the
+                 * inertia term rounds at eps M |x| cv / dt */
+                pr__rmag(s, ix, s->sF * M * c->a2 * cv / c->dt * (pr_v3_norm(s->xt[i]) + s->h));
+            }
+            if (jac) pr__jadd(s, ix, ix, I, -s->sF * s->cX * M * c->a2 * cv / c->dt);
+        }
+    }
+}
+
+/* ==== light and photochemistry (PHYSICS.md section 4) =====================
+ * Splitting: each step first advances the spontaneous curvature EXPLICITLY
+ * over [t, t + dt] from the frames at t, exactly for its linear relaxation,
+ * then the mechanics IMPLICITLY with the new kappa0. The light a joint sees in
+ * its body frame, l(t) = Lambda (e_L . d1, e_L . d2), is taken linear in time
+ * over the step, extrapolated from the last two steps, and the time profile at
+ * the step's midpoint; with that forcing the linear law
+ *   tau kappa0' = -(kappa0 - kappa_in) + F(t),  F = (gamma1 l2, -gamma2 l1, 0)
+ * has the closed-form step (E = exp(-dt/tau), F linear with slope F'):
+ *   kappa0 <- kappa_in + (kappa0 - kappa_in) E + F(t) (1 - E) + F' (dt - tau (1 - E)),
+ * unconditionally stable, exact for light that changes linearly, second
+ * order in dt overall (the first step, with no history, is first order). */
+PHOTOROD_DEF pr_vec3 pr_light_direction(const pr_scene *sc)
+{
+    if (!sc) return pr_v3(0, 0, 0);
+    return pr_v3(PHOTOROD_COS(sc->psi1), PHOTOROD_SIN(sc->psi1) * PHOTOROD_COS(sc->psi2),
+                 PHOTOROD_SIN(sc->psi1) * PHOTOROD_SIN(sc->psi2));
+}
+
+PHOTOROD_DEF pr_real pr_light_factor(const pr_scene *sc, pr_real t, pr_real s)
+{
+    pr_real g = PHOTOROD_R(1), tau_on;
+    if (!sc || sc->light_model == PR_LIGHT_OFF) return PHOTOROD_R(0);
+    tau_on = t - sc->light_t_on;
+    if (tau_on < PHOTOROD_R(0)) return PHOTOROD_R(0);
+    if (sc->light_duration > PHOTOROD_R(0) && tau_on >= sc->light_duration) return PHOTOROD_R(0);
+    if (sc->light_ramp > PHOTOROD_R(0) && tau_on < sc->light_ramp) g = tau_on / sc->light_ramp;
+    if (sc->pulse_period > PHOTOROD_R(0)) {
+        pr_real ph = tau_on / sc->pulse_period;
+        ph -= (pr_real)(long)ph;
+        if (ph >= sc->pulse_duty) return PHOTOROD_R(0);
+    }
+    if (sc->spot_width > PHOTOROD_R(0) &&
+        PHOTOROD_FABS(s / sc->L - sc->spot_center) > PHOTOROD_R(0.5) * sc->spot_width)
+        return PHOTOROD_R(0);
+    return g;
+}
+
+PHOTOROD_DEF int pr_photo_gamma(const pr_sim *s, pr_real *gamma1, pr_real *gamma2)
+{
+    if (!s) return PR_ERR_ARG;
+    if (gamma1) *gamma1 = s->gamma1;
+    if (gamma2) *gamma2 = s->gamma2;
+    return PR_OK;
+}
+
+/* arc length of joint slot j: interior joints at j h, clamp half-joints at
+ * the middle of their half segment */
+static pr_real pr__joint_s(const pr_sim *s, int j)
+{
+    if (j == 0) return PHOTOROD_R(0.25) * s->h;
+    if (j == s->n) return s->sc.L - PHOTOROD_R(0.25) * s->h;
+    return (pr_real)j * s->h;
+}
+
+/* body frame at a joint: the geodesic midpoint of its two frames, which for
+ * unit quaternions in one hemisphere is their normalised sum */
+static pr_quat pr__joint_frame(pr_quat qa, pr_quat qb)
+{
+    pr_quat m;
+    pr_real sg = qa.w * qb.w + qa.x * qb.x + qa.y * qb.y + qa.z * qb.z < PHOTOROD_R(0) ? PHOTOROD_R(-1) : PHOTOROD_R(1);
+    m.w = qa.w + sg * qb.w; m.x = qa.x + sg * qb.x; m.y = qa.y + sg * qb.y; m.z = qa.z + sg * qb.z;
+    return pr_q_normalize(m);
+}
+
+/* full model, one quadrature point: tau n' = -n + alpha Lambda(y) (linear) or
+ * tau n' = alpha Lambda (1 - n) - n (saturating), Lambda(y) going linearly
+ * from L0 to L1 over the step (linear law, exact) or held at the mean
+ * (saturating law, exact for constant light) */
+static pr_real pr__cis_relax(const pr_sim *s, pr_real n, pr_real L0, pr_real L1, pr_real dt)
+{
+    pr_real a = s->sc.alpha, tau = s->sc.tau;
+    if (s->sc.kinetics == PR_KINETICS_LINEAR) {
+        pr_real E = PHOTOROD_EXP(-dt / tau), one_m_E = -PHOTOROD_EXPM1(-dt / tau);
+        return n * E + a * L0 * one_m_E + a * (L1 - L0) / dt * (dt - tau * one_m_E);
+    } else {
+        pr_real aL = a * PHOTOROD_R(0.5) * (L0 + L1), rate = (PHOTOROD_R(1) + aL) / tau;
+        pr_real neq = aL / (PHOTOROD_R(1) + aL);
+        return neq + (n - neq) * PHOTOROD_EXP(-rate * dt);
+    }
+}
+
+/* kappa0 from the cis fraction by quadrature:
+ * kappa0_1 = -(lambda/I1) int n y2 dA, kappa0_2 = (lambda/I2) int n y1 dA */
+static pr_vec3 pr__kappa0_from_cis(const pr_sim *s, const pr_real *n)
+{
+    pr_real m1 = PHOTOROD_R(0), m2 = PHOTOROD_R(0);
+    int k;
+    for (k = 0; k < s->npts; k++) { m1 += s->qw[k] * n[k] * s->qy2[k]; m2 += s->qw[k] * n[k] * s->qy1[k]; }
+    return pr_v3(-s->sc.lambda / s->I1 * m1, s->sc.lambda / s->I2 * m2, 0);
+}
+
+/* the explicit half of the splitting: kt (and nct) at t + dt from the
+ * committed state at t; lb_now gets the body light l(t) of each joint */
+static void pr__photo_predict(pr_sim *s, pr_real dt)
+{
+    const pr_scene *sc = &s->sc;
+    pr_vec3 eL = pr_light_direction(sc);
+    pr_real tmid = s->hd->t + PHOTOROD_R(0.5) * dt;
+    pr_real E = PHOTOROD_EXP(-dt / sc->tau), one_m_E = -PHOTOROD_EXPM1(-dt / sc->tau);
+    int j, k;
+    for (j = 0; j <= s->n; j++) {
+        pr_quat qa, qb, qj;
+        int ia, ib;
+        pr_real ell, g;
+        pr_vec3 l0, l1, eb;
+        if (sc->light_model == PR_LIGHT_OFF) { s->kt[j] = s->kappa0[j]; continue; }
+        if (!pr__joint_slot(s, s->q, s->hd->qc, j, &qa, &qb, &ia, &ib, &ell)) {
+            /* a free end: no joint, nothing to bend */
+            s->kt[j] = s->kappa0[j]; s->lb_now[j] = pr_v3(0, 0, 0);
+            continue;
+        }
+        qj = pr__joint_frame(qa, qb);
+        eb = pr_q_rotate_T(qj, eL);
+        g = pr_light_factor(sc, tmid, pr__joint_s(s, j)) * sc->intensity;
+        l0 = pr_v3(eb.x, eb.y, 0);                     /* per unit intensity */
+        l1 = l0;
+        if (s->hd->have_light && s->hd->dt_prev > PHOTOROD_R(0))
+            l1 = pr_v3_add(l0, pr_v3_scale(pr_v3_sub(l0, s->lb_prev[j]), dt / s->hd->dt_prev));
+        s->lb_now[j] = l0;
+        if (sc->light_model == PR_LIGHT_REDUCED) {
+            /* F = Gamma c Lambda with c = (e_L.d2, -e_L.d1, 0) */
+            pr_vec3 F0 = pr_v3(s->gamma1 * g * l0.y, -s->gamma2 * g * l0.x, 0);
+            pr_vec3 F1 = pr_v3(s->gamma1 * g * l1.y, -s->gamma2 * g * l1.x, 0);
+            pr_vec3 k = pr_v3_scale(s->kappa0[j], E);  /* kappa_in = 0 */
+            k = pr_v3_add(k, pr_v3_scale(F0, one_m_E));
+            k = pr_v3_add(k, pr_v3_scale(pr_v3_sub(F1, F0), (dt - sc->tau * one_m_E) / dt));
+            k.z = s->kappa0[j].z;
+            s->kt[j] = k;
+        } else {
+            pr_section sec = pr__scene_section(sc);
+            const pr_real *n0 = s->nc + (size_t)j * (size_t)s->npts;
+            pr_real *n1 = s->nct + (size_t)j * (size_t)s->npts;
+            for (k = 0; k < s->npts; k++) {
+                pr_real L0 = PHOTOROD_R(0), L1 = PHOTOROD_R(0);
+                pr_section_intensity(&sec, sc->depth, s->qy1[k], s->qy2[k], g * l0.x, g * l0.y, &L0);
+                pr_section_intensity(&sec, sc->depth, s->qy1[k], s->qy2[k], g * l1.x, g * l1.y, &L1);
+                n1[k] = pr__cis_relax(s, n0[k], L0, L1, dt);
+            }
+            s->kt[j] = pr__kappa0_from_cis(s, n1);
+            s->kt[j].z = s->kappa0[j].z;
+        }
+    }
+}
+
+/* accept the photochemistry of a step */
+static void pr__photo_commit(pr_sim *s)
+{
+    if (s->sc.light_model == PR_LIGHT_OFF) return;
+    memcpy(s->kappa0, s->kt, (size_t)(s->n + 1) * sizeof(pr_vec3));
+    memcpy(s->lb_prev, s->lb_now, (size_t)(s->n + 1) * sizeof(pr_vec3));
+    if (s->npts > 0) memcpy(s->nc, s->nct, (size_t)(s->n + 1) * (size_t)s->npts * sizeof(pr_real));
+    s->hd->have_light = 1;
+}
+
+PHOTOROD_DEF int pr_cis_points(const pr_sim *s) { return s ? s->npts : 0; }
+PHOTOROD_DEF int pr_cis_fraction(const pr_sim *s, int j, pr_real *nc)
+{
+    if (!s || !nc || j < 0 || j > s->n || s->npts == 0) return PR_ERR_ARG;
+    memcpy(nc, s->nc + (size_t)j * (size_t)s->npts, (size_t)s->npts * sizeof(pr_real));
+    return PR_OK;
+}
+
+/* ==== Newton on the banded system ========================================= */
+static void pr__trial_from_state(pr_sim *s)
+{
+    memcpy(s->xt, s->x, (size_t)(s->n + 1) * sizeof(pr_vec3));
+    memcpy(s->qt, s->q, (size_t)s->n * sizeof(pr_quat));
+    memcpy(s->lt, s->lam, (size_t)s->n * sizeof(pr_vec3));
+}
+
+/* apply the scaled Newton correction -r (r holds the solution of J d = r) */
+static int pr__apply_update(pr_sim *s, pr_real *step_out)
+{
+    int i, k;
+    pr_real step = PHOTOROD_R(0), rot = PHOTOROD_R(0), damp = PHOTOROD_R(1);
+    const pr_real rot_max = PHOTOROD_R(0.5); /* [rad] largest rotation per iteration */
+    for (k = 0; k < s->N; k++) {
+        pr_real a = PHOTOROD_FABS(s->r[k]);
+        if (!pr__finite(s->r[k])) return PR_ERR_NONFINITE;
+        if (a > step) step = a;
+    }
+    for (i = 0; i < s->n; i++)
+        for (k = 0; k < 3; k++) {
+            pr_real a = PHOTOROD_FABS(s->r[PHOTOROD__ITH(i) + k]);
+            if (a > rot) rot = a;
+        }
+    /* a guard for the first iterations of a large load step: never rotate a
+     * frame by more than rot_max at once (scaling keeps the direction) */
+    if (rot > rot_max) damp = rot_max / rot;
+    for (i = 0; i <= s->n; i++) {
+        const pr_real *d = s->r + PHOTOROD__IX(i);
+        s->xt[i] = pr_v3_sub(s->xt[i], pr_v3_scale(pr_v3(d[0], d[1], d[2]), damp * s->cX));
+    }
+    for (i = 0; i < s->n; i++) {
+        const pr_real *d = s->r + PHOTOROD__ITH(i), *l = s->r + PHOTOROD__ILA(i);
+        s->qt[i] = pr_q_update(s->qt[i], pr_v3(-damp * d[0], -damp * d[1], -damp * d[2]));
+        s->lt[i] = pr_v3_sub(s->lt[i], pr_v3_scale(pr_v3(l[0], l[1], l[2]), damp * s->cL));
+    }
+    *step_out = step * damp;
+    return damp < PHOTOROD_R(1) ? 1 : PR_OK;
+}
+
+/* The static null mode of a round rod between clamps on one axis a (see
+ * pr__assemble): nodes turn about a, each frame by a about the lab axis and
+ * back about its own tangent, the forces turn with the nodes. It exists when
+ * B1 = B2, no spontaneous bending, both clamps on the axis with tangents
+ * along it. Returns 1 and fills u (scaled unknowns) if so. */
+static int pr__null_mode(pr_sim *s, pr_real *u)
+{
+    pr_vec3 a = pr_v3_sub(s->xcu[1], s->xcu[0]), e3 = pr_v3(0, 0, 1);
+    pr_real na = pr_v3_norm(a);
+    int i, j, e;
+    if (!s->clamped[0] || !s->clamped[1] || s->B[0] != s->B[1] || !(na > PHOTOROD_R(0))) return 0;
+    a = pr_v3_scale(a, PHOTOROD_R(1) / na);
+    for (e = 0; e < 2; e++)
+        if (pr_v3_norm(pr_v3_cross(pr_q_rotate(s->qcu[e], e3), a)) > PHOTOROD_R(1e3) * PHOTOROD_EPS) return 0;
+    for (j = 0; j <= s->n; j++)
+        if (s->k0[j].x != PHOTOROD_R(0) || s->k0[j].y != PHOTOROD_R(0)) return 0;
+    for (i = 0; i <= s->n; i++) {
+        pr_vec3 dx = pr_v3_scale(pr_v3_cross(a, pr_v3_sub(s->xt[i], s->xcu[0])), PHOTOROD_R(1) / s->cX);
+        u[PHOTOROD__IX(i)] = dx.x; u[PHOTOROD__IX(i) + 1] = dx.y; u[PHOTOROD__IX(i) + 2] = dx.z;
+        if (i == s->n) break;
+        {
+            pr_vec3 th = pr_v3_sub(pr_q_rotate_T(s->qt[i], a), e3);
+            pr_vec3 dl = pr_v3_scale(pr_v3_cross(a, s->lt[i]), PHOTOROD_R(1) / s->cL);
+            u[PHOTOROD__ITH(i)] = th.x; u[PHOTOROD__ITH(i) + 1] = th.y; u[PHOTOROD__ITH(i) + 2] = th.z;
+            u[PHOTOROD__ILA(i)] = dl.x; u[PHOTOROD__ILA(i) + 1] = dl.y; u[PHOTOROD__ILA(i) + 2] = dl.z;
+        }
+    }
+    return 1;
+}
+
+/* remove the null-mode part of a static Newton step (r holds the step):
+ * rounding noise alone would move the solution along it */
+static void pr__project_out_null_mode(pr_sim *s)
+{
+    pr_real *u = s->ab; /* the factors are no longer needed: reuse their storage */
+    pr_real uu = PHOTOROD_R(0), ur = PHOTOROD_R(0);
+    int k;
+    if (!pr__null_mode(s, u)) return;
+    for (k = 0; k < s->N; k++) { uu += u[k] * u[k]; ur += u[k] * s->r[k]; }
+    if (uu > PHOTOROD_R(0))
+        for (k = 0; k < s->N; k++) s->r[k] -= ur / uu * u[k];
+}
+
+static int pr__newton(pr_sim *s, const pr__coef *c, int *iters)
+{
+    int it, rc;
+    pr_real step, last = PHOTOROD_R(0);
+    *iters = 0;
+    for (it = 0; it < s->sc.newton_max; it++) {
+        pr_real rmax[3], worst = PHOTOROD_R(0);
+        int k, noise;
+        pr__assemble(s, c, 1);
+        rmax[0] = rmax[1] = rmax[2] = PHOTOROD_R(0);
+        for (k = 0; k < s->N; k++) {
+            pr_real a = PHOTOROD_FABS(s->r[k]);
+            if (!pr__finite(a)) return PR_ERR_NONFINITE;
+            if (a > rmax[(k % 9) / 3]) rmax[(k % 9) / 3] = a;
+            if (a > worst) worst = a;
+        }
+        /* Converged at rounding level: each kind of row is a sum of terms no
+         * larger than rmag[kind], so a residual below eps rmag is certainly
+         * rounding noise; one below rtol rmag (a few eps: the bound is
+         * pessimistic) counts as noise once Newton stops reducing it. */
+        noise = 1;
+        for (k = 0; k < 3; k++)
+            if (rmax[k] > s->rtol * s->rmag[k]) noise = 0;
+        PHOTOROD_TRACE_NEWTON(it, worst, s->rmag[0] + s->rmag[1] + s->rmag[2], s->tol);
+        if (noise && it > 0 && worst > PHOTOROD_R(0.5) * last) return PR_OK;
+        for (k = 0; k < 3; k++)
+            if (rmax[k] > PHOTOROD_EPS * s->rmag[k]) noise = 0;
+        if (noise) return PR_OK;
+        last = worst;
+        /* threshold 0: the scaled system has legitimately tiny pivots (the
+         * tension behind a large inertia block); a truly singular one shows
+         * up as a step Newton cannot use */
+        rc = pr_band_factor_tol(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, PHOTOROD_R(0));
+        *iters = it + 1;
+        if (rc != PR_OK) return rc;
+        rc = pr_band_solve(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, s->r, s->N, 1);
+        if (rc != PR_OK) return rc;
+        if (!c->dynamic && s->F_imp == PHOTOROD_R(0)) pr__project_out_null_mode(s);
+        rc = pr__apply_update(s, &step);
+        PHOTOROD_TRACE_NEWTON(-1, step, PHOTOROD_R(0), s->tol);
+        if (rc < 0) return rc;
+        if (rc == PR_OK && step < s->tol) return PR_OK;
+    }
+    return PR_ERR_NEWTON;
+}
+
+/* the clamps at fraction f of the current pr_step: positions linear, frames
+ * along the geodesic qs exp(f log(qs* qe)) */
+static void pr__clamps_at(pr_sim *s, pr_real f)
+{
+    int e;
+    for (e = 0; e < 2; e++) {
+        pr_vec3 lg = pr_q_log(pr_q_mul(pr_q_conj(s->qcs[e]), s->qc_to[e]));
+        s->xcu[e] = pr_v3_add(s->xcs[e], pr_v3_scale(pr_v3_sub(s->xc_to[e], s->xcs[e]), f));
+        s->qcu[e] = pr_q_normalize(pr_q_mul(s->qcs[e], pr_q_exp(pr_v3_scale(lg, f))));
+    }
+}
+
+/* accept the Newton solution of a dynamic step: shift the history */
+static void pr__commit_dynamic(pr_sim *s, const pr__coef *c)
+{
+    int i;
+    for (i = 0; i <= s->n; i++) {
+        pr_vec3 vn = pr__new_velocity(s, c, i);
+        s->x1[i] = s->x[i]; s->v1[i] = s->v[i];
+        s->x[i] = s->xt[i]; s->v[i] = vn;
+        s->Fnc[i] = s->Fnew[i];
+    }
+    for (i = 0; i < s->n; i++) {
+        pr_vec3 wn = pr__new_omega(s, c, i);
+        s->q1[i] = s->q[i]; s->w1[i] = s->w[i];
+        s->q[i] = s->qt[i]; s->w[i] = wn;
+        s->lam[i] = s->lt[i];
+        s->Tnc[i] = s->Tnew[i];
+    }
+    s->hd->t += c->dt;
+    s->hd->dt_prev = c->dt;
+    s->hd->have_prev = 1;
+    s->hd->xc[0] = s->xcu[0]; s->hd->xc[1] = s->xcu[1];
+    s->hd->qc[0] = s->qcu[0]; s->hd->qc[1] = s->qcu[1];
+}
+
+/* accept a static solution: at rest, no history */
+static void pr__commit_static(pr_sim *s)
+{
+    int i;
+    for (i = 0; i <= s->n; i++) {
+        s->x[i] = s->x1[i] = s->xt[i];
+        s->v[i] = s->v1[i] = s->Fnc[i] = pr_v3(0, 0, 0);
+    }
+    for (i = 0; i < s->n; i++) {
+        s->q[i] = s->q1[i] = s->qt[i];
+        s->w[i] = s->w1[i] = pr_v3(0, 0, 0);
+        s->lam[i] = s->lt[i];
+        s->Tnc[i] = s->Tnew[i];
+    }
+    s->hd->have_prev = 0;
+    s->hd->xc[0] = s->xcu[0]; s->hd->xc[1] = s->xcu[1];
+    s->hd->qc[0] = s->qcu[0]; s->hd->qc[1] = s->qcu[1];
+}
+
+static int pr__state_finite(const pr_sim *s)
+{
+    int i;
+    for (i = 0; i <= s->n; i++)
+        if (!pr__v3_finite(s->x[i]) || !pr__v3_finite(s->v[i])) return 0;
+    for (i = 0; i < s->n; i++)
+        if (!pr__v3_finite(s->w[i]) || !pr__v3_finite(s->lam[i]) || !pr__finite(s->q[i].w) ||
+            !pr__finite(s->q[i].x) || !pr__finite(s->q[i].y) || !pr__finite(s->q[i].z))
+            return 0;
+    return 1;
+}
+
+/* one step from the committed state, clamps at fraction f1 of the pr_step */
+static int pr__try_step(pr_sim *s, pr_real dt, pr_real f1)
+{
+    pr__coef c = pr__coef_dynamic(s, dt);
+    int it, rc;
+    pr__clamps_at(s, f1);
+    pr__photo_predict(s, dt);
+    s->k0 = s->kt;
+    pr__trial_from_state(s);
+    rc = pr__newton(s, &c, &it);
+    s->st.newton_iters += it;
+    s->st.total_newton += it;
+    if (rc != PR_OK) { /* again with the tension regularised (a straight rod between clamps) */
+        s->use_creg = 1;
+        pr__trial_from_state(s);
+        rc = pr__newton(s, &c, &it);
+        s->use_creg = 0;
+        s->st.newton_iters += it;
+        s->st.total_newton += it;
+    }
+    s->k0 = s->kappa0;
+    if (rc != PR_OK) return rc;
+    pr__photo_commit(s); /* before the frames move on: lb_now is l(t) */
+    pr__commit_dynamic(s, &c);
+    s->st.total_steps++;
+    return pr__state_finite(s) ? PR_OK : PR_ERR_NONFINITE;
+}
+
+/* advance from fraction f0 to f1 of the pr_step (length T): try in one go,
+ * else in two halves, down to scene.substep_max halvings */
+static int pr__advance(pr_sim *s, pr_real T, pr_real f0, pr_real f1, int depth)
+{
+    int rc;
+    unsigned char *save = 0;
+    (void)save;
+    rc = pr__try_step(s, T * (f1 - f0), f1);
+    if (rc == PR_OK) { s->st.substeps++; return PR_OK; }
+    if (depth >= s->sc.substep_max) return rc;
+    if (depth == 0) s->st.total_substeps++;
+    rc = pr__advance(s, T, f0, PHOTOROD_R(0.5) * (f0 + f1), depth + 1);
+    if (rc != PR_OK) return rc;
+    return pr__advance(s, T, PHOTOROD_R(0.5) * (f0 + f1), f1, depth + 1);
+}
+
+static int pr__fail(pr_sim *s, int rc, const char *detail)
+{
+    if (s) { s->err = rc; s->detail = detail; }
+    return rc;
+}
+
+PHOTOROD_DEF int pr_step(pr_sim *s, pr_real dt)
+{
+    int rc, e;
+    if (!s) return PR_ERR_ARG;
+    if (!pr__finite(dt) || !(dt > PHOTOROD_R(0))) return pr__fail(s, PR_ERR_DT, "pr_step: dt");
+    s->st.newton_iters = 0;
+    s->st.substeps = 0;
+    memcpy(s->backup, s->state, s->state_bytes);
+    for (e = 0; e < 2; e++) { s->xcs[e] = s->hd->xc[e]; s->qcs[e] = s->hd->qc[e]; }
+    rc = pr__advance(s, dt, PHOTOROD_R(0), PHOTOROD_R(1), 0);
+    if (rc != PR_OK) {
+        memcpy(s->state, s->backup, s->state_bytes);
+        return pr__fail(s, rc, "pr_step: Newton failed at the smallest sub-step");
+    }
+    s->err = PR_OK;
+    return PR_OK;
+}
+
+/* static equilibrium with the clamps where they are now */
+static int pr__static_solve(pr_sim *s, int *iters)
+{
+    pr__coef c = pr__coef_static();
+    int rc, more;
+    pr__trial_from_state(s);
+    rc = pr__newton(s, &c, iters);
+    if (rc != PR_OK) { /* again with the tension regularised (a straight rod between clamps) */
+        s->use_creg = 1;
+        pr__trial_from_state(s);
+        rc = pr__newton(s, &c, &more);
+        s->use_creg = 0;
+        *iters += more;
+    }
+    s->st.newton_iters += *iters;
+    s->st.total_newton += *iters;
+    if (rc != PR_OK) return rc;
+    pr__commit_static(s);
+    return pr__state_finite(s) ? PR_OK : PR_ERR_NONFINITE;
+}
+
+PHOTOROD_DEF int pr_equilibrium(pr_sim *s)
+{
+    int rc, it, e;
+    if (!s) return PR_ERR_ARG;
+    if (s->sc.bc == PR_BC_FREE_FREE) return pr__fail(s, PR_ERR_BC, "pr_equilibrium: a free-free rod has no equilibrium");
+    s->st.newton_iters = 0;
+    memcpy(s->backup, s->state, s->state_bytes);
+    for (e = 0; e < 2; e++) { s->xcu[e] = s->xc_to[e]; s->qcu[e] = s->qc_to[e]; }
+    rc = pr__static_solve(s, &it);
+    if (rc != PR_OK) {
+        memcpy(s->state, s->backup, s->state_bytes);
+        return pr__fail(s, rc, "pr_equilibrium: Newton failed");
+    }
+    s->err = PR_OK;
+    return PR_OK;
+}
+
+/* A start off the straight line for the continuation: the first clamped
+ * buckling mode w = A (1 - cos(2 pi s / L)) / 2 toward +Y, with the amplitude
+ * A = (2/pi) sqrt(L Delta) that shortens it by Delta = p (1 - Lb) L to first
+ * order; the nodes follow from the tangents, so the constraints hold. (From
+ * the exactly straight rod Newton cannot shorten it: the shortening is of
+ * second order in the deflection.) */
+static void pr__buckled_guess(pr_sim *s, pr_real p)
+{
+    pr_real Delta = p * (PHOTOROD_R(1) - s->sc.Lb) * s->sc.L, A, k = PHOTOROD_R(2) * PHOTOROD_PI / s->sc.L;
+    int i;
+    if (!(Delta > PHOTOROD_R(0))) return;
+    A = PHOTOROD_R(2) / PHOTOROD_PI * PHOTOROD_SQRT(s->sc.L * Delta);
+    for (i = 0; i < s->n; i++) {
+        pr_real sm = ((pr_real)i + PHOTOROD_R(0.5)) * s->h;
+        pr_real ang = PHOTOROD_ATAN2(PHOTOROD_R(0.5) * A * k * PHOTOROD_SIN(k * sm), PHOTOROD_R(1));
+        s->q[i] = s->q1[i] = pr_q_mul(pr_q_axis_angle(pr_v3(0, 0, 1), ang), pr__q_reference());
+        s->x[i + 1] = s->x1[i + 1] = pr_v3_add(s->x[i], pr_v3_scale(pr_q_rotate(s->q[i], pr_v3(0, 0, 1)), s->h));
+    }
+}
+
+/* Pre-stress, PHYSICS.md section 5: parameter p from 0 to 1 moves the s = L
+ * clamp to (L (1 - p (1 - Lb)), 0, 0) and turns it by p phi about +X; a load
+ * 1e-3 of the Euler load at the middle node, along +Y, picks the +Y branch and
+ * is removed for the final solve. Steps grow when Newton is fast and halve
+ * when it fails. */
+PHOTOROD_DEF int pr_prestress(pr_sim *s)
+{
+    pr_real p = PHOTOROD_R(0), dp = PHOTOROD_R(1) / PHOTOROD_R(16), dp_max = PHOTOROD_R(0.25), Bmin, scale;
+    int rc = PR_OK, it, i;
+    if (!s) return PR_ERR_ARG;
+    if (s->sc.bc != PR_BC_CLAMPED_CLAMPED) return pr__fail(s, PR_ERR_BC, "pr_prestress: needs bc clamped-clamped");
+    pr__set_straight(s);
+    pr__buckled_guess(s, PHOTOROD_R(1) / PHOTOROD_R(16));
+    s->st.newton_iters = 0;
+    Bmin = s->B[0] < s->B[1] ? s->B[0] : s->B[1];
+    /* the imperfection load; none for Lb = 1, where an inextensible rod
+     * between the clamps cannot deflect and would need infinite tension */
+    s->F_imp = s->sc.Lb < PHOTOROD_R(1)
+                   ? PHOTOROD_R(1e-3) * PHOTOROD_R(4) * PHOTOROD_PI * PHOTOROD_PI * Bmin / (s->sc.L * s->sc.L)
+                   : PHOTOROD_R(0);
+    /* at most 30 degrees of end rotation per load step: each joint must
+     * follow the clamp continuously (a quaternion does not tell a turn by
+     * 2 pi from none) */
+    if (PHOTOROD_FABS(s->sc.phi) * dp_max > PHOTOROD_PI / PHOTOROD_R(6))
+        dp_max = PHOTOROD_PI / PHOTOROD_R(6) / PHOTOROD_FABS(s->sc.phi);
+    if (dp > dp_max) dp = dp_max;
+    s->xcu[0] = s->hd->xc[0]; s->qcu[0] = s->hd->qc[0];
+    while (p < PHOTOROD_R(1)) {
+        pr_real pn = p + dp > PHOTOROD_R(1) ? PHOTOROD_R(1) : p + dp;
+        pr_real xend = s->sc.L * (PHOTOROD_R(1) - pn * (PHOTOROD_R(1) - s->sc.Lb));
+        s->xcu[1] = pr_v3(xend, 0, 0);
+        s->qcu[1] = pr_q_mul(pr_q_axis_angle(pr_v3(1, 0, 0), pn * s->sc.phi), pr__q_reference());
+        /* predictor: shrink the current shape along X to the new end */
+        memcpy(s->backup, s->state, s->state_bytes);
+        scale = xend / s->hd->xc[1].x;
+        for (i = 0; i <= s->n; i++) s->x[i].x *= scale;
+        rc = pr__static_solve(s, &it);
+        if (rc == PR_OK) {
+            p = pn;
+            if (it <= 6) dp = dp * PHOTOROD_R(1.5) > dp_max ? dp_max : dp * PHOTOROD_R(1.5);
+        } else {
+            memcpy(s->state, s->backup, s->state_bytes);
+            dp *= PHOTOROD_R(0.5);
+            if (dp < PHOTOROD_R(1e-5)) break;
+        }
+    }
+    s->F_imp = PHOTOROD_R(0);
+    if (rc == PR_OK) rc = pr__static_solve(s, &it);
+    if (rc != PR_OK) {
+        pr__set_straight(s);
+        return pr__fail(s, rc, "pr_prestress: continuation failed");
+    }
+    s->xc_to[0] = s->hd->xc[0]; s->xc_to[1] = s->hd->xc[1];
+    s->qc_to[0] = s->hd->qc[0]; s->qc_to[1] = s->hd->qc[1];
+    s->hd->t = PHOTOROD_R(0);
+    s->err = PR_OK;
+    return PR_OK;
+}
+
+/* ==== accessors ============================================================ */
+PHOTOROD_DEF pr_real pr_time(const pr_sim *s) { return s ? s->hd->t : PHOTOROD_R(0); }
+PHOTOROD_DEF int pr_segments(const pr_sim *s) { return s ? s->n : 0; }
+PHOTOROD_DEF const pr_scene *pr_sim_scene(const pr_sim *s) { return s ? &s->sc : 0; }
+
+static void pr__v3_out(const pr_vec3 *v, int count, pr_real *out)
+{
+    int i;
+    for (i = 0; i < count; i++) { out[3 * i] = v[i].x; out[3 * i + 1] = v[i].y; out[3 * i + 2] = v[i].z; }
+}
+PHOTOROD_DEF int pr_nodes(const pr_sim *s, pr_real *xyz)
+{
+    if (!s || !xyz) return PR_ERR_ARG;
+    pr__v3_out(s->x, s->n + 1, xyz);
+    return PR_OK;
+}
+PHOTOROD_DEF int pr_velocities(const pr_sim *s, pr_real *v)
+{
+    if (!s || !v) return PR_ERR_ARG;
+    pr__v3_out(s->v, s->n + 1, v);
+    return PR_OK;
+}
+PHOTOROD_DEF int pr_angular_velocities(const pr_sim *s, pr_real *w)
+{
+    if (!s || !w) return PR_ERR_ARG;
+    pr__v3_out(s->w, s->n, w);
+    return PR_OK;
+}
+PHOTOROD_DEF int pr_frames(const pr_sim *s, pr_quat *q)
+{
+    if (!s || !q) return PR_ERR_ARG;
+    memcpy(q, s->q, (size_t)s->n * sizeof(pr_quat));
+    return PR_OK;
+}
+PHOTOROD_DEF int pr_internal_forces(const pr_sim *s, pr_vec3 *f)
+{
+    if (!s || !f) return PR_ERR_ARG;
+    memcpy(f, s->lam, (size_t)s->n * sizeof(pr_vec3));
+    return PR_OK;
+}
+PHOTOROD_DEF int pr_curvatures(const pr_sim *s, pr_vec3 *kappa, pr_vec3 *kappa0)
+{
+    int j;
+    if (!s) return PR_ERR_ARG;
+    for (j = 0; j <= s->n; j++) {
+        pr_quat qa, qb;
+        int ia, ib;
+        pr_real ell;
+        pr__joint jt;
+        if (kappa0) kappa0[j] = s->kappa0[j];
+        if (!kappa) continue;
+        if (!pr__joint_slot(s, s->q, s->hd->qc, j, &qa, &qb, &ia, &ib, &ell)) { kappa[j] = pr_v3(0, 0, 0); continue; }
+        pr__joint_eval(s, qa, qb, ell, s->kappa0[j], 0, &jt);
+        kappa[j] = jt.kappa;
+    }
+    return PR_OK;
+}
+PHOTOROD_DEF int pr_set_kappa0(pr_sim *s, const pr_vec3 *k0)
+{
+    int j;
+    if (!s || !k0) return PR_ERR_ARG;
+    for (j = 0; j <= s->n; j++)
+        if (!pr__v3_finite(k0[j])) return pr__fail(s, PR_ERR_VALUE, "pr_set_kappa0: not finite");
+    memcpy(s->kappa0, k0, (size_t)(s->n + 1) * sizeof(pr_vec3));
+    return PR_OK;
+}
+PHOTOROD_DEF int pr_end_reactions(const pr_sim *s, pr_vec3 *F0, pr_vec3 *M0, pr_vec3 *FL, pr_vec3 *ML)
+{
+    int n;
+    if (!s) return PR_ERR_ARG;
+    n = s->n;
+    /* node balance: clamp force = -(internal force + drag share) */
+    if (F0) *F0 = s->clamped[0] ? pr_v3_scale(pr_v3_add(s->lam[0], s->Fnc[0]), -1) : pr_v3(0, 0, 0);
+    if (FL) *FL = s->clamped[1] ? pr_v3_sub(s->lam[n - 1], s->Fnc[n]) : pr_v3(0, 0, 0);
+    if (M0) {
+        pr__joint jt;
+        *M0 = pr_v3(0, 0, 0);
+        if (s->clamped[0]) {
+            pr__joint_eval(s, s->hd->qc[0], s->q[0], PHOTOROD_R(0.5) * s->h, s->kappa0[0], 0, &jt);
+            *M0 = pr_q_rotate(s->q[0], jt.Tb);
+        }
+    }
+    if (ML) {
+        pr__joint jt;
+        *ML = pr_v3(0, 0, 0);
+        if (s->clamped[1]) {
+            pr__joint_eval(s, s->q[n - 1], s->hd->qc[1], PHOTOROD_R(0.5) * s->h, s->kappa0[n], 0, &jt);
+            *ML = pr_q_rotate(s->q[n - 1], jt.Ta);
+        }
+    }
+    return PR_OK;
+}
+PHOTOROD_DEF int pr_set_clamp(pr_sim *s, int end, pr_vec3 pos, pr_quat q)
+{
+    if (!s || end < 0 || end > 1) return PR_ERR_ARG;
+    if (!pr__v3_finite(pos) || !pr__finite(q.w) || !pr__finite(q.x) || !pr__finite(q.y) || !pr__finite(q.z) ||
+        !(pr_q_norm(q) > PHOTOROD_R(0)))
+        return pr__fail(s, PR_ERR_VALUE, "pr_set_clamp: position or frame not finite");
+    s->xc_to[end] = pos;
+    s->qc_to[end] = pr_q_normalize(q);
+    return PR_OK;
+}
+PHOTOROD_DEF int pr_energies(const pr_sim *s, pr_real *elastic, pr_real *kin_t, pr_real *kin_r)
+{
+    int i, j;
+    pr_real V = 0, T = 0, W = 0;
+    if (!s) return PR_ERR_ARG;
+    for (j = 0; j <= s->n; j++) {
+        pr_quat qa, qb;
+        int ia, ib;
+        pr_real ell;
+        pr__joint jt;
+        if (!pr__joint_slot(s, s->q, s->hd->qc, j, &qa, &qb, &ia, &ib, &ell)) continue;
+        pr__joint_eval(s, qa, qb, ell, s->kappa0[j], 0, &jt);
+        V += jt.energy;
+    }
+    /* the kinetic energy the model carries: none for the inertia it leaves out */
+    for (i = 0; i <= s->n; i++) T += PHOTOROD_R(0.5) * pr__node_mass(s, i) * pr_v3_dot(s->v[i], s->v[i]);
+    for (i = 0; i < s->n; i++) {
+        pr_real Jd[3];
+        Jd[0] = s->jline[0] * s->h; Jd[1] = s->jline[1] * s->h; Jd[2] = s->jline[2] * s->h;
+        W += PHOTOROD_R(0.5) * pr_v3_dot(s->w[i], pr__v3_mulc(s->w[i], Jd));
+    }
+    if (elastic) *elastic = V;
+    if (kin_t) *kin_t = T;
+    if (kin_r) *kin_r = W;
+    return PR_OK;
+}
+PHOTOROD_DEF int pr_set_state(pr_sim *s, const pr_real *xyz, const pr_quat *q, const pr_real *v, const pr_real *w)
+{
+    int i;
+    if (!s || !xyz || !q) return PR_ERR_ARG;
+    for (i = 0; i < 3 * (s->n + 1); i++)
+        if (!pr__finite(xyz[i]) || (v && !pr__finite(v[i]))) return pr__fail(s, PR_ERR_VALUE, "pr_set_state: not finite");
+    for (i = 0; i < s->n; i++)
+        if (!pr__finite(q[i].w) || !pr__finite(q[i].x) || !pr__finite(q[i].y) || !pr__finite(q[i].z) ||
+            !(pr_q_norm(q[i]) > PHOTOROD_R(0)) || (w && (!pr__finite(w[3 * i]) || !pr__finite(w[3 * i + 1]) ||
+                                                      !pr__finite(w[3 * i + 2]))))
+            return pr__fail(s, PR_ERR_VALUE, "pr_set_state: not finite");
+    for (i = 0; i <= s->n; i++) {
+        s->x[i] = s->x1[i] = pr_v3(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+        s->v[i] = s->v1[i] = v ? pr_v3(v[3 * i], v[3 * i + 1], v[3 * i + 2]) : pr_v3(0, 0, 0);
+        s->Fnc[i] = pr_v3(0, 0, 0);
+    }
+    for (i = 0; i < s->n; i++) {
+        s->q[i] = s->q1[i] = pr_q_normalize(q[i]);
+        s->w[i] = s->w1[i] = w ? pr_v3(w[3 * i], w[3 * i + 1], w[3 * i + 2]) : pr_v3(0, 0, 0);
+    }
+    /* forces at the new state, for the trapezoidal part of the next step */
+    {
+        pr__coef c = pr__coef_static();
+        int e;
+        for (e = 0; e < 2; e++) { s->xcu[e] = s->hd->xc[e]; s->qcu[e] = s->hd->qc[e]; }
+        pr__trial_from_state(s);
+        pr__assemble(s, &c, 0);
+        memcpy(s->Tnc, s->Tnew, (size_t)s->n * sizeof(pr_vec3));
+    }
+    s->hd->have_prev = 0;
+    return PR_OK;
+}
+PHOTOROD_DEF int pr_get_stats(const pr_sim *s, pr_stats *st)
+{
+    if (!s || !st) return PR_ERR_ARG;
+    *st = s->st;
+    return PR_OK;
+}
+PHOTOROD_DEF int pr_last_error(const pr_sim *s, const char **detail)
+{
+    if (!s) return PR_ERR_ARG;
+    if (detail) *detail = s->detail ? s->detail : "";
+    return s->err;
+}
+#endif /* PHOTOROD_IMPLEMENTATION_DONE */
+#endif /* PHOTOROD_IMPLEMENTATION */
+
+/*
+ * LICENSE (MIT)
+ * Copyright (c) 2026 the photorod authors
+ * Permission is hereby granted, free of charge, to any person obtaining a copy
+ * of this software and associated documentation files (the "Software"), to
+ * deal in the Software without restriction, including without limitation the
+ * rights to use, copy, modify, merge, publish, distribute, sublicense, and/or
+ * sell copies of the Software, and to permit persons to whom the Software is
+ * furnished to do so, subject to the following conditions: the above
+ * copyright notice and this permission notice shall be included in all
+ * copies or substantial portions of the Software. THE SOFTWARE IS PROVIDED
+ * "AS IS", WITHOUT WARRANTY OF ANY KIND, EXPRESS OR IMPLIED.
+ */
