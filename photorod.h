@@ -546,6 +546,62 @@ PHOTOROD_DEF int pr_cis_fraction(const pr_sim *sim, int j, pr_real *nc);
 
 /* last error of this sim and a short static text naming its cause */
 PHOTOROD_DEF int pr_last_error(const pr_sim *sim, const char **detail);
+
+/* ---- motion analysis (PHYSICS.md section 7) --------------------------------
+ * A tracker the caller feeds after every step. It follows one node (the
+ * midpoint by default): its whirl angle about X, atan2(z, y), unwrapped; its
+ * radial distance sqrt(y^2 + z^2); upward crossings of y through its running
+ * mean; full turns of the angle; the largest node speed. After t_transient
+ * it keeps the times of those events (the last PR_MOTION_EVENTS of each) and,
+ * if given, the running integral of a vector quantity (the propulsive force,
+ * say) at each event, so averages over whole periods need no storage of the
+ * series. pr_motion_result classifies the motion and measures its frequency. */
+enum {
+    PR_MOTION_UNKNOWN = 0,     /* too short a run to tell */
+    PR_MOTION_STATIONARY = 1,  /* photo-stationary: the motion has died out */
+    PR_MOTION_FLAPPING = 2,    /* planar oscillation through the axis, no net turn */
+    PR_MOTION_WHIRLING = 3,    /* monotonic turning about X at a nearly fixed radius */
+    PR_MOTION_COUPLED = 4,     /* turning while the radius swings by more than 10% */
+    PR_MOTION_IRREGULAR = 5    /* moving, but neither periodic turning nor flapping */
+};
+#define PR_MOTION_EVENTS 64
+typedef struct pr_motion_events {
+    int count;                         /* events recorded (may exceed the ring) */
+    pr_real t[PR_MOTION_EVENTS];       /* [s] event times, ring buffer */
+    pr_vec3 integral[PR_MOTION_EVENTS];/* running integral of the quantity at each */
+} pr_motion_events;
+typedef struct pr_motion {
+    int node;                 /* tracked node, n/2 */
+    pr_real t_transient;      /* [s] events before this time are ignored */
+    pr_real speed_tol;        /* [m/s] below this largest node speed it is at rest */
+    /* running state */
+    int started;
+    pr_real t, angle, y_prev, y_mean_sum, y_mean_t, turns_at_transient, angle_last_turn;
+    pr_real r_min, r_max, speed_last;
+    pr_vec3 p_prev, integral, q_prev;
+    pr_motion_events turns;   /* full turns of the whirl angle (either sense) */
+    pr_motion_events flaps;   /* upward crossings of y through its mean */
+} pr_motion;
+typedef struct pr_motion_result {
+    int motion;               /* PR_MOTION_* */
+    pr_real frequency;        /* [Hz] 1 / mean period over whole periods */
+    pr_real frequency_spread; /* [Hz] standard deviation of 1/period over them */
+    int periods;              /* whole periods measured */
+    pr_real t_first, t_last;  /* [s] the window of those periods */
+    pr_vec3 mean_quantity;    /* average of the integrated quantity over the window */
+    pr_real whirl_turns;      /* net turns of the tracked node about X after t_transient
+                                 (sign: right-handed about +X) */
+    pr_real radius_min, radius_max; /* [m] of the tracked node after t_transient */
+    pr_real speed_end;        /* [m/s] largest node speed at the last update */
+} pr_motion_result;
+/* start tracking node (-1: the midpoint) of sim; events count after t_transient */
+PHOTOROD_DEF int pr_motion_init(pr_motion *m, const pr_sim *sim, int node, pr_real t_transient);
+/* feed the state after a step; quantity (may be NULL) is integrated in time */
+PHOTOROD_DEF int pr_motion_update(pr_motion *m, const pr_sim *sim, const pr_vec3 *quantity);
+PHOTOROD_DEF int pr_motion_get(const pr_motion *m, pr_motion_result *res);
+PHOTOROD_DEF const char *pr_motion_name(int motion);
+/* radial distance sqrt(y^2 + z^2) of every node from the X axis, n+1 values */
+PHOTOROD_DEF int pr_radial_distance(const pr_sim *sim, pr_real *r);
 #endif /* PHOTOROD_H */
 
 #ifdef PHOTOROD_IMPLEMENTATION
@@ -3158,6 +3214,167 @@ PHOTOROD_DEF int pr_last_error(const pr_sim *s, const char **detail)
     if (!s) return PR_ERR_ARG;
     if (detail) *detail = s->detail ? s->detail : "";
     return s->err;
+}
+
+/* ==== motion analysis (PHYSICS.md section 7) ============================== */
+PHOTOROD_DEF const char *pr_motion_name(int motion)
+{
+    switch (motion) {
+    case PR_MOTION_STATIONARY: return "photo-stationary";
+    case PR_MOTION_FLAPPING: return "flapping";
+    case PR_MOTION_WHIRLING: return "whirling";
+    case PR_MOTION_COUPLED: return "coupled-flapping-whirling";
+    case PR_MOTION_IRREGULAR: return "irregular";
+    default: return "unknown";
+    }
+}
+
+PHOTOROD_DEF int pr_radial_distance(const pr_sim *s, pr_real *r)
+{
+    int i;
+    if (!s || !r) return PR_ERR_ARG;
+    for (i = 0; i <= s->n; i++) r[i] = PHOTOROD_SQRT(s->x[i].y * s->x[i].y + s->x[i].z * s->x[i].z);
+    return PR_OK;
+}
+
+PHOTOROD_DEF int pr_motion_init(pr_motion *m, const pr_sim *s, int node, pr_real t_transient)
+{
+    if (!m || !s || node > s->n || !pr__finite(t_transient)) return PR_ERR_ARG;
+    memset(m, 0, sizeof *m);
+    m->node = node < 0 ? s->n / 2 : node;
+    m->t_transient = t_transient;
+    /* at rest: slower than a thousandth of L per tau */
+    m->speed_tol = PHOTOROD_R(1e-3) * s->sc.L / s->sc.tau;
+    return PR_OK;
+}
+
+static void pr__motion_event(pr_motion_events *e, pr_real t, pr_vec3 integral)
+{
+    int k = e->count % PR_MOTION_EVENTS;
+    e->t[k] = t;
+    e->integral[k] = integral;
+    e->count++;
+}
+
+PHOTOROD_DEF int pr_motion_update(pr_motion *m, const pr_sim *s, const pr_vec3 *quantity)
+{
+    pr_vec3 p;
+    pr_real t, r, a_prev, da, speed = PHOTOROD_R(0), ymean;
+    int i;
+    if (!m || !s || m->node > s->n) return PR_ERR_ARG;
+    p = s->x[m->node];
+    t = s->hd->t;
+    for (i = 0; i <= s->n; i++) {
+        pr_real v = pr_v3_norm(s->v[i]);
+        if (v > speed) speed = v;
+    }
+    m->speed_last = speed;
+    r = PHOTOROD_SQRT(p.y * p.y + p.z * p.z);
+    if (!m->started) {
+        m->started = 1;
+        m->t = t; m->p_prev = p; m->y_prev = p.y;
+        if (quantity) m->q_prev = *quantity;
+        m->r_min = m->r_max = r;
+        return PR_OK;
+    }
+    /* the turn between the two radial vectors, in (-pi, pi] */
+    da = PHOTOROD_ATAN2(m->p_prev.y * p.z - m->p_prev.z * p.y, m->p_prev.y * p.y + m->p_prev.z * p.z);
+    a_prev = m->angle;
+    m->angle += da;
+    /* trapezoidal integral of the quantity */
+    if (quantity) {
+        m->integral = pr_v3_add(m->integral, pr_v3_scale(pr_v3_add(*quantity, m->q_prev), PHOTOROD_R(0.5) * (t - m->t)));
+        m->q_prev = *quantity;
+    }
+    /* running mean of y (time-weighted) */
+    m->y_mean_sum += PHOTOROD_R(0.5) * (p.y + m->p_prev.y) * (t - m->t);
+    m->y_mean_t += t - m->t;
+    ymean = m->y_mean_t > PHOTOROD_R(0) ? m->y_mean_sum / m->y_mean_t : PHOTOROD_R(0);
+    if (t >= m->t_transient) {
+        pr_real turn = PHOTOROD_R(2) * PHOTOROD_PI;
+        if (m->turns.count == 0 && m->flaps.count == 0 && m->r_min == m->r_max) {
+            m->turns_at_transient = m->angle;
+            m->angle_last_turn = m->angle;
+            m->r_min = m->r_max = r;
+        }
+        if (r < m->r_min) m->r_min = r;
+        if (r > m->r_max) m->r_max = r;
+        /* a full turn in either sense since the last one */
+        if (PHOTOROD_FABS(m->angle - m->angle_last_turn) >= turn) {
+            pr_real sgn = m->angle > m->angle_last_turn ? PHOTOROD_R(1) : PHOTOROD_R(-1);
+            pr_real target = m->angle_last_turn + sgn * turn;
+            pr_real f = (target - a_prev) / (m->angle - a_prev);
+            pr__motion_event(&m->turns, m->t + f * (t - m->t), m->integral);
+            m->angle_last_turn = target;
+        }
+        /* y crossing its mean upward */
+        if (m->y_prev < ymean && p.y >= ymean) {
+            pr_real f = (ymean - m->y_prev) / (p.y - m->y_prev);
+            pr__motion_event(&m->flaps, m->t + f * (t - m->t), m->integral);
+        }
+    } else {
+        m->turns_at_transient = m->angle;
+        m->angle_last_turn = m->angle;
+        m->r_min = m->r_max = r;
+    }
+    m->y_prev = p.y;
+    m->p_prev = p;
+    m->t = t;
+    return PR_OK;
+}
+
+/* frequency and its spread from the recorded events (whole periods) */
+static int pr__motion_periods(const pr_motion_events *e, pr_motion_result *res)
+{
+    int n = e->count < PR_MOTION_EVENTS ? e->count : PR_MOTION_EVENTS, k, first = e->count - n;
+    pr_real sum = PHOTOROD_R(0), sum2 = PHOTOROD_R(0), t0, t1, mean;
+    if (n < 2) return 0;
+    for (k = 1; k < n; k++) {
+        pr_real a = e->t[(first + k - 1) % PR_MOTION_EVENTS], b = e->t[(first + k) % PR_MOTION_EVENTS];
+        pr_real f = PHOTOROD_R(1) / (b - a);
+        sum += f; sum2 += f * f;
+    }
+    t0 = e->t[first % PR_MOTION_EVENTS];
+    t1 = e->t[(first + n - 1) % PR_MOTION_EVENTS];
+    res->periods = n - 1;
+    res->t_first = t0; res->t_last = t1;
+    res->frequency = (pr_real)(n - 1) / (t1 - t0);
+    mean = sum / (pr_real)(n - 1);
+    res->frequency_spread = PHOTOROD_SQRT(PHOTOROD_FABS(sum2 / (pr_real)(n - 1) - mean * mean));
+    res->mean_quantity = pr_v3_scale(pr_v3_sub(e->integral[(first + n - 1) % PR_MOTION_EVENTS],
+                                               e->integral[first % PR_MOTION_EVENTS]), PHOTOROD_R(1) / (t1 - t0));
+    return 1;
+}
+
+/* Classification: at rest if the fastest node is slower than speed_tol;
+ * turning if at least two full turns after the transient, then whirling when
+ * the radius holds within 10% (coupled flapping-whirling otherwise); flapping
+ * if y crosses its mean periodically with less than half a turn net;
+ * irregular if moving otherwise, or if the periods spread by more than 10%. */
+PHOTOROD_DEF int pr_motion_get(const pr_motion *m, pr_motion_result *res)
+{
+    pr_real turns;
+    if (!m || !res) return PR_ERR_ARG;
+    memset(res, 0, sizeof *res);
+    turns = (m->angle - m->turns_at_transient) / (PHOTOROD_R(2) * PHOTOROD_PI);
+    res->whirl_turns = turns;
+    res->radius_min = m->r_min;
+    res->radius_max = m->r_max;
+    res->speed_end = m->speed_last;
+    res->motion = PR_MOTION_UNKNOWN;
+    if (!m->started || m->t < m->t_transient) return PR_OK;
+    if (m->speed_last < m->speed_tol) { res->motion = PR_MOTION_STATIONARY; return PR_OK; }
+    if (PHOTOROD_FABS(turns) >= PHOTOROD_R(2) && pr__motion_periods(&m->turns, res)) {
+        res->motion = (m->r_max - m->r_min) <= PHOTOROD_R(0.1) * m->r_max ? PR_MOTION_WHIRLING : PR_MOTION_COUPLED;
+    } else if (PHOTOROD_FABS(turns) < PHOTOROD_R(0.5) && m->flaps.count >= 3 && pr__motion_periods(&m->flaps, res)) {
+        res->motion = PR_MOTION_FLAPPING;
+    } else {
+        if (!pr__motion_periods(&m->flaps, res)) pr__motion_periods(&m->turns, res);
+        res->motion = PR_MOTION_IRREGULAR;
+        return PR_OK;
+    }
+    if (res->frequency_spread > PHOTOROD_R(0.1) * res->frequency) res->motion = PR_MOTION_IRREGULAR;
+    return PR_OK;
 }
 #endif /* PHOTOROD_IMPLEMENTATION_DONE */
 #endif /* PHOTOROD_IMPLEMENTATION */

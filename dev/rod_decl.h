@@ -167,3 +167,59 @@ PHOTOROD_DEF int pr_cis_fraction(const pr_sim *sim, int j, pr_real *nc);
 
 /* last error of this sim and a short static text naming its cause */
 PHOTOROD_DEF int pr_last_error(const pr_sim *sim, const char **detail);
+
+/* ---- motion analysis (PHYSICS.md section 7) --------------------------------
+ * A tracker the caller feeds after every step. It follows one node (the
+ * midpoint by default): its whirl angle about X, atan2(z, y), unwrapped; its
+ * radial distance sqrt(y^2 + z^2); upward crossings of y through its running
+ * mean; full turns of the angle; the largest node speed. After t_transient
+ * it keeps the times of those events (the last PR_MOTION_EVENTS of each) and,
+ * if given, the running integral of a vector quantity (the propulsive force,
+ * say) at each event, so averages over whole periods need no storage of the
+ * series. pr_motion_result classifies the motion and measures its frequency. */
+enum {
+    PR_MOTION_UNKNOWN = 0,     /* too short a run to tell */
+    PR_MOTION_STATIONARY = 1,  /* photo-stationary: the motion has died out */
+    PR_MOTION_FLAPPING = 2,    /* planar oscillation through the axis, no net turn */
+    PR_MOTION_WHIRLING = 3,    /* monotonic turning about X at a nearly fixed radius */
+    PR_MOTION_COUPLED = 4,     /* turning while the radius swings by more than 10% */
+    PR_MOTION_IRREGULAR = 5    /* moving, but neither periodic turning nor flapping */
+};
+#define PR_MOTION_EVENTS 64
+typedef struct pr_motion_events {
+    int count;                         /* events recorded (may exceed the ring) */
+    pr_real t[PR_MOTION_EVENTS];       /* [s] event times, ring buffer */
+    pr_vec3 integral[PR_MOTION_EVENTS];/* running integral of the quantity at each */
+} pr_motion_events;
+typedef struct pr_motion {
+    int node;                 /* tracked node, n/2 */
+    pr_real t_transient;      /* [s] events before this time are ignored */
+    pr_real speed_tol;        /* [m/s] below this largest node speed it is at rest */
+    /* running state */
+    int started;
+    pr_real t, angle, y_prev, y_mean_sum, y_mean_t, turns_at_transient, angle_last_turn;
+    pr_real r_min, r_max, speed_last;
+    pr_vec3 p_prev, integral, q_prev;
+    pr_motion_events turns;   /* full turns of the whirl angle (either sense) */
+    pr_motion_events flaps;   /* upward crossings of y through its mean */
+} pr_motion;
+typedef struct pr_motion_result {
+    int motion;               /* PR_MOTION_* */
+    pr_real frequency;        /* [Hz] 1 / mean period over whole periods */
+    pr_real frequency_spread; /* [Hz] standard deviation of 1/period over them */
+    int periods;              /* whole periods measured */
+    pr_real t_first, t_last;  /* [s] the window of those periods */
+    pr_vec3 mean_quantity;    /* average of the integrated quantity over the window */
+    pr_real whirl_turns;      /* net turns of the tracked node about X after t_transient
+                                 (sign: right-handed about +X) */
+    pr_real radius_min, radius_max; /* [m] of the tracked node after t_transient */
+    pr_real speed_end;        /* [m/s] largest node speed at the last update */
+} pr_motion_result;
+/* start tracking node (-1: the midpoint) of sim; events count after t_transient */
+PHOTOROD_DEF int pr_motion_init(pr_motion *m, const pr_sim *sim, int node, pr_real t_transient);
+/* feed the state after a step; quantity (may be NULL) is integrated in time */
+PHOTOROD_DEF int pr_motion_update(pr_motion *m, const pr_sim *sim, const pr_vec3 *quantity);
+PHOTOROD_DEF int pr_motion_get(const pr_motion *m, pr_motion_result *res);
+PHOTOROD_DEF const char *pr_motion_name(int motion);
+/* radial distance sqrt(y^2 + z^2) of every node from the X axis, n+1 values */
+PHOTOROD_DEF int pr_radial_distance(const pr_sim *sim, pr_real *r);

@@ -49,6 +49,7 @@ int main(int argc, char **argv)
         {NULL, 0, NULL, NULL, 0, 0}};
     ex_parse(argc, argv, &sc, opts,
              "Pre-stress a clamped fiber to end-to-end distance Lb L and twist phi; print the end reactions.");
+    if (out) ex_mkdir(out); /* now, so that a bad directory fails before the run */
 
     int n = sc.n;        /* [-] segments; nodes 0..n at s = i L / n */
     double L = sc.L;     /* [m] fiber length */
@@ -103,8 +104,8 @@ int main(int argc, char **argv)
     /* ---- files ---- */
     if (out) {
         FILE *csv, *svg;
+        char caption[128];
         pr_real *mm = ex_alloc(3 * (size_t)(n + 1), sizeof *mm); /* node positions in mm, for the plots */
-        ex_mkdir(out);
         csv = ex_open(out, "prestress.csv", "s,x,y,z");
         for (i = 0; i <= n; i++)
             fprintf(csv, "%.9g,%.9g,%.9g,%.9g\n", L * i / n, xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
@@ -115,6 +116,10 @@ int main(int argc, char **argv)
         projection(svg, 0, 0, 640, 310, "top view (XY)", mm, n, 0, 1);
         projection(svg, 0, 310, 640, 310, "side view (XZ)", mm, n, 0, 2);
         projection(svg, 640, 0, 340, 310, "end view (YZ, along X)", mm, n, 1, 2);
+        snprintf(caption, sizeof caption, "pre-stress: Lb = %g, phi = %g deg, n = %d", (double)sc.Lb, sc.phi / EX_DEG, n);
+        ex_svg_text(svg, 670, 360, caption);
+        snprintf(caption, sizeof caption, "end force %.4g N = %.4g x Euler load", end_force, end_force / euler_load);
+        ex_svg_text(svg, 670, 380, caption);
         ex_svg_close(svg);
         free(mm);
         ex_put_str("out", out);

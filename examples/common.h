@@ -11,7 +11,8 @@
  *                 run: the library (ex_check) or an output file (ex_open ...)
  *   summary       ex_put_real / ex_put_int / ex_put_str: key=value on stdout
  *   files         ex_mkdir, ex_open (CSV with a header line), ex_close
- *   plots         ex_svg_open, ex_plot_* (lines, dots, a colour grid), ex_svg_close
+ *   plots         ex_svg_open, ex_plot_* (lines, dots, a colour grid), ex_svg_text,
+ *                 ex_svg_close
  *   timing        ex_clock: monotonic wall clock [s]
  *
  * Every error is reported as ONE line on stderr: "prog: what: why".
@@ -271,6 +272,14 @@ EX_FN FILE *ex_svg_open(const char *dir, const char *name, int width, int height
     return f;
 }
 
+/* Write a line of text (a caption, the parameters) with its baseline starting at (x, y) [px]. */
+EX_FN void ex_svg_text(FILE *f, double x, double y, const char *text)
+{
+    fprintf(f, "<text x=\"%.2f\" y=\"%.2f\">", x, y);
+    ex__svg_text(f, text);
+    fputs("</text>\n", f);
+}
+
 /* Finish and close an SVG from ex_svg_open (exit 3 on a write error). */
 EX_FN void ex_svg_close(FILE *f) { fputs("</svg>\n", f); ex_close(f); }
 
@@ -345,11 +354,11 @@ EX_FN void ex_plot_begin(ex_plot *p, FILE *svg, double left, double top, double 
     p->bx = left + 62; p->by = top + 24; p->bw = width - 72; p->bh = height - 64;
     ex__fix_range(p->xr); ex__fix_range(p->yr);
     p->dx[0] = p->xr[0]; p->dx[1] = p->xr[1]; p->dy[0] = p->yr[0]; p->dy[1] = p->yr[1];
-    for (i = 0; i < 2; i++) { /* 4 % margin around the data */
-        double *r = i ? p->yr : p->xr, m = 0.04 * (r[1] - r[0]);
-        r[0] -= m; r[1] += m;
-    }
-    if (p->equal) { /* widen the axis that has room so that one unit is as long on both */
+    if (p->equal) { /* a 4 % margin, then widen the axis that has room so that one unit is as long on both */
+        for (i = 0; i < 2; i++) {
+            double *r = i ? p->yr : p->xr, m = 0.04 * (r[1] - r[0]);
+            r[0] -= m; r[1] += m;
+        }
         double sx = p->bw / (p->xr[1] - p->xr[0]), sy = p->bh / (p->yr[1] - p->yr[0]);
         double *r = sx > sy ? p->xr : p->yr, s = sx > sy ? sy : sx, len = sx > sy ? p->bw : p->bh;
         double c = 0.5 * (r[0] + r[1]);
