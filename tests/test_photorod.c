@@ -15,6 +15,7 @@
 #include "../dev/test_band.inc"
 #include "../dev/test_section.inc"
 #include "../dev/test_rod.inc"
+#include "../dev/test_photo.inc"
 
 typedef struct { const char *name; void (*fn)(void); } tu_test;
 #define T(f) {#f, f}
@@ -33,6 +34,11 @@ static const tu_test tu_tests[] = {
     T(test_rod_energy_conserved_trapezoid), T(test_rod_energy_never_rises_with_dissipation),
     T(test_rod_constraints_hold), T(test_rod_convergence_order_space), T(test_rod_convergence_order_time),
     T(test_rod_rotation_invariance), T(test_rod_water_steps_at_1ms), T(test_rod_failed_step_restores_state),
+    T(test_photo_straight_rod_relaxes_to_gamma_lambda), T(test_photo_axial_light_and_darkness_change_nothing),
+    T(test_photo_time_profile_and_spot), T(test_photo_full_linear_matches_reduced), T(test_photo_fig2_whirls),
+    T(test_photo_mirror_light_mirrors_the_whirl), T(test_photo_planar_flaps_while_planar_then_whirls),
+    T(test_photo_perpendicular_light_is_stationary_but_unstable), T(test_photo_frequency_rises_with_intensity),
+    T(test_photo_splitting_order),
 };
 
 int main(int argc, char **argv)

@@ -1,0 +1,560 @@
+/* SPDX-License-Identifier: MIT OR Unlicense */
+/* flap.c - a buckled, untwisted fiber flapping under light along its axis (the seed's Fig. 5B).
+ *
+ * The fiber is pre-stressed (PHYSICS.md section 5): its ends are brought to
+ * Lb L = 0.95 L apart, with no twist, so it buckles into the XY plane (toward
+ * +Y). At t = 0 a steady beam travelling along +X (psi1 = 0: along the line
+ * through the clamps; psi2 then changes nothing) lights it. The lit skin
+ * contracts, kappa0 grows in the plane, and the bulge snaps through the X axis
+ * to the other side, is lit from the other side, snaps back ... a planar
+ * oscillation through a snap-through instability, about 2 Hz at the defaults.
+ *
+ * A FINDING OF THIS PROJECT: in the full 3D model the planar flapping is
+ * UNSTABLE to out-of-plane perturbations. Nothing pushes the fiber out of the
+ * XY plane but rounding errors, about 1e-16 m in z at the start; they grow as
+ * exp(~10.7 t) (about x200 every half second) and after about 3 s the
+ * fiber turns about X and keeps turning: it whirls. So this program
+ *   - watches the planarity every step: planar_lost_s is the first time the
+ *     largest |z| of the nodes exceeds 1% of the largest |y| (-1 if never),
+ *     and z_growth_rate_1_s is the rate of exp(rate t) fitted to the largest
+ *     |z| between t_transient and then;
+ *   - measures the flapping on the planar part only: it stops feeding the
+ *     tracker once the planarity is lost (--planar_only 0 feeds it to t_end);
+ *   - draws the last whole flapping period of the planar part in cycle.svg
+ *     and radial.svg, replaying the (deterministic) run up to it.
+ * In the float build the rounding errors are ~1e9 times larger and the
+ * planarity is lost within the first second.
+ *
+ * While the motion is planar the midpoint passes straight through the X axis,
+ * within one step, and its whirl angle atan2(z, y) jumps by +pi or -pi with
+ * the sign set by the rounding noise in z; the tracker adds these jumps up
+ * as if they were turns. A planar motion turns by zero, so before asking the
+ * tracker for its verdict we tell it so (see "the verdict" below);
+ * whirl_turns_raw is what it had counted.
+ *
+ *   build/flap                           Fig. 5B: Lb 0.95, phi 0, 500 W/m^2, psi1 0, psi2 90
+ *   build/flap --out out/fl              also write CSV and SVG files into out/fl/
+ *   build/flap --psi1 15 --planar_only 0 Fig. 5C: light off the axis, it whirls
+ *   build/flap --help                    every parameter
+ *
+ * Output: key=value lines on stdout. With --out DIR also
+ *   series.csv     t, midpoint x y z, whirl angle [rad], elastic and kinetic energy,
+ *                  the largest |y| and |z| of the nodes, per step
+ *   prestress.csv  s,x,y,z after pre-stress;  shape.csv  s,x,y,z at t_end
+ *   cycle.svg      the fiber over one flapping period in three projections
+ *   radial.svg     radial distance against s over that period
+ *   kappa0.svg     the lab components of kappa0 over s and t
+ *   series.svg     the midpoint's y and z, its whirl angle, and the growth of |z|, against time */
+#include "common.h"
+
+#define MAX_SNAPSHOTS 64       /* --snapshots K: at most this many */
+#define MAX_SERIES_ROWS 20000  /* series.csv keeps every k-th step so it stays below this */
+#define MAX_KAPPA_COLUMNS 300  /* time samples of the kappa0 heat maps */
+
+/* ---- small helpers -------------------------------------------------------- */
+
+/* Radial distance [m] of node i from the X axis, from node positions x0 y0 z0 x1 ... */
+static double node_radius(const pr_real *xyz, int i)
+{
+    return sqrt((double)xyz[3 * i + 1] * xyz[3 * i + 1] + (double)xyz[3 * i + 2] * xyz[3 * i + 2]);
+}
+
+/* Index of the node farthest from the X axis. */
+static int farthest_node(const pr_real *xyz, int n)
+{
+    int i, best = 0;
+    for (i = 1; i <= n; i++)
+        if (node_radius(xyz, i) > node_radius(xyz, best)) best = i;
+    return best;
+}
+
+/* Write DIR/name: the centerline as s,x,y,z [m], one line per node. */
+static void write_centerline(const char *dir, const char *name, const pr_real *xyz, int n, double L)
+{
+    FILE *f = ex_open(dir, name, "s,x,y,z");
+    int i;
+    for (i = 0; i <= n; i++)
+        fprintf(f, "%.9g,%.9g,%.9g,%.9g\n", L * i / n, (double)xyz[3 * i], (double)xyz[3 * i + 1], (double)xyz[3 * i + 2]);
+    ex_close(f);
+}
+
+/* kappa0 at the n+1 joint slots in LAB components: kappa0_lab = R kappa0_body with the
+ * frame of the segment before the slot (slot j sits between segments j-1 and j; slot 0,
+ * the clamp at s = 0, takes segment 0). q holds n frames, k0 n+1 body vectors. */
+static void kappa0_lab(const pr_sim *sim, pr_quat *q, pr_vec3 *k0, pr_vec3 *lab)
+{
+    int j, n = pr_segments(sim);
+    ex_check(sim, pr_frames(sim, q), "pr_frames");
+    ex_check(sim, pr_curvatures(sim, NULL, k0), "pr_curvatures");
+    for (j = 0; j <= n; j++) lab[j] = pr_q_rotate(q[j >= 1 ? j - 1 : 0], k0[j]);
+}
+
+/* ---- plots: lines and dots in a colour of our own choosing --------------- */
+
+/* Snapshot k of K: dark blue (the first) to light blue (the last), as "#rrggbb". */
+static void snapshot_colour(int k, int K, char out[8])
+{
+    static const int dark[3] = {8, 38, 96}, light[3] = {150, 200, 235};
+    double u = K > 1 ? (double)k / (K - 1) : 0;
+    int c[3], j;
+    for (j = 0; j < 3; j++) c[j] = (int)(dark[j] + u * (light[j] - dark[j]) + 0.5);
+    snprintf(out, 8, "#%02x%02x%02x", c[0], c[1], c[2]);
+}
+
+/* Pixel position of data point (x, y) in a panel after ex_plot_begin. */
+static double pixel_x(const ex_plot *p, double x) { return p->bx + (x - p->xr[0]) / (p->xr[1] - p->xr[0]) * p->bw; }
+static double pixel_y(const ex_plot *p, double y) { return p->by + p->bh - (y - p->yr[0]) / (p->yr[1] - p->yr[0]) * p->bh; }
+
+/* A polyline through n points (x[i*stride], y[i*stride]) in the given colour (no legend entry). */
+static void line_in(ex_plot *p, int n, const pr_real *x, const pr_real *y, int stride, const char *colour)
+{
+    int i;
+    fprintf(p->f, "<polyline clip-path=\"url(#c%d)\" fill=\"none\" stroke-width=\"1.5\" stroke=\"%s\" points=\"", p->clip, colour);
+    for (i = 0; i < n; i++)
+        fprintf(p->f, "%s%.2f,%.2f", i ? " " : "", pixel_x(p, (double)x[i * stride]), pixel_y(p, (double)y[i * stride]));
+    fputs("\"/>\n", p->f);
+}
+
+/* A dot of radius r [px] at (x, y) in the given colour. */
+static void dot_in(ex_plot *p, double x, double y, double r, const char *colour)
+{
+    fprintf(p->f, "<circle clip-path=\"url(#c%d)\" cx=\"%.2f\" cy=\"%.2f\" r=\"%.1f\" fill=\"%s\"/>\n",
+            p->clip, pixel_x(p, x), pixel_y(p, y), r, colour);
+}
+
+/* A dashed vertical line at x across the panel, labelled at its top. */
+static void vertical_marker(ex_plot *p, double x, const char *label)
+{
+    double px = pixel_x(p, x);
+    fprintf(p->f, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" stroke=\"#555\" stroke-dasharray=\"5,4\"/>\n",
+            px, p->by, px, p->by + p->bh);
+    ex_svg_text(p->f, px + 4, p->by + 14, label);
+}
+
+/* The key under a snapshot plot: the colour ramp from the first to the last snapshot,
+ * and what the red and black dots mean. */
+static void snapshot_key(FILE *svg, double x, double y, int K, const char *first, const char *last)
+{
+    char col[8];
+    int k;
+    ex_svg_text(svg, x, y + 4, first);
+    for (k = 0; k < K; k++) {
+        snapshot_colour(k, K, col);
+        fprintf(svg, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"8\" fill=\"%s\"/>\n",
+                x + 70 + 150.0 * k / K, y - 4, 150.0 / K + 0.3, col);
+    }
+    ex_svg_text(svg, x + 228, y + 4, last);
+    fprintf(svg, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"3\" fill=\"#d62728\"/>\n", x + 4, y + 20);
+    ex_svg_text(svg, x + 14, y + 24, "farthest point from the X axis");
+    fprintf(svg, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"3\" fill=\"black\"/>\n", x + 4, y + 38);
+    ex_svg_text(svg, x + 14, y + 42, "midpoint s = L/2");
+}
+
+/* One projection (lab axes a, b: 0 = X, 1 = Y, 2 = Z) of K snapshots of the centerline,
+ * node positions in mm (snapshot k at mm + k 3(n+1)), equal axes. */
+static void projection(FILE *svg, double left, double top, double width, double height, const char *title,
+                       const pr_real *mm, int K, int n, int a, int b)
+{
+    static const char *const axis_label[3] = {"x [mm]", "y [mm]", "z [mm]"};
+    int k, stride = 3 * (n + 1);
+    char col[8];
+    ex_plot p;
+    ex_plot_init(&p, title, axis_label[a], axis_label[b]);
+    p.equal = 1;
+    for (k = 0; k < K; k++) ex_plot_range(&p, n + 1, mm + k * stride + a, mm + k * stride + b, 3);
+    ex_plot_begin(&p, svg, left, top, width, height);
+    for (k = 0; k < K; k++) {
+        snapshot_colour(k, K, col);
+        line_in(&p, n + 1, mm + k * stride + a, mm + k * stride + b, 3, col);
+    }
+    for (k = 0; k < K; k++) {
+        const pr_real *x = mm + k * stride;
+        int far = farthest_node(x, n);
+        dot_in(&p, (double)x[3 * far + a], (double)x[3 * far + b], 3, "#d62728");
+        dot_in(&p, (double)x[3 * (n / 2) + a], (double)x[3 * (n / 2) + b], 3, "black");
+    }
+    ex_plot_end(&p);
+}
+
+/* cycle.svg: K snapshots in the three projections (top, side, end view), with a caption. */
+static void plot_cycle(const char *dir, const pr_real *mm, int K, int n, const char *const caption[4],
+                       const char *first, const char *last)
+{
+    FILE *svg = ex_svg_open(dir, "cycle.svg", 980, 620);
+    int k;
+    projection(svg, 0, 0, 640, 310, "top view (XY)", mm, K, n, 0, 1);
+    projection(svg, 0, 310, 640, 310, "side view (XZ)", mm, K, n, 0, 2);
+    projection(svg, 640, 0, 340, 310, "end view (YZ, looking along X)", mm, K, n, 1, 2);
+    for (k = 0; k < 4; k++) ex_svg_text(svg, 665, 350 + 20 * k, caption[k]);
+    snapshot_key(svg, 665, 450, K, first, last);
+    ex_svg_close(svg);
+}
+
+/* radial.svg: radial distance against s for each snapshot (radius[k (n+1) + i], mm). */
+static void plot_radial(const char *dir, const pr_real *s_mm, const pr_real *radius, int K, int n,
+                        const char *caption, const char *first, const char *last)
+{
+    FILE *svg = ex_svg_open(dir, "radial.svg", 760, 510);
+    ex_plot p;
+    char col[8];
+    int k;
+    ex_plot_init(&p, "distance from the X axis along the fiber", "s [mm]", "radial distance sqrt(y^2 + z^2) [mm]");
+    for (k = 0; k < K; k++) ex_plot_range(&p, n + 1, s_mm, radius + k * (n + 1), 1);
+    p.yr[0] = 0; /* the clamps sit on the axis */
+    ex_plot_begin(&p, svg, 0, 0, 760, 410);
+    for (k = 0; k < K; k++) {
+        snapshot_colour(k, K, col);
+        line_in(&p, n + 1, s_mm, radius + k * (n + 1), 1, col);
+    }
+    for (k = 0; k < K; k++) {
+        const pr_real *r = radius + k * (n + 1);
+        int i, far = 0;
+        for (i = 1; i <= n; i++) if (r[i] > r[far]) far = i;
+        dot_in(&p, (double)s_mm[far], (double)r[far], 3, "#d62728");
+        dot_in(&p, (double)s_mm[n / 2], (double)r[n / 2], 3, "black");
+    }
+    ex_plot_end(&p);
+    ex_svg_text(svg, 62, 440, caption);
+    snapshot_key(svg, 62, 462, K, first, last);
+    ex_svg_close(svg);
+}
+
+/* kappa0.svg: three heat maps (lab X, Y, Z components) of kappa0 over t (across) and s (up);
+ * map[c][j ncol + i] is component c at joint slot j and time sample i. */
+static void plot_kappa0(const char *dir, pr_real *const map[3], int ncol, int n, double t_last, double L_mm,
+                        const char *caption)
+{
+    static const char *const title[3] = {"kappa0 . e_X  (lab frame)", "kappa0 . e_Y  (lab frame)",
+                                         "kappa0 . e_Z  (lab frame)"};
+    FILE *svg = ex_svg_open(dir, "kappa0.svg", 880, 3 * 230 + 30);
+    int c, i;
+    for (c = 0; c < 3; c++) {
+        double big = 0; /* a colour scale symmetric about 0, so white is kappa0 = 0 */
+        ex_plot p;
+        for (i = 0; i < ncol * (n + 1); i++) if (fabs((double)map[c][i]) > big) big = fabs((double)map[c][i]);
+        if (big == 0) big = 1;
+        ex_plot_init(&p, title[c], "t [s]", "s [mm]");
+        p.xr[0] = 0; p.xr[1] = t_last;
+        p.yr[0] = 0; p.yr[1] = L_mm;
+        ex_plot_begin(&p, svg, 0, 230 * c, 780, 230);
+        ex_plot_grid(&p, ncol, n + 1, map[c], -big, big, "[1/m]");
+        ex_plot_end(&p);
+    }
+    ex_svg_text(svg, 62, 3 * 230 + 18, caption);
+    ex_svg_close(svg);
+}
+
+/* The largest |y| and |z| [m] of the nodes: the size of the motion in and out of the XY plane. */
+static void largest_y_z(const pr_real *xyz, int n, double *ymax, double *zmax)
+{
+    int i;
+    *ymax = *zmax = 0;
+    for (i = 0; i <= n; i++) {
+        if (fabs((double)xyz[3 * i + 1]) > *ymax) *ymax = fabs((double)xyz[3 * i + 1]);
+        if (fabs((double)xyz[3 * i + 2]) > *zmax) *zmax = fabs((double)xyz[3 * i + 2]);
+    }
+}
+
+/* series.svg: the midpoint's y and z [mm] against t; its whirl angle [turns]; and log10 of the
+ * largest |y| and |z| [m] of the nodes, with the fitted exponential growth of |z| (rate, through
+ * the point (t_fit, log10_fit)). Dashed lines mark the end of the transient and the loss of planarity. */
+static void plot_series(const char *dir, int rows, const pr_real *t, const pr_real *mid_y, const pr_real *mid_z,
+                        const pr_real *turns, const pr_real *log_y, const pr_real *log_z, double t_transient,
+                        double planar_lost, double rate, double t_fit, double log10_fit, const char *caption)
+{
+    FILE *svg = ex_svg_open(dir, "series.svg", 860, 3 * 270 + 50);
+    char label[80];
+    ex_plot p;
+    ex_plot_init(&p, "the midpoint s = L/2", "t [s]", "position [mm]");
+    ex_plot_range(&p, rows, t, mid_y, 1);
+    ex_plot_range(&p, rows, t, mid_z, 1);
+    p.yr[1] += 0.4 * (p.yr[1] - p.yr[0]); /* head room for the legend */
+    ex_plot_begin(&p, svg, 0, 0, 860, 270);
+    ex_plot_line(&p, rows, t, mid_y, 1, "y");
+    ex_plot_line(&p, rows, t, mid_z, 1, "z");
+    vertical_marker(&p, t_transient, "end of transient");
+    if (planar_lost >= 0) vertical_marker(&p, planar_lost, "planarity lost");
+    ex_plot_end(&p);
+
+    ex_plot_init(&p, "whirl angle of the midpoint about X, unwrapped", "t [s]", "angle / 2 pi [turns]");
+    ex_plot_range(&p, rows, t, turns, 1);
+    ex_plot_begin(&p, svg, 0, 270, 860, 270);
+    ex_plot_line(&p, rows, t, turns, 1, NULL);
+    vertical_marker(&p, t_transient, "end of transient");
+    if (planar_lost >= 0) vertical_marker(&p, planar_lost, "planarity lost");
+    ex_plot_end(&p);
+
+    ex_plot_init(&p, "in and out of the plane: the largest |y| and |z| of the nodes", "t [s]", "log10 (size [m])");
+    ex_plot_range(&p, rows, t, log_y, 1);
+    ex_plot_range(&p, rows, t, log_z, 1);
+    p.legend_pos = 2; /* bottom right, below the grown |z| */
+    ex_plot_begin(&p, svg, 0, 540, 860, 270);
+    ex_plot_line(&p, rows, t, log_y, 1, "largest |y|");
+    ex_plot_line(&p, rows, t, log_z, 1, "largest |z|");
+    if (rate > 0) { /* the fit, dashed, over the time it was fitted on */
+        double t1 = planar_lost >= 0 ? planar_lost : (double)t[rows - 1];
+        double a = log10_fit + rate / log(10.0) * (t_transient - t_fit), b = log10_fit + rate / log(10.0) * (t1 - t_fit);
+        fprintf(svg, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" stroke=\"black\" stroke-dasharray=\"2,3\" stroke-width=\"2\"/>\n",
+                pixel_x(&p, t_transient), pixel_y(&p, a), pixel_x(&p, t1), pixel_y(&p, b));
+        snprintf(label, sizeof label, "fit: |z| ~ exp(%.3g t / s)", rate); /* above the middle of the fit */
+        fprintf(svg, "<text x=\"%.2f\" y=\"%.2f\" text-anchor=\"end\">%s</text>\n",
+                pixel_x(&p, 0.5 * (t_transient + t1)) - 20, pixel_y(&p, 0.5 * (a + b)) - 20, label);
+    }
+    vertical_marker(&p, t_transient, "end of transient");
+    if (planar_lost >= 0) vertical_marker(&p, planar_lost, "planarity lost");
+    ex_plot_end(&p);
+    ex_svg_text(svg, 62, 3 * 270 + 16, caption);
+    ex_svg_text(svg, 62, 3 * 270 + 36, "While planar the midpoint crosses the X axis within a step, so its whirl angle "
+                                       "jumps by pi: the steps are not turns.");
+    ex_svg_close(svg);
+}
+
+int main(int argc, char **argv)
+{
+    double wall0 = ex_clock();
+
+    /* ---- parameters: the scene (SI units) and this example's options ---- */
+    pr_scene sc = pr_scene_default();    /* a circular fiber D 15 um, L 15 mm in water (PHYSICS.md 8) */
+    sc.Lb = PHOTOROD_R(0.95);            /* [-] end-to-end distance / L */
+    sc.phi = PHOTOROD_R(0);              /* [rad] no twist: the buckled fiber lies in the XY plane */
+    sc.intensity = PHOTOROD_R(500);      /* [W/m^2] */
+    sc.psi1 = PHOTOROD_R(0);             /* [rad] light along +X, through both clamps */
+    sc.psi2 = (pr_real)(90 * EX_DEG);    /* [rad] its azimuth (no effect while psi1 = 0) */
+    sc.t_end = PHOTOROD_R(4);            /* [s] planar until ~3 s, then it turns about X */
+    const char *out = NULL;              /* --out DIR: where to write the files; none by default */
+    double t_transient = 0.5;            /* [s] the tracker ignores what happens before */
+    int K = 12;                          /* [-] snapshots over one period in cycle.svg and radial.svg */
+    int planar_only = 1;                 /* 1: stop the tracker once the planarity is lost */
+    const double planar_tol = 0.01;      /* [-] planar while largest |z| <= this times largest |y| */
+    ex_opt opts[] = {
+        {"out", EX_OPT_STR, &out, "DIR  write CSV and SVG files into DIR", 0, 0},
+        {"t_transient", EX_OPT_REAL, &t_transient, "SECONDS  measure the motion after this time (0.5)", 0, 1e6},
+        {"snapshots", EX_OPT_INT, &K, "K  snapshots over one period in the plots (12)", 1, MAX_SNAPSHOTS},
+        {"planar_only", EX_OPT_INT, &planar_only, "0|1  1: measure only while the motion is planar (1)", 0, 1},
+        {NULL, 0, NULL, NULL, 0, 0}};
+    ex_parse(argc, argv, &sc, opts,
+             "Light a buckled, untwisted, clamped fiber along its axis and measure its flapping (the seed's Fig. 5B).");
+    if (out) ex_mkdir(out); /* now, so that a bad directory fails before the run */
+
+    int n = sc.n, mid = n / 2;                    /* [-] segments; the tracked node */
+    double L = sc.L, dt = sc.dt;                  /* [m] length, [s] time step */
+    long nsteps = (long)(sc.t_end / sc.dt + 0.5); /* steps of dt to reach t_end */
+    if (nsteps < 1) nsteps = 1;
+    long row_every = (nsteps + MAX_SERIES_ROWS - 1) / MAX_SERIES_ROWS;   /* series.csv: every k-th step */
+    long col_every = (nsteps + MAX_KAPPA_COLUMNS - 1) / MAX_KAPPA_COLUMNS; /* kappa0.svg: every k-th step */
+    int rows_max = (int)(nsteps / row_every) + 2;   /* rows kept for series.svg (at most) */
+    int cols_max = (int)(nsteps / col_every) + 1;   /* columns of the kappa0 maps (exactly) */
+
+    /* ---- pre-stress: buckle to Lb in the XY plane, clamp ---- */
+    int err, i, c;
+    pr_sim *sim = pr_sim_create(&sc, &err);
+    ex_check(sim, err, "pr_sim_create");
+    ex_check(sim, pr_prestress(sim), "pr_prestress");
+
+    pr_real *xyz = ex_alloc(3 * (size_t)(n + 1), sizeof *xyz); /* [m] node positions x0 y0 z0 x1 ... */
+    pr_quat *q = ex_alloc((size_t)n, sizeof *q);                /* segment frames */
+    pr_vec3 *k0 = ex_alloc((size_t)n + 1, sizeof *k0);          /* [1/m] kappa0, body components */
+    pr_vec3 *k0lab = ex_alloc((size_t)n + 1, sizeof *k0lab);    /* [1/m] kappa0, lab components */
+    ex_check(sim, pr_nodes(sim, xyz), "pr_nodes");
+    if (out) write_centerline(out, "prestress.csv", xyz, n, L);
+
+    /* what we keep for the plots: the midpoint series, the size of the motion, the kappa0 maps */
+    pr_real *ser_t = ex_alloc((size_t)rows_max, sizeof *ser_t);         /* [s] */
+    pr_real *ser_y = ex_alloc((size_t)rows_max, sizeof *ser_y);         /* [mm] */
+    pr_real *ser_z = ex_alloc((size_t)rows_max, sizeof *ser_z);         /* [mm] */
+    pr_real *ser_turns = ex_alloc((size_t)rows_max, sizeof *ser_turns); /* [turns] */
+    pr_real *ser_logy = ex_alloc((size_t)rows_max, sizeof *ser_logy);   /* log10 of the largest |y| [m] */
+    pr_real *ser_logz = ex_alloc((size_t)rows_max, sizeof *ser_logz);   /* log10 of the largest |z| [m] */
+    pr_real *map[3];                                                    /* [1/m] map[c][j cols_max + i] */
+    for (c = 0; c < 3; c++) map[c] = ex_alloc((size_t)cols_max * (size_t)(n + 1), sizeof *map[c]);
+    int rows = 0, cols = 0;
+    FILE *csv = out ? ex_open(out, "series.csv",
+                              "t,mid_x,mid_y,mid_z,whirl_angle,elastic_J,kinetic_J,max_abs_y,max_abs_z") : NULL;
+
+    /* the planarity: when it is lost, and a least-squares fit ln|z| = a + rate t before that */
+    double planar_lost = -1;                              /* [s] */
+    double fit_n = 0, fit_t = 0, fit_tt = 0, fit_l = 0, fit_tl = 0;
+
+    /* ---- the time loop: steady light from t = 0 ---- */
+    /* three trackers of the midpoint: `planar` is fed while the motion is planar, `whole` every step
+     * (its angle goes into series.csv), `after` from the loss of planarity on, with a transient of
+     * its own (t_transient after the loss) */
+    pr_motion planar, whole, after;
+    ex_check(sim, pr_motion_init(&planar, sim, mid, (pr_real)t_transient), "pr_motion_init");
+    ex_check(sim, pr_motion_init(&whole, sim, mid, (pr_real)t_transient), "pr_motion_init");
+    long step;
+    for (step = 0; step <= nsteps; step++) {
+        double t, ymax, zmax;
+        if (step > 0) ex_check(sim, pr_step(sim, sc.dt), "pr_step");
+        t = (double)pr_time(sim);
+        ex_check(sim, pr_nodes(sim, xyz), "pr_nodes");
+        largest_y_z(xyz, n, &ymax, &zmax);
+        if (planar_lost < 0 && zmax > planar_tol * ymax) {
+            planar_lost = t;
+            ex_check(sim, pr_motion_init(&after, sim, mid, (pr_real)(t + t_transient)), "pr_motion_init");
+        }
+        if (planar_lost < 0) ex_check(sim, pr_motion_update(&planar, sim, NULL), "pr_motion_update");
+        else ex_check(sim, pr_motion_update(&after, sim, NULL), "pr_motion_update");
+        ex_check(sim, pr_motion_update(&whole, sim, NULL), "pr_motion_update");
+        if (planar_lost < 0 && t >= t_transient && zmax > 0) {
+            double l = log(zmax);
+            fit_n += 1; fit_t += t; fit_tt += t * t; fit_l += l; fit_tl += t * l;
+        }
+        if (step % row_every == 0 || step == nsteps) { /* a row of the series */
+            pr_real elastic, kin_t, kin_r;
+            ex_check(sim, pr_energies(sim, &elastic, &kin_t, &kin_r), "pr_energies");
+            if (csv)
+                fprintf(csv, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", t, (double)xyz[3 * mid],
+                        (double)xyz[3 * mid + 1], (double)xyz[3 * mid + 2], (double)whole.angle, (double)elastic,
+                        (double)kin_t + (double)kin_r, ymax, zmax);
+            if (rows < rows_max) {
+                ser_t[rows] = (pr_real)t;
+                ser_y[rows] = xyz[3 * mid + 1] * PHOTOROD_R(1e3);
+                ser_z[rows] = xyz[3 * mid + 2] * PHOTOROD_R(1e3);
+                ser_turns[rows] = (pr_real)((double)whole.angle / (2 * EX_PI));
+                ser_logy[rows] = (pr_real)log10(ymax > 1e-30 ? ymax : 1e-30);
+                ser_logz[rows] = (pr_real)log10(zmax > 1e-30 ? zmax : 1e-30);
+                rows++;
+            }
+        }
+        if (step % col_every == 0 && cols < cols_max) { /* a column of the kappa0 maps */
+            kappa0_lab(sim, q, k0, k0lab);
+            for (i = 0; i <= n; i++) {
+                map[0][i * cols_max + cols] = k0lab[i].x;
+                map[1][i * cols_max + cols] = k0lab[i].y;
+                map[2][i * cols_max + cols] = k0lab[i].z;
+            }
+            cols++;
+        }
+    }
+    if (csv) ex_close(csv);
+
+    /* ---- the verdict ---- */
+    /* Fed only planar states, the tracker's whirl angle holds nothing but the +-pi jumps of the
+     * midpoint through the axis; a planar motion turns by zero, so we ask a copy whose angle is
+     * set back to where it stood at the end of the transient. */
+    pr_motion_result res = {0}, raw = {0}, res_after = {0};
+    ex_check(sim, pr_motion_get(planar_only ? &planar : &whole, &raw), "pr_motion_get");
+    if (planar_only) {
+        pr_motion turned_back = planar;
+        turned_back.angle = turned_back.turns_at_transient;
+        ex_check(sim, pr_motion_get(&turned_back, &res), "pr_motion_get");
+    } else {
+        res = raw;
+    }
+    if (planar_lost >= 0) ex_check(sim, pr_motion_get(&after, &res_after), "pr_motion_get");
+    double rate = 0, t_fit = 0, log10_fit = 0; /* [1/s] |z| ~ exp(rate t), through (t_fit, log10_fit) */
+    if (fit_n >= 10) {
+        rate = (fit_n * fit_tl - fit_t * fit_l) / (fit_n * fit_tt - fit_t * fit_t);
+        t_fit = fit_t / fit_n;
+        log10_fit = fit_l / fit_n / log(10.0);
+    }
+    pr_stats st = {0};
+    ex_check(sim, pr_get_stats(sim, &st), "pr_get_stats");
+    ex_check(sim, pr_nodes(sim, xyz), "pr_nodes");
+    if (out) write_centerline(out, "shape.csv", xyz, n, L);
+    double max_radius = node_radius(xyz, farthest_node(xyz, n)); /* [m] at t_end, any node */
+
+    /* ---- summary ---- */
+    ex_put_int("n", n);
+    ex_put_real("dt", dt);
+    ex_put_real("t_end", (double)sc.t_end);
+    ex_put_real("Lb", (double)sc.Lb);
+    ex_put_real("phi_deg", (double)sc.phi / EX_DEG);
+    ex_put_real("intensity_W_m2", (double)sc.intensity);
+    ex_put_real("psi1_deg", (double)sc.psi1 / EX_DEG);
+    ex_put_real("psi2_deg", (double)sc.psi2 / EX_DEG);
+    ex_put_real("t_transient", t_transient);
+    ex_put_int("planar_only", planar_only);
+    ex_put_real("planar_lost_s", planar_lost);              /* -1: planar to t_end */
+    ex_put_real("z_growth_rate_1_s", rate);                 /* 0: too few points to fit */
+    ex_put_str("motion", pr_motion_name(res.motion));
+    ex_put_real("frequency_hz", (double)res.frequency);
+    ex_put_real("frequency_spread_hz", (double)res.frequency_spread);
+    ex_put_int("periods", res.periods);
+    ex_put_real("whirl_turns", (double)res.whirl_turns);    /* + : right-handed about +X */
+    ex_put_real("whirl_turns_raw", (double)raw.whirl_turns);/* as the tracker counted them */
+    ex_put_real("max_radius_m", max_radius);                /* largest node distance from X at t_end */
+    ex_put_real("min_radius_m", (double)res.radius_min);    /* the midpoint's, while measured */
+    ex_put_real("mid_max_radius_m", (double)res.radius_max);/* the midpoint's, while measured */
+    if (planar_lost >= 0) { /* what it does once out of the plane (unknown if too little time is left) */
+        ex_put_str("after_motion", pr_motion_name(res_after.motion));
+        ex_put_real("after_frequency_hz", (double)res_after.frequency);
+        ex_put_int("after_periods", res_after.periods);
+        ex_put_real("after_whirl_turns", (double)res_after.whirl_turns);
+        ex_put_real("after_min_radius_m", (double)res_after.radius_min);
+        ex_put_real("after_mid_max_radius_m", (double)res_after.radius_max);
+    }
+    ex_put_int("steps", nsteps);
+    ex_put_int("newton_iters", st.total_newton);
+
+    /* ---- pictures ---- */
+    if (out) {
+        /* cycle.svg and radial.svg show the last whole period the tracker measured. By t_end the
+         * fiber no longer flaps in the plane, so a second simulation replays the run up to that
+         * period (the run is deterministic: it retraces the first exactly) and takes K snapshots. */
+        double period = res.frequency > 0 && res.periods > 0 ? 1 / (double)res.frequency : 0; /* [s] */
+        double t_cycle = period > 0 ? (double)res.t_last - period : (double)sc.t_end;           /* [s] */
+        int nsnap = 1;
+        pr_real *snap = ex_alloc((size_t)K * 3 * (size_t)(n + 1), sizeof *snap); /* [mm] */
+        pr_real *snap_r = ex_alloc((size_t)K * (size_t)(n + 1), sizeof *snap_r); /* [mm] radial distance */
+        if (t_cycle < 0) t_cycle = 0;
+        if (period > 0) {
+            pr_sim *replay = pr_sim_create(&sc, &err);
+            long done = 0, start = (long)(t_cycle / dt + 0.5), cycle_steps = (long)(period / dt + 0.5);
+            int k;
+            ex_check(replay, err, "pr_sim_create (replay)");
+            ex_check(replay, pr_prestress(replay), "pr_prestress (replay)");
+            for (k = 0; k < K; k++) {
+                long target = start + (long)((double)k * cycle_steps / K + 0.5);
+                for (; done < target; done++) ex_check(replay, pr_step(replay, sc.dt), "pr_step (replay)");
+                ex_check(replay, pr_nodes(replay, xyz), "pr_nodes");
+                for (i = 0; i < 3 * (n + 1); i++) snap[k * 3 * (n + 1) + i] = xyz[i] * PHOTOROD_R(1e3);
+                ex_check(replay, pr_radial_distance(replay, snap_r + k * (n + 1)), "pr_radial_distance");
+            }
+            t_cycle = (double)start * dt;
+            pr_sim_destroy(replay);
+            nsnap = K;
+        } else { /* no period: the shape at t_end */
+            ex_check(sim, pr_nodes(sim, xyz), "pr_nodes");
+            for (i = 0; i < 3 * (n + 1); i++) snap[i] = xyz[i] * PHOTOROD_R(1e3);
+            ex_check(sim, pr_radial_distance(sim, snap_r), "pr_radial_distance");
+        }
+        for (i = 0; i < nsnap * (n + 1); i++) snap_r[i] *= PHOTOROD_R(1e3);
+
+        char line1[160], line2[160], line3[160], line4[160], line5[160], first[32], last[32];
+        const char *caption[4];
+        pr_real *s_mm = ex_alloc((size_t)n + 1, sizeof *s_mm);
+        for (i = 0; i <= n; i++) s_mm[i] = (pr_real)(1e3 * L * i / n);
+        snprintf(line1, sizeof line1, "Lb %g, phi %g deg, %g W/m^2, psi1 %g, psi2 %g deg", (double)sc.Lb,
+                 (double)sc.phi / EX_DEG, (double)sc.intensity, (double)sc.psi1 / EX_DEG, (double)sc.psi2 / EX_DEG);
+        snprintf(line3, sizeof line3, "Lb %g, phi %g deg", (double)sc.Lb, (double)sc.phi / EX_DEG);
+        snprintf(line4, sizeof line4, "%g W/m^2, psi1 %g deg, psi2 %g deg", (double)sc.intensity,
+                 (double)sc.psi1 / EX_DEG, (double)sc.psi2 / EX_DEG);
+        snprintf(first, sizeof first, "t=%.3g s", t_cycle);
+        if (nsnap > 1) {
+            snprintf(line2, sizeof line2, "%s, f = %.4g Hz", pr_motion_name(res.motion), (double)res.frequency);
+            snprintf(line5, sizeof line5, "%d snapshots over the period from t = %.3g s", nsnap, t_cycle);
+            snprintf(last, sizeof last, "+%.3g s", period * (nsnap - 1) / nsnap);
+        } else {
+            snprintf(line2, sizeof line2, "%s", pr_motion_name(res.motion));
+            snprintf(line5, sizeof line5, "no period measured: the shape at t_end only");
+            snprintf(last, sizeof last, " ");
+        }
+        caption[0] = line3; caption[1] = line4; caption[2] = line2; caption[3] = line5;
+        plot_cycle(out, snap, nsnap, n, caption, first, last);
+        plot_radial(out, s_mm, snap_r, nsnap, n, line1, first, last);
+        plot_kappa0(out, map, cols, n, (double)pr_time(sim), 1e3 * L, line1);
+        plot_series(out, rows, ser_t, ser_y, ser_z, ser_turns, ser_logy, ser_logz, t_transient, planar_lost,
+                    rate, t_fit, log10_fit, line1);
+        free(s_mm); free(snap); free(snap_r);
+        ex_put_str("out", out);
+    }
+
+    for (c = 0; c < 3; c++) free(map[c]);
+    free(ser_t); free(ser_y); free(ser_z); free(ser_turns); free(ser_logy); free(ser_logz);
+    free(xyz); free(q); free(k0); free(k0lab);
+    pr_sim_destroy(sim);
+    ex_put_real("wall_s", ex_clock() - wall0);
+    return 0;
+}

@@ -1,0 +1,433 @@
+/* SPDX-License-Identifier: MIT OR Unlicense */
+/* whirl.c - a buckled, twisted fiber whirling under steady light (the seed's Fig. 2).
+ *
+ * The fiber is pre-stressed (PHYSICS.md section 5): its ends are brought to
+ * Lb L apart and the s = L end is twisted by phi, then both are clamped. At
+ * t = 0 a steady beam of intensity Lambda is switched on, travelling along
+ * e_L = (cos psi1, sin psi1 cos psi2, sin psi1 sin psi2) (section 4). The lit
+ * skin contracts, the spontaneous curvature kappa0 follows the light with the
+ * cis lifetime tau, the fiber bends, which changes how it is lit ... and
+ * after a transient of a few tau the bulge turns steadily about the X axis
+ * (the line through the clamps) at an almost fixed distance from it.
+ *
+ * The tracker pr_motion follows the midpoint: its whirl angle atan2(z, y)
+ * about X, unwrapped, and its radial distance sqrt(y^2 + z^2) (section 7);
+ * it classifies the motion after t_transient and measures the frequency
+ * from whole turns. At the defaults expect motion=whirling, about 1.76 Hz.
+ *
+ *   build/whirl                                  Fig. 2: Lb 0.9, phi 60, 300 W/m^2, psi1 30, psi2 20
+ *   build/whirl --out out/wh                     also write CSV and SVG files into out/wh/
+ *   build/whirl --psi1 90 --t_end 8              light across the axis: it comes to rest
+ *   build/whirl --help                           every parameter
+ *
+ * Output: key=value lines on stdout. With --out DIR also
+ *   series.csv     t, midpoint x y z, whirl angle [rad], elastic and kinetic energy, per step
+ *   prestress.csv  s,x,y,z after pre-stress;  shape.csv  s,x,y,z at t_end
+ *   cycle.svg      the fiber over one period after t_end in three projections (Fig. 2 B, D-F)
+ *   radial.svg     radial distance against s over that period (Fig. 2C)
+ *   kappa0.svg     the lab components of kappa0 over s and t (Fig. 2 G-I)
+ *   series.svg     the midpoint's y and z, and its whirl angle, against time */
+#include "common.h"
+
+#define MAX_SNAPSHOTS 64       /* --snapshots K: at most this many */
+#define MAX_SERIES_ROWS 20000  /* series.csv keeps every k-th step so it stays below this */
+#define MAX_KAPPA_COLUMNS 300  /* time samples of the kappa0 heat maps */
+
+/* ---- small helpers -------------------------------------------------------- */
+
+/* Radial distance [m] of node i from the X axis, from node positions x0 y0 z0 x1 ... */
+static double node_radius(const pr_real *xyz, int i)
+{
+    return sqrt((double)xyz[3 * i + 1] * xyz[3 * i + 1] + (double)xyz[3 * i + 2] * xyz[3 * i + 2]);
+}
+
+/* Index of the node farthest from the X axis. */
+static int farthest_node(const pr_real *xyz, int n)
+{
+    int i, best = 0;
+    for (i = 1; i <= n; i++)
+        if (node_radius(xyz, i) > node_radius(xyz, best)) best = i;
+    return best;
+}
+
+/* Write DIR/name: the centerline as s,x,y,z [m], one line per node. */
+static void write_centerline(const char *dir, const char *name, const pr_real *xyz, int n, double L)
+{
+    FILE *f = ex_open(dir, name, "s,x,y,z");
+    int i;
+    for (i = 0; i <= n; i++)
+        fprintf(f, "%.9g,%.9g,%.9g,%.9g\n", L * i / n, (double)xyz[3 * i], (double)xyz[3 * i + 1], (double)xyz[3 * i + 2]);
+    ex_close(f);
+}
+
+/* kappa0 at the n+1 joint slots in LAB components: kappa0_lab = R kappa0_body with the
+ * frame of the segment before the slot (slot j sits between segments j-1 and j; slot 0,
+ * the clamp at s = 0, takes segment 0). q holds n frames, k0 n+1 body vectors. */
+static void kappa0_lab(const pr_sim *sim, pr_quat *q, pr_vec3 *k0, pr_vec3 *lab)
+{
+    int j, n = pr_segments(sim);
+    ex_check(sim, pr_frames(sim, q), "pr_frames");
+    ex_check(sim, pr_curvatures(sim, NULL, k0), "pr_curvatures");
+    for (j = 0; j <= n; j++) lab[j] = pr_q_rotate(q[j >= 1 ? j - 1 : 0], k0[j]);
+}
+
+/* ---- plots: lines and dots in a colour of our own choosing --------------- */
+
+/* Snapshot k of K: dark blue (the first) to light blue (the last), as "#rrggbb". */
+static void snapshot_colour(int k, int K, char out[8])
+{
+    static const int dark[3] = {8, 38, 96}, light[3] = {150, 200, 235};
+    double u = K > 1 ? (double)k / (K - 1) : 0;
+    int c[3], j;
+    for (j = 0; j < 3; j++) c[j] = (int)(dark[j] + u * (light[j] - dark[j]) + 0.5);
+    snprintf(out, 8, "#%02x%02x%02x", c[0], c[1], c[2]);
+}
+
+/* Pixel position of data point (x, y) in a panel after ex_plot_begin. */
+static double pixel_x(const ex_plot *p, double x) { return p->bx + (x - p->xr[0]) / (p->xr[1] - p->xr[0]) * p->bw; }
+static double pixel_y(const ex_plot *p, double y) { return p->by + p->bh - (y - p->yr[0]) / (p->yr[1] - p->yr[0]) * p->bh; }
+
+/* A polyline through n points (x[i*stride], y[i*stride]) in the given colour (no legend entry). */
+static void line_in(ex_plot *p, int n, const pr_real *x, const pr_real *y, int stride, const char *colour)
+{
+    int i;
+    fprintf(p->f, "<polyline clip-path=\"url(#c%d)\" fill=\"none\" stroke-width=\"1.5\" stroke=\"%s\" points=\"", p->clip, colour);
+    for (i = 0; i < n; i++)
+        fprintf(p->f, "%s%.2f,%.2f", i ? " " : "", pixel_x(p, (double)x[i * stride]), pixel_y(p, (double)y[i * stride]));
+    fputs("\"/>\n", p->f);
+}
+
+/* A dot of radius r [px] at (x, y) in the given colour. */
+static void dot_in(ex_plot *p, double x, double y, double r, const char *colour)
+{
+    fprintf(p->f, "<circle clip-path=\"url(#c%d)\" cx=\"%.2f\" cy=\"%.2f\" r=\"%.1f\" fill=\"%s\"/>\n",
+            p->clip, pixel_x(p, x), pixel_y(p, y), r, colour);
+}
+
+/* A dashed vertical line at x across the panel, labelled at its top. */
+static void vertical_marker(ex_plot *p, double x, const char *label)
+{
+    double px = pixel_x(p, x);
+    fprintf(p->f, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" stroke=\"#555\" stroke-dasharray=\"5,4\"/>\n",
+            px, p->by, px, p->by + p->bh);
+    ex_svg_text(p->f, px + 4, p->by + 14, label);
+}
+
+/* The key under a snapshot plot: the colour ramp from the first to the last snapshot,
+ * and what the red and black dots mean. */
+static void snapshot_key(FILE *svg, double x, double y, int K, const char *first, const char *last)
+{
+    char col[8];
+    int k;
+    ex_svg_text(svg, x, y + 4, first);
+    for (k = 0; k < K; k++) {
+        snapshot_colour(k, K, col);
+        fprintf(svg, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"8\" fill=\"%s\"/>\n",
+                x + 70 + 150.0 * k / K, y - 4, 150.0 / K + 0.3, col);
+    }
+    ex_svg_text(svg, x + 228, y + 4, last);
+    fprintf(svg, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"3\" fill=\"#d62728\"/>\n", x + 4, y + 20);
+    ex_svg_text(svg, x + 14, y + 24, "farthest point from the X axis");
+    fprintf(svg, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"3\" fill=\"black\"/>\n", x + 4, y + 38);
+    ex_svg_text(svg, x + 14, y + 42, "midpoint s = L/2");
+}
+
+/* One projection (lab axes a, b: 0 = X, 1 = Y, 2 = Z) of K snapshots of the centerline,
+ * node positions in mm (snapshot k at mm + k 3(n+1)), equal axes. */
+static void projection(FILE *svg, double left, double top, double width, double height, const char *title,
+                       const pr_real *mm, int K, int n, int a, int b)
+{
+    static const char *const axis_label[3] = {"x [mm]", "y [mm]", "z [mm]"};
+    int k, stride = 3 * (n + 1);
+    char col[8];
+    ex_plot p;
+    ex_plot_init(&p, title, axis_label[a], axis_label[b]);
+    p.equal = 1;
+    for (k = 0; k < K; k++) ex_plot_range(&p, n + 1, mm + k * stride + a, mm + k * stride + b, 3);
+    ex_plot_begin(&p, svg, left, top, width, height);
+    for (k = 0; k < K; k++) {
+        snapshot_colour(k, K, col);
+        line_in(&p, n + 1, mm + k * stride + a, mm + k * stride + b, 3, col);
+    }
+    for (k = 0; k < K; k++) {
+        const pr_real *x = mm + k * stride;
+        int far = farthest_node(x, n);
+        dot_in(&p, (double)x[3 * far + a], (double)x[3 * far + b], 3, "#d62728");
+        dot_in(&p, (double)x[3 * (n / 2) + a], (double)x[3 * (n / 2) + b], 3, "black");
+    }
+    ex_plot_end(&p);
+}
+
+/* cycle.svg: K snapshots in the three projections (top, side, end view), with a caption. */
+static void plot_cycle(const char *dir, const pr_real *mm, int K, int n, const char *const caption[4],
+                       const char *first, const char *last)
+{
+    FILE *svg = ex_svg_open(dir, "cycle.svg", 980, 620);
+    int k;
+    projection(svg, 0, 0, 640, 310, "top view (XY)", mm, K, n, 0, 1);
+    projection(svg, 0, 310, 640, 310, "side view (XZ)", mm, K, n, 0, 2);
+    projection(svg, 640, 0, 340, 310, "end view (YZ, looking along X)", mm, K, n, 1, 2);
+    for (k = 0; k < 4; k++) ex_svg_text(svg, 665, 350 + 20 * k, caption[k]);
+    snapshot_key(svg, 665, 450, K, first, last);
+    ex_svg_close(svg);
+}
+
+/* radial.svg: radial distance against s for each snapshot (radius[k (n+1) + i], mm). */
+static void plot_radial(const char *dir, const pr_real *s_mm, const pr_real *radius, int K, int n,
+                        const char *caption, const char *first, const char *last)
+{
+    FILE *svg = ex_svg_open(dir, "radial.svg", 760, 510);
+    ex_plot p;
+    char col[8];
+    int k;
+    ex_plot_init(&p, "distance from the X axis along the fiber", "s [mm]", "radial distance sqrt(y^2 + z^2) [mm]");
+    for (k = 0; k < K; k++) ex_plot_range(&p, n + 1, s_mm, radius + k * (n + 1), 1);
+    p.yr[0] = 0; /* the clamps sit on the axis */
+    ex_plot_begin(&p, svg, 0, 0, 760, 410);
+    for (k = 0; k < K; k++) {
+        snapshot_colour(k, K, col);
+        line_in(&p, n + 1, s_mm, radius + k * (n + 1), 1, col);
+    }
+    for (k = 0; k < K; k++) {
+        const pr_real *r = radius + k * (n + 1);
+        int i, far = 0;
+        for (i = 1; i <= n; i++) if (r[i] > r[far]) far = i;
+        dot_in(&p, (double)s_mm[far], (double)r[far], 3, "#d62728");
+        dot_in(&p, (double)s_mm[n / 2], (double)r[n / 2], 3, "black");
+    }
+    ex_plot_end(&p);
+    ex_svg_text(svg, 62, 440, caption);
+    snapshot_key(svg, 62, 462, K, first, last);
+    ex_svg_close(svg);
+}
+
+/* kappa0.svg: three heat maps (lab X, Y, Z components) of kappa0 over t (across) and s (up);
+ * map[c][j ncol + i] is component c at joint slot j and time sample i. */
+static void plot_kappa0(const char *dir, pr_real *const map[3], int ncol, int n, double t_last, double L_mm,
+                        const char *caption)
+{
+    static const char *const title[3] = {"kappa0 . e_X  (lab frame)", "kappa0 . e_Y  (lab frame)",
+                                         "kappa0 . e_Z  (lab frame)"};
+    FILE *svg = ex_svg_open(dir, "kappa0.svg", 880, 3 * 230 + 30);
+    int c, i;
+    for (c = 0; c < 3; c++) {
+        double big = 0; /* a colour scale symmetric about 0, so white is kappa0 = 0 */
+        ex_plot p;
+        for (i = 0; i < ncol * (n + 1); i++) if (fabs((double)map[c][i]) > big) big = fabs((double)map[c][i]);
+        if (big == 0) big = 1;
+        ex_plot_init(&p, title[c], "t [s]", "s [mm]");
+        p.xr[0] = 0; p.xr[1] = t_last;
+        p.yr[0] = 0; p.yr[1] = L_mm;
+        ex_plot_begin(&p, svg, 0, 230 * c, 780, 230);
+        ex_plot_grid(&p, ncol, n + 1, map[c], -big, big, "[1/m]");
+        ex_plot_end(&p);
+    }
+    ex_svg_text(svg, 62, 3 * 230 + 18, caption);
+    ex_svg_close(svg);
+}
+
+/* series.svg: the midpoint's y and z [mm] against t, and its whirl angle [turns] against t;
+ * a dashed line marks the end of the transient. */
+static void plot_series(const char *dir, int rows, const pr_real *t, const pr_real *mid_y, const pr_real *mid_z,
+                        const pr_real *turns, double t_transient, const char *caption)
+{
+    FILE *svg = ex_svg_open(dir, "series.svg", 860, 640);
+    ex_plot p;
+    ex_plot_init(&p, "the midpoint s = L/2", "t [s]", "position [mm]");
+    ex_plot_range(&p, rows, t, mid_y, 1);
+    ex_plot_range(&p, rows, t, mid_z, 1);
+    p.yr[1] += 0.4 * (p.yr[1] - p.yr[0]); /* head room for the legend */
+    ex_plot_begin(&p, svg, 0, 0, 860, 300);
+    ex_plot_line(&p, rows, t, mid_y, 1, "y");
+    ex_plot_line(&p, rows, t, mid_z, 1, "z");
+    vertical_marker(&p, t_transient, "end of transient");
+    ex_plot_end(&p);
+
+    ex_plot_init(&p, "whirl angle of the midpoint about X, unwrapped", "t [s]", "angle / 2 pi [turns]");
+    ex_plot_range(&p, rows, t, turns, 1);
+    ex_plot_begin(&p, svg, 0, 300, 860, 300);
+    ex_plot_line(&p, rows, t, turns, 1, NULL);
+    vertical_marker(&p, t_transient, "end of transient");
+    ex_plot_end(&p);
+    ex_svg_text(svg, 62, 628, caption);
+    ex_svg_close(svg);
+}
+
+int main(int argc, char **argv)
+{
+    double wall0 = ex_clock();
+
+    /* ---- parameters: the scene (SI units) and this example's options ---- */
+    pr_scene sc = pr_scene_default(); /* Fig. 2: Lb 0.9, phi 60 deg, 300 W/m^2, psi1 30 deg, psi2 20 deg,
+                                         a circular fiber D 15 um, L 15 mm in water */
+    sc.t_end = PHOTOROD_R(6);         /* [s] the transient takes ~1-2 s; then several whole turns */
+    const char *out = NULL;           /* --out DIR: where to write the files; none by default */
+    double t_transient = -1;          /* [s] the tracker ignores what happens before; -1 = t_end / 3 */
+    int K = 12;                       /* [-] snapshots over one period in cycle.svg and radial.svg */
+    ex_opt opts[] = {
+        {"out", EX_OPT_STR, &out, "DIR  write CSV and SVG files into DIR", 0, 0},
+        {"t_transient", EX_OPT_REAL, &t_transient, "SECONDS  measure the motion after this time (t_end/3)", 0, 1e6},
+        {"snapshots", EX_OPT_INT, &K, "K  snapshots over one period in the plots (12)", 1, MAX_SNAPSHOTS},
+        {NULL, 0, NULL, NULL, 0, 0}};
+    ex_parse(argc, argv, &sc, opts,
+             "Light a buckled, twisted, clamped fiber and measure its whirling (the seed's Fig. 2).");
+    if (t_transient < 0) t_transient = (double)sc.t_end / 3;
+    if (out) ex_mkdir(out); /* now, so that a bad directory fails before the run */
+
+    int n = sc.n, mid = n / 2;                    /* [-] segments; the tracked node */
+    double L = sc.L, dt = sc.dt;                  /* [m] length, [s] time step */
+    long nsteps = (long)(sc.t_end / sc.dt + 0.5); /* steps of dt to reach t_end */
+    if (nsteps < 1) nsteps = 1;
+    long row_every = (nsteps + MAX_SERIES_ROWS - 1) / MAX_SERIES_ROWS;   /* series.csv: every k-th step */
+    long col_every = (nsteps + MAX_KAPPA_COLUMNS - 1) / MAX_KAPPA_COLUMNS; /* kappa0.svg: every k-th step */
+    int rows_max = (int)(nsteps / row_every) + 2;   /* rows kept for series.svg (at most) */
+    int cols_max = (int)(nsteps / col_every) + 1;   /* columns of the kappa0 maps (exactly) */
+
+    /* ---- pre-stress: buckle to Lb, twist by phi, clamp ---- */
+    int err, i, c;
+    pr_sim *sim = pr_sim_create(&sc, &err);
+    ex_check(sim, err, "pr_sim_create");
+    ex_check(sim, pr_prestress(sim), "pr_prestress");
+
+    pr_real *xyz = ex_alloc(3 * (size_t)(n + 1), sizeof *xyz); /* [m] node positions x0 y0 z0 x1 ... */
+    pr_quat *q = ex_alloc((size_t)n, sizeof *q);                /* segment frames */
+    pr_vec3 *k0 = ex_alloc((size_t)n + 1, sizeof *k0);          /* [1/m] kappa0, body components */
+    pr_vec3 *k0lab = ex_alloc((size_t)n + 1, sizeof *k0lab);    /* [1/m] kappa0, lab components */
+    ex_check(sim, pr_nodes(sim, xyz), "pr_nodes");
+    if (out) write_centerline(out, "prestress.csv", xyz, n, L);
+
+    /* what we keep for the plots: the midpoint series and the kappa0 maps */
+    pr_real *ser_t = ex_alloc((size_t)rows_max, sizeof *ser_t);     /* [s] */
+    pr_real *ser_y = ex_alloc((size_t)rows_max, sizeof *ser_y);     /* [mm] */
+    pr_real *ser_z = ex_alloc((size_t)rows_max, sizeof *ser_z);     /* [mm] */
+    pr_real *ser_turns = ex_alloc((size_t)rows_max, sizeof *ser_turns); /* [turns] */
+    pr_real *map[3];                                                /* [1/m] map[c][j cols_max + i] */
+    for (c = 0; c < 3; c++) map[c] = ex_alloc((size_t)cols_max * (size_t)(n + 1), sizeof *map[c]);
+    int rows = 0, cols = 0;
+    FILE *csv = out ? ex_open(out, "series.csv", "t,mid_x,mid_y,mid_z,whirl_angle,elastic_J,kinetic_J") : NULL;
+
+    /* ---- the time loop: steady light from t = 0, the tracker fed after every step ---- */
+    pr_motion m;
+    ex_check(sim, pr_motion_init(&m, sim, mid, (pr_real)t_transient), "pr_motion_init");
+    long step;
+    for (step = 0; step <= nsteps; step++) {
+        if (step > 0) ex_check(sim, pr_step(sim, sc.dt), "pr_step");
+        ex_check(sim, pr_motion_update(&m, sim, NULL), "pr_motion_update");
+        if (step % row_every == 0 || step == nsteps) { /* a row of the series */
+            pr_real elastic, kin_t, kin_r;
+            double t = (double)pr_time(sim);
+            ex_check(sim, pr_nodes(sim, xyz), "pr_nodes");
+            ex_check(sim, pr_energies(sim, &elastic, &kin_t, &kin_r), "pr_energies");
+            if (csv)
+                fprintf(csv, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", t, (double)xyz[3 * mid], (double)xyz[3 * mid + 1],
+                        (double)xyz[3 * mid + 2], (double)m.angle, (double)elastic, (double)kin_t + (double)kin_r);
+            if (rows < rows_max) {
+                ser_t[rows] = (pr_real)t;
+                ser_y[rows] = xyz[3 * mid + 1] * PHOTOROD_R(1e3);
+                ser_z[rows] = xyz[3 * mid + 2] * PHOTOROD_R(1e3);
+                ser_turns[rows] = (pr_real)((double)m.angle / (2 * EX_PI));
+                rows++;
+            }
+        }
+        if (step % col_every == 0 && cols < cols_max) { /* a column of the kappa0 maps */
+            kappa0_lab(sim, q, k0, k0lab);
+            for (i = 0; i <= n; i++) {
+                map[0][i * cols_max + cols] = k0lab[i].x;
+                map[1][i * cols_max + cols] = k0lab[i].y;
+                map[2][i * cols_max + cols] = k0lab[i].z;
+            }
+            cols++;
+        }
+    }
+    if (csv) ex_close(csv);
+
+    /* ---- what the tracker saw, and the state at t_end ---- */
+    pr_motion_result res = {0};
+    pr_stats st = {0};
+    ex_check(sim, pr_motion_get(&m, &res), "pr_motion_get");
+    ex_check(sim, pr_get_stats(sim, &st), "pr_get_stats");
+    long newton_iters = st.total_newton; /* of the pre-stress and the main run */
+    ex_check(sim, pr_nodes(sim, xyz), "pr_nodes");
+    if (out) write_centerline(out, "shape.csv", xyz, n, L);
+    double max_radius = node_radius(xyz, farthest_node(xyz, n)); /* [m] at t_end, any node */
+    double t_main = (double)pr_time(sim);
+
+    /* ---- one more period for the pictures: K snapshots evenly over 1/f ---- */
+    double period = res.frequency > 0 ? 1 / (double)res.frequency : 0; /* [s] */
+    int nsnap = 1;                                                      /* snapshot 0: the state at t_end */
+    pr_real *snap = ex_alloc((size_t)K * 3 * (size_t)(n + 1), sizeof *snap);   /* [mm] */
+    pr_real *snap_r = ex_alloc((size_t)K * (size_t)(n + 1), sizeof *snap_r);   /* [mm] radial distance */
+    for (i = 0; i < 3 * (n + 1); i++) snap[i] = xyz[i] * PHOTOROD_R(1e3);
+    ex_check(sim, pr_radial_distance(sim, snap_r), "pr_radial_distance");
+    if (out && period > 0 && period <= 4 * (double)sc.t_end) {
+        long cycle_steps = (long)(period / dt + 0.5), done = 0;
+        int k;
+        for (k = 1; k < K; k++) {
+            long target = (long)((double)k * cycle_steps / K + 0.5);
+            for (; done < target; done++) ex_check(sim, pr_step(sim, sc.dt), "pr_step (cycle)");
+            ex_check(sim, pr_nodes(sim, xyz), "pr_nodes");
+            for (i = 0; i < 3 * (n + 1); i++) snap[k * 3 * (n + 1) + i] = xyz[i] * PHOTOROD_R(1e3);
+            ex_check(sim, pr_radial_distance(sim, snap_r + k * (n + 1)), "pr_radial_distance");
+        }
+        nsnap = K;
+    }
+    for (i = 0; i < nsnap * (n + 1); i++) snap_r[i] *= PHOTOROD_R(1e3);
+
+    /* ---- summary ---- */
+    ex_put_int("n", n);
+    ex_put_real("dt", dt);
+    ex_put_real("t_end", (double)sc.t_end);
+    ex_put_real("Lb", (double)sc.Lb);
+    ex_put_real("phi_deg", (double)sc.phi / EX_DEG);
+    ex_put_real("intensity_W_m2", (double)sc.intensity);
+    ex_put_real("psi1_deg", (double)sc.psi1 / EX_DEG);
+    ex_put_real("psi2_deg", (double)sc.psi2 / EX_DEG);
+    ex_put_real("t_transient", t_transient);
+    ex_put_str("motion", pr_motion_name(res.motion));
+    ex_put_real("frequency_hz", (double)res.frequency);
+    ex_put_real("frequency_spread_hz", (double)res.frequency_spread);
+    ex_put_int("periods", res.periods);
+    ex_put_real("whirl_turns", (double)res.whirl_turns);    /* + : right-handed about +X */
+    ex_put_real("max_radius_m", max_radius);                /* largest node distance from X at t_end */
+    ex_put_real("min_radius_m", (double)res.radius_min);    /* the midpoint's, after the transient */
+    ex_put_real("mid_max_radius_m", (double)res.radius_max);/* the midpoint's, after the transient */
+    ex_put_real("speed_end_m_s", (double)res.speed_end);
+    ex_put_int("steps", nsteps);
+    ex_put_int("newton_iters", newton_iters);
+
+    /* ---- pictures ---- */
+    if (out) {
+        char line1[160], line2[160], line3[160], line4[160], first[32], last[32];
+        const char *caption[4];
+        pr_real *s_mm = ex_alloc((size_t)n + 1, sizeof *s_mm);
+        for (i = 0; i <= n; i++) s_mm[i] = (pr_real)(1e3 * L * i / n);
+        snprintf(line1, sizeof line1, "Lb %g, phi %g deg, %g W/m^2, psi1 %g, psi2 %g deg", (double)sc.Lb,
+                 (double)sc.phi / EX_DEG, (double)sc.intensity, (double)sc.psi1 / EX_DEG, (double)sc.psi2 / EX_DEG);
+        snprintf(line3, sizeof line3, "Lb %g, phi %g deg", (double)sc.Lb, (double)sc.phi / EX_DEG);
+        snprintf(line4, sizeof line4, "%g W/m^2, psi1 %g deg, psi2 %g deg", (double)sc.intensity,
+                 (double)sc.psi1 / EX_DEG, (double)sc.psi2 / EX_DEG);
+        caption[0] = line3; caption[1] = line4; caption[2] = pr_motion_name(res.motion); caption[3] = line2;
+        if (nsnap > 1) {
+            snprintf(line2, sizeof line2, "f = %.4g Hz: %d snapshots over one period", (double)res.frequency, nsnap);
+            snprintf(first, sizeof first, "t=%.3g s", t_main);
+            snprintf(last, sizeof last, "+%.3g s", period * (nsnap - 1) / nsnap);
+        } else {
+            snprintf(line2, sizeof line2, "no period measured: the shape at t_end only");
+            snprintf(first, sizeof first, "t=%.3g s", t_main);
+            snprintf(last, sizeof last, " ");
+        }
+        plot_cycle(out, snap, nsnap, n, caption, first, last);
+        plot_radial(out, s_mm, snap_r, nsnap, n, line1, first, last);
+        plot_kappa0(out, map, cols, n, t_main, 1e3 * L, line1);
+        plot_series(out, rows, ser_t, ser_y, ser_z, ser_turns, t_transient, line1);
+        free(s_mm);
+        ex_put_str("out", out);
+    }
+
+    for (c = 0; c < 3; c++) free(map[c]);
+    free(ser_t); free(ser_y); free(ser_z); free(ser_turns);
+    free(snap); free(snap_r); free(xyz); free(q); free(k0); free(k0lab);
+    pr_sim_destroy(sim);
+    ex_put_real("wall_s", ex_clock() - wall0);
+    return 0;
+}
