@@ -13,13 +13,18 @@
  * UNSTABLE to out-of-plane perturbations. Nothing pushes the fiber out of the
  * XY plane but rounding errors, about 1e-16 m in z at the start; they grow as
  * exp(~10.7 t) (about x200 every half second) and after about 3 s the
- * fiber turns about X and keeps turning: it whirls. So this program
+ * fiber turns about X and keeps turning: it whirls, faster than it flapped
+ * (`build/flap --t_end 8`: after_motion=whirling, about 2.34 Hz). The scene
+ * is mirror-symmetric in z, so which way it turns is up to the rounding
+ * noise. So this program
  *   - watches the planarity every step: planar_lost_s is the first time the
  *     largest |z| of the nodes exceeds 1% of the largest |y| (-1 if never),
  *     and z_growth_rate_1_s is the rate of exp(rate t) fitted to the largest
  *     |z| between t_transient and then;
  *   - measures the flapping on the planar part only: it stops feeding the
- *     tracker once the planarity is lost (--planar_only 0 feeds it to t_end);
+ *     tracker once the planarity is lost (--planar_only 0 measures the whole
+ *     run instead), and starts a second one, whose verdict is after_motion
+ *     (unknown or irregular when less than ~2 turns are left before t_end);
  *   - draws the last whole flapping period of the planar part in cycle.svg
  *     and radial.svg, replaying the (deterministic) run up to it.
  * In the float build the rounding errors are ~1e9 times larger and the
@@ -122,13 +127,13 @@ static void dot_in(ex_plot *p, double x, double y, double r, const char *colour)
             p->clip, pixel_x(p, x), pixel_y(p, y), r, colour);
 }
 
-/* A dashed vertical line at x across the panel, labelled at its top. */
-static void vertical_marker(ex_plot *p, double x, const char *label)
+/* A dashed vertical line at x across the panel, labelled near its top in text row 0, 1, ... */
+static void vertical_marker(ex_plot *p, double x, const char *label, int row)
 {
     double px = pixel_x(p, x);
     fprintf(p->f, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" stroke=\"#555\" stroke-dasharray=\"5,4\"/>\n",
             px, p->by, px, p->by + p->bh);
-    ex_svg_text(p->f, px + 4, p->by + 14, label);
+    ex_svg_text(p->f, px + 4, p->by + 14 + 16 * row, label);
 }
 
 /* The key under a snapshot plot: the colour ramp from the first to the last snapshot,
@@ -144,9 +149,9 @@ static void snapshot_key(FILE *svg, double x, double y, int K, const char *first
                 x + 70 + 150.0 * k / K, y - 4, 150.0 / K + 0.3, col);
     }
     ex_svg_text(svg, x + 228, y + 4, last);
-    fprintf(svg, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"3\" fill=\"#d62728\"/>\n", x + 4, y + 20);
+    fprintf(svg, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"4.5\" fill=\"#d62728\"/>\n", x + 4, y + 20);
     ex_svg_text(svg, x + 14, y + 24, "farthest point from the X axis");
-    fprintf(svg, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"3\" fill=\"black\"/>\n", x + 4, y + 38);
+    fprintf(svg, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"2.5\" fill=\"black\"/>\n", x + 4, y + 38);
     ex_svg_text(svg, x + 14, y + 42, "midpoint s = L/2");
 }
 
@@ -170,8 +175,8 @@ static void projection(FILE *svg, double left, double top, double width, double 
     for (k = 0; k < K; k++) {
         const pr_real *x = mm + k * stride;
         int far = farthest_node(x, n);
-        dot_in(&p, (double)x[3 * far + a], (double)x[3 * far + b], 3, "#d62728");
-        dot_in(&p, (double)x[3 * (n / 2) + a], (double)x[3 * (n / 2) + b], 3, "black");
+        dot_in(&p, (double)x[3 * far + a], (double)x[3 * far + b], 4.5, "#d62728");
+        dot_in(&p, (double)x[3 * (n / 2) + a], (double)x[3 * (n / 2) + b], 2.5, "black");
     }
     ex_plot_end(&p);
 }
@@ -210,8 +215,8 @@ static void plot_radial(const char *dir, const pr_real *s_mm, const pr_real *rad
         const pr_real *r = radius + k * (n + 1);
         int i, far = 0;
         for (i = 1; i <= n; i++) if (r[i] > r[far]) far = i;
-        dot_in(&p, (double)s_mm[far], (double)r[far], 3, "#d62728");
-        dot_in(&p, (double)s_mm[n / 2], (double)r[n / 2], 3, "black");
+        dot_in(&p, (double)s_mm[far], (double)r[far], 4.5, "#d62728");
+        dot_in(&p, (double)s_mm[n / 2], (double)r[n / 2], 2.5, "black");
     }
     ex_plot_end(&p);
     ex_svg_text(svg, 62, 440, caption);
@@ -272,16 +277,16 @@ static void plot_series(const char *dir, int rows, const pr_real *t, const pr_re
     ex_plot_begin(&p, svg, 0, 0, 860, 270);
     ex_plot_line(&p, rows, t, mid_y, 1, "y");
     ex_plot_line(&p, rows, t, mid_z, 1, "z");
-    vertical_marker(&p, t_transient, "end of transient");
-    if (planar_lost >= 0) vertical_marker(&p, planar_lost, "planarity lost");
+    vertical_marker(&p, t_transient, "end of transient", 0);
+    if (planar_lost >= 0) vertical_marker(&p, planar_lost, "planarity lost", 1);
     ex_plot_end(&p);
 
     ex_plot_init(&p, "whirl angle of the midpoint about X, unwrapped", "t [s]", "angle / 2 pi [turns]");
     ex_plot_range(&p, rows, t, turns, 1);
     ex_plot_begin(&p, svg, 0, 270, 860, 270);
     ex_plot_line(&p, rows, t, turns, 1, NULL);
-    vertical_marker(&p, t_transient, "end of transient");
-    if (planar_lost >= 0) vertical_marker(&p, planar_lost, "planarity lost");
+    vertical_marker(&p, t_transient, "end of transient", 0);
+    if (planar_lost >= 0) vertical_marker(&p, planar_lost, "planarity lost", 1);
     ex_plot_end(&p);
 
     ex_plot_init(&p, "in and out of the plane: the largest |y| and |z| of the nodes", "t [s]", "log10 (size [m])");
@@ -296,12 +301,11 @@ static void plot_series(const char *dir, int rows, const pr_real *t, const pr_re
         double a = log10_fit + rate / log(10.0) * (t_transient - t_fit), b = log10_fit + rate / log(10.0) * (t1 - t_fit);
         fprintf(svg, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" stroke=\"black\" stroke-dasharray=\"2,3\" stroke-width=\"2\"/>\n",
                 pixel_x(&p, t_transient), pixel_y(&p, a), pixel_x(&p, t1), pixel_y(&p, b));
-        snprintf(label, sizeof label, "fit: |z| ~ exp(%.3g t / s)", rate); /* above the middle of the fit */
-        fprintf(svg, "<text x=\"%.2f\" y=\"%.2f\" text-anchor=\"end\">%s</text>\n",
-                pixel_x(&p, 0.5 * (t_transient + t1)) - 20, pixel_y(&p, 0.5 * (a + b)) - 20, label);
+        snprintf(label, sizeof label, "dotted: the fit |z| ~ exp(%.3g t / s)", rate);
+        ex_svg_text(svg, p.bx + 10, p.by + 62, label);
     }
-    vertical_marker(&p, t_transient, "end of transient");
-    if (planar_lost >= 0) vertical_marker(&p, planar_lost, "planarity lost");
+    vertical_marker(&p, t_transient, "end of transient", 0);
+    if (planar_lost >= 0) vertical_marker(&p, planar_lost, "planarity lost", 1);
     ex_plot_end(&p);
     ex_svg_text(svg, 62, 3 * 270 + 16, caption);
     ex_svg_text(svg, 62, 3 * 270 + 36, "While planar the midpoint crosses the X axis within a step, so its whirl angle "

@@ -126,9 +126,9 @@ static void snapshot_key(FILE *svg, double x, double y, int K, const char *first
                 x + 70 + 150.0 * k / K, y - 4, 150.0 / K + 0.3, col);
     }
     ex_svg_text(svg, x + 228, y + 4, last);
-    fprintf(svg, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"3\" fill=\"#d62728\"/>\n", x + 4, y + 20);
+    fprintf(svg, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"4.5\" fill=\"#d62728\"/>\n", x + 4, y + 20);
     ex_svg_text(svg, x + 14, y + 24, "farthest point from the X axis");
-    fprintf(svg, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"3\" fill=\"black\"/>\n", x + 4, y + 38);
+    fprintf(svg, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"2.5\" fill=\"black\"/>\n", x + 4, y + 38);
     ex_svg_text(svg, x + 14, y + 42, "midpoint s = L/2");
 }
 
@@ -152,8 +152,8 @@ static void projection(FILE *svg, double left, double top, double width, double 
     for (k = 0; k < K; k++) {
         const pr_real *x = mm + k * stride;
         int far = farthest_node(x, n);
-        dot_in(&p, (double)x[3 * far + a], (double)x[3 * far + b], 3, "#d62728");
-        dot_in(&p, (double)x[3 * (n / 2) + a], (double)x[3 * (n / 2) + b], 3, "black");
+        dot_in(&p, (double)x[3 * far + a], (double)x[3 * far + b], 4.5, "#d62728");
+        dot_in(&p, (double)x[3 * (n / 2) + a], (double)x[3 * (n / 2) + b], 2.5, "black");
     }
     ex_plot_end(&p);
 }
@@ -192,8 +192,8 @@ static void plot_radial(const char *dir, const pr_real *s_mm, const pr_real *rad
         const pr_real *r = radius + k * (n + 1);
         int i, far = 0;
         for (i = 1; i <= n; i++) if (r[i] > r[far]) far = i;
-        dot_in(&p, (double)s_mm[far], (double)r[far], 3, "#d62728");
-        dot_in(&p, (double)s_mm[n / 2], (double)r[n / 2], 3, "black");
+        dot_in(&p, (double)s_mm[far], (double)r[far], 4.5, "#d62728");
+        dot_in(&p, (double)s_mm[n / 2], (double)r[n / 2], 2.5, "black");
     }
     ex_plot_end(&p);
     ex_svg_text(svg, 62, 440, caption);

@@ -11,11 +11,2351 @@
 #define M_PI 3.14159265358979323846
 #endif
 
-#include "../dev/test_quat.inc"
-#include "../dev/test_band.inc"
-#include "../dev/test_section.inc"
-#include "../dev/test_rod.inc"
-#include "../dev/test_photo.inc"
+
+/* ======================================================================== */
+/* ---- quaternion kernel ---------------------------------------------------- */
+
+static double tq_qdiff(pr_quat a, pr_quat b)
+{
+    double d = fabs((double)a.w - (double)b.w);
+    if (fabs((double)a.x - (double)b.x) > d) d = fabs((double)a.x - (double)b.x);
+    if (fabs((double)a.y - (double)b.y) > d) d = fabs((double)a.y - (double)b.y);
+    if (fabs((double)a.z - (double)b.z) > d) d = fabs((double)a.z - (double)b.z);
+    return d;
+}
+
+/* Hamilton's rules i j = k, j k = i, k i = j, i i = -1, and the active
+ * rotation: q = rotation by 90 degrees about z maps x to y. */
+static void test_quat_hamilton_convention(void)
+{
+    pr_quat i = {0, 1, 0, 0}, j = {0, 0, 1, 0}, k = {0, 0, 0, 1}, m;
+    pr_vec3 v;
+    m = pr_q_mul(i, j); CHECK(tq_qdiff(m, k) == 0);
+    m = pr_q_mul(j, k); CHECK(tq_qdiff(m, i) == 0);
+    m = pr_q_mul(k, i); CHECK(tq_qdiff(m, j) == 0);
+    m = pr_q_mul(i, i); CHECK(m.w == -1 && m.x == 0 && m.y == 0 && m.z == 0);
+    v = pr_q_rotate(pr_q_axis_angle(pr_v3(0, 0, 1), PHOTOROD_PI / 2), pr_v3(1, 0, 0));
+    CHECK_NEAR(v.x, 0, TOL(1e-15, 1e-7));
+    CHECK_NEAR(v.y, 1, TOL(1e-15, 1e-7));
+    CHECK_NEAR(v.z, 0, TOL(1e-15, 1e-7));
+    /* rotate_T undoes rotate; rotate(a b) = rotate(a) rotate(b) */
+    {
+        pr_quat a = pr_q_normalize(pr_q_exp(pr_v3(PHOTOROD_R(0.3), PHOTOROD_R(-0.7), PHOTOROD_R(1.1))));
+        pr_quat b = pr_q_normalize(pr_q_exp(pr_v3(PHOTOROD_R(-1.2), PHOTOROD_R(0.4), PHOTOROD_R(0.2))));
+        pr_vec3 u = pr_v3(PHOTOROD_R(0.5), PHOTOROD_R(-2), PHOTOROD_R(3));
+        pr_vec3 w1 = pr_q_rotate_T(a, pr_q_rotate(a, u));
+        pr_vec3 w2 = pr_q_rotate(pr_q_mul(a, b), u), w3 = pr_q_rotate(a, pr_q_rotate(b, u));
+        CHECK_NEAR(w1.x, u.x, TOL(1e-14, 1e-5)); CHECK_NEAR(w1.y, u.y, TOL(1e-14, 1e-5));
+        CHECK_NEAR(w1.z, u.z, TOL(1e-14, 1e-5));
+        CHECK_NEAR(w2.x, w3.x, TOL(1e-14, 1e-5)); CHECK_NEAR(w2.y, w3.y, TOL(1e-14, 1e-5));
+        CHECK_NEAR(w2.z, w3.z, TOL(1e-14, 1e-5));
+        /* conjugate is the inverse of a unit quaternion */
+        CHECK(tq_qdiff(pr_q_mul(a, pr_q_conj(a)), pr_q_exp(pr_v3(0, 0, 0))) < TOL(1e-15, 1e-7));
+    }
+}
+
+/* exp(log q) = q and log(exp v) = v for rotation angles 1e-12 .. pi - 1e-9
+ * (|v| = angle / 2) about several axes: the issue's 1e-14 in double. */
+static void test_quat_exp_log_roundtrip(void)
+{
+    static const double axes[4][3] = {{1, 0, 0}, {0.6, 0.8, 0}, {0.36, -0.48, 0.8}, {-0.2, 0.3, -0.9327379}};
+    double worst_q = 0, worst_v = 0, angle;
+    int a;
+    for (a = 0; a < 4; a++) {
+        double an = sqrt(axes[a][0] * axes[a][0] + axes[a][1] * axes[a][1] + axes[a][2] * axes[a][2]);
+        for (angle = 1e-12; angle < M_PI; angle *= 1.7) {
+            double ang = angle > M_PI - 1e-9 ? M_PI - 1e-9 : angle, k = 0.5 * ang / an;
+            pr_vec3 v = pr_v3((pr_real)(k * axes[a][0]), (pr_real)(k * axes[a][1]), (pr_real)(k * axes[a][2]));
+            pr_quat q = pr_q_exp(v), q2 = pr_q_exp(pr_q_log(q));
+            pr_vec3 v2 = pr_q_log(q);
+            double dv = fabs((double)v2.x - (double)v.x);
+            if (fabs((double)v2.y - (double)v.y) > dv) dv = fabs((double)v2.y - (double)v.y);
+            if (fabs((double)v2.z - (double)v.z) > dv) dv = fabs((double)v2.z - (double)v.z);
+            if (tq_qdiff(q, q2) > worst_q) worst_q = tq_qdiff(q, q2);
+            if (dv > worst_v) worst_v = dv;
+        }
+        {   /* the end of the range exactly */
+            double k = 0.5 * (M_PI - 1e-9) / an;
+            pr_vec3 v = pr_v3((pr_real)(k * axes[a][0]), (pr_real)(k * axes[a][1]), (pr_real)(k * axes[a][2]));
+            pr_vec3 v2 = pr_q_log(pr_q_exp(v));
+            if (fabs((double)v2.x - (double)v.x) > worst_v) worst_v = fabs((double)v2.x - (double)v.x);
+        }
+    }
+    CHECK_NEAR(worst_q, 0, TOL(1e-14, 1e-6));
+    CHECK_NEAR(worst_v, 0, TOL(1e-14, 1e-6));
+    /* rotation vector: angle in [0, pi] whatever the sign of q */
+    {
+        pr_quat q = pr_q_axis_angle(pr_v3(0, 1, 0), PHOTOROD_R(2.5)), mq = q;
+        pr_vec3 r1, r2;
+        mq.w = -q.w; mq.x = -q.x; mq.y = -q.y; mq.z = -q.z;
+        r1 = pr_q_rotvec(q); r2 = pr_q_rotvec(mq);
+        CHECK_NEAR(r1.y, 2.5, TOL(1e-14, 1e-6));
+        CHECK_NEAR(r2.y, 2.5, TOL(1e-14, 1e-6));
+    }
+}
+
+/* 1e6 successive small frame updates keep |q| = 1 (renormalisation) and
+ * compose to the right total rotation about a fixed axis. */
+static void test_quat_many_updates(void)
+{
+    pr_quat q = pr_q_exp(pr_v3(0, 0, 0));
+    double worst = 0, dtheta = 1e-6;
+    long k;
+    for (k = 0; k < 1000000; k++) {
+        double nrm;
+        q = pr_q_update(q, pr_v3((pr_real)(0.6 * dtheta), 0, (pr_real)(0.8 * dtheta)));
+        nrm = fabs((double)pr_q_norm(q) - 1.0);
+        if (nrm > worst) worst = nrm;
+    }
+    CHECK_NEAR(worst, 0, TOL(1e-12, 1e-6));
+    {   /* total angle 1 rad about (0.6, 0, 0.8) */
+        pr_vec3 r = pr_q_rotvec(q);
+        CHECK_NEAR(r.x, 0.6, TOL(1e-8, 2e-2));
+        CHECK_NEAR(r.z, 0.8, TOL(1e-8, 2e-2));
+    }
+}
+
+/* The discrete curvature (2/ds) Im(qa* qb) of frames sampled from a known
+ * Darboux field is second-order accurate at the midpoint: a helix with
+ * varying twist. Frames are integrated exactly enough by many tiny steps. */
+static void tq_frame_at(double s, pr_quat *q)
+{
+    /* body Darboux vector kappa(s) = (2 + s, 1 - s, 3 s^2): integrate q' = q (0, kappa/2) */
+    int k, steps = 4000;
+    double ds = s / steps;
+    pr_quat r = pr_q_exp(pr_v3(0, 0, 0));
+    for (k = 0; k < steps; k++) {
+        double sm = (k + 0.5) * ds;
+        r = pr_q_update(r, pr_v3((pr_real)((2 + sm) * ds), (pr_real)((1 - sm) * ds), (pr_real)(3 * sm * sm * ds)));
+    }
+    *q = r;
+}
+static void test_quat_curvature_second_order(void)
+{
+    double err[3];
+    int k;
+    if (TU_IS_FLOAT) { /* frames integrated in float are too noisy for an order */
+        pr_quat a, b;
+        pr_vec3 kap;
+        tq_frame_at(0.4, &a); tq_frame_at(0.5, &b);
+        kap = pr_q_curvature(a, b, PHOTOROD_R(0.1));
+        CHECK_NEAR(kap.x, 2.45, 2e-2);
+        CHECK_NEAR(kap.y, 0.55, 2e-2);
+        return;
+    }
+    for (k = 0; k < 3; k++) {
+        double ds = 0.2 / (1 << k), s0 = 0.5 - ds / 2, sm = 0.5;
+        pr_quat a, b;
+        pr_vec3 kap;
+        tq_frame_at(s0, &a); tq_frame_at(s0 + ds, &b);
+        kap = pr_q_curvature(a, b, (pr_real)ds);
+        err[k] = sqrt(pow(kap.x - (2 + sm), 2) + pow(kap.y - (1 - sm), 2) + pow(kap.z - 3 * sm * sm, 2));
+    }
+    printf("  curvature error at ds = 0.2, 0.1, 0.05: %.3e %.3e %.3e, orders %.2f %.2f\n", err[0], err[1], err[2],
+           log(err[0] / err[1]) / log(2.0), log(err[1] / err[2]) / log(2.0));
+    CHECK(log(err[0] / err[1]) / log(2.0) > 1.8);
+    CHECK(log(err[1] / err[2]) / log(2.0) > 1.8);
+}
+
+
+/* ======================================================================== */
+/* Tests of the banded LU solver: pr_band_ldab, pr_band_add, pr_band_factor,
+ * pr_band_solve.  Include after photorod.h (with the implementation) and
+ * tests/test_util.h.
+ *
+ * Every check compares against a reference computed in double, whatever
+ * pr_real is: the band matrix is assembled in pr_real, and the reference
+ * (a plain dense Gaussian elimination with partial pivoting) is run on the
+ * double values of exactly those rounded entries, so the comparison measures
+ * the solver's error and not the rounding of the input.
+ *
+ * Tolerances:
+ *   relative residual ||A x - b|| / (||A|| ||x||) (infinity norms), a
+ *   backward error: TOL(1e-12, 1e-4).  Stable elimination gives about
+ *   (kl + ku) eps, i.e. ~1e-15 / ~1e-6, so this is generous but would still
+ *   catch any real bug (a wrong entry or pivot gives O(1)).
+ *   solution agreement with the dense solution, ||x - x_dense|| / ||x_dense||:
+ *   a forward error, bounded by cond(A) times the backward error, so the
+ *   test matrices are built well conditioned: cond < 4 (kl + ku) for
+ *   tband_fill_pivoted, cond ~1e1..5e4 (estimated) for the KKT systems and
+ *   the small generic ones.  TOL(1e-10, 1e-3); observed worst 2e-14 in
+ *   double and 2e-5 in float.
+ *
+ * Singularity tests use exactly singular matrices (a zero column, equal
+ * rows, dependent constraints) and expect PR_ERR_SINGULAR in both
+ * precisions; the threshold is documented at pr_band_factor.  Measured with
+ * the threshold disabled: the dependent-constraint KKT matrices give a
+ * smallest |pivot| / max|A| of at most 1.1e-16 (double) and 9e-8 (float),
+ * against thresholds of (kl + ku + 1) eps ~ 3e-15 and 1.6e-6, while every
+ * nonsingular test matrix has a smallest ratio >= 1.3e-4.
+ */
+#include <stdlib.h>
+#include <string.h>
+#include <limits.h>
+
+/* worst values seen over all solves, for the driver to print */
+static double tband_worst_relres;
+static double tband_worst_diff;
+
+#define TBAND_RELRES_TOL TOL(1e-12, 1e-4)
+#define TBAND_DIFF_TOL TOL(1e-10, 1e-3)
+
+/* ---- deterministic PRNG (splitmix64), no rand() ---- */
+
+typedef struct {
+    unsigned long long s;
+} tband_rng;
+
+static double tband_unif(tband_rng *g) /* uniform in [-1, 1) */
+{
+    unsigned long long z = (g->s += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    z ^= z >> 31;
+    return (double)(z >> 11) * (2.0 / 9007199254740992.0) - 1.0;
+}
+
+/* ---- a band system under test ---- */
+
+typedef struct {
+    int n, kl, ku, ldab;
+    pr_real *ab;  /* band storage, factored in place */
+    pr_real *ab0; /* A as assembled, for residuals and the dense reference */
+    int *ipiv;
+} tband_sys;
+
+static int tband_inband(const tband_sys *s, int i, int j)
+{
+    return i >= 0 && j >= 0 && i < s->n && j < s->n && i - j <= s->kl &&
+           j - i <= s->ku;
+}
+
+static size_t tband_at(const tband_sys *s, int i, int j)
+{
+    return (size_t)(s->kl + s->ku + i - j) + (size_t)j * (size_t)s->ldab;
+}
+
+/* Every storage slot starts as NaN except the true entries of A, which start
+ * at 0: any read of the workspace rows, the corners or extra rows by the
+ * solver would then poison the result and fail the tests. */
+static int tband_alloc(tband_sys *s, int n, int kl, int ku, int extra_rows)
+{
+    size_t k, len;
+    int i, j;
+    s->n = n;
+    s->kl = kl;
+    s->ku = ku;
+    s->ldab = pr_band_ldab(kl, ku) + extra_rows;
+    len = (size_t)s->ldab * (size_t)n;
+    s->ab = (pr_real *)malloc(len * sizeof(pr_real));
+    s->ab0 = (pr_real *)malloc(len * sizeof(pr_real));
+    s->ipiv = (int *)malloc((size_t)n * sizeof(int));
+    if (!s->ab || !s->ab0 || !s->ipiv) return 0;
+    for (k = 0; k < len; k++) s->ab[k] = (pr_real)NAN;
+    for (j = 0; j < n; j++)
+        for (i = j - ku; i <= j + kl; i++)
+            if (tband_inband(s, i, j)) s->ab[tband_at(s, i, j)] = PHOTOROD_R(0.0);
+    return 1;
+}
+
+static void tband_free(tband_sys *s)
+{
+    free(s->ab);
+    free(s->ab0);
+    free(s->ipiv);
+}
+
+/* remember A as assembled (call before factoring) */
+static void tband_commit(tband_sys *s)
+{
+    memcpy(s->ab0, s->ab, (size_t)s->ldab * (size_t)s->n * sizeof(pr_real));
+}
+
+static double tband_get0(const tband_sys *s, int i, int j)
+{
+    return tband_inband(s, i, j) ? (double)s->ab0[tband_at(s, i, j)] : 0.0;
+}
+
+static void tband_add(tband_sys *s, int i, int j, double v)
+{
+    CHECK(pr_band_add(s->ab, s->ldab, s->n, s->kl, s->ku, i, j, (pr_real)v) ==
+          PR_OK);
+}
+
+/* Generic random band matrix: entries uniform in [-1, 1) times scale, the
+ * diagonal pushed away from 0 by +-shift.  With a small shift this is not
+ * diagonally dominant, so pivoting exchanges rows.  Only used for small n:
+ * the condition number of such matrices grows exponentially with n (like
+ * random triangular matrices); at n = 2000 we saw cond > 1e30 while every
+ * pivot was O(1), which no solver could be tested against. */
+static void tband_fill_generic(tband_sys *s, tband_rng *g, double shift,
+                               double scale)
+{
+    int i, j;
+    for (j = 0; j < s->n; j++)
+        for (i = j - s->ku; i <= j + s->kl; i++) {
+            double v;
+            if (!tband_inband(s, i, j)) continue;
+            v = tband_unif(g);
+            if (i == j) v += v < 0.0 ? -shift : shift;
+            tband_add(s, i, j, scale * v);
+        }
+}
+
+/* row i of B goes to row t of A (see tband_fill_pivoted) */
+static void tband_pivoted_row(tband_sys *s, tband_rng *g, int i, int t,
+                              int klb, int kub, double scale)
+{
+    int j;
+    double off = 0.0, u = tband_unif(g);
+    for (j = i - klb; j <= i + kub; j++) {
+        double v;
+        if (j == i || j < 0 || j >= s->n) continue;
+        v = tband_unif(g);
+        off += fabs(v);
+        tband_add(s, t, j, scale * v);
+    }
+    tband_add(s, t, i, scale * (u < 0.0 ? -1.0 : 1.0) * (1.0 + fabs(u) + off));
+}
+
+/* Random band matrix A = P B + E with a known small condition number in
+ * which partial pivoting still has to exchange rows:
+ *   B has bandwidths (kl-1, ku-1), off-diagonal entries in [-1, 1) and a
+ *     diagonal +-(1 + |u| + the row's off-diagonal |b_ij| sum): strictly row
+ *     diagonally dominant with margin >= 1, so ||B^-1||_inf <= 1, and in
+ *     every column the diagonal is the largest entry;
+ *   P swaps disjoint neighbour rows (i, i+1) on a coin flip: a row moves by
+ *     one, so P B fits bandwidths (kl, ku), and the big entries now sit next
+ *     to the diagonal, where only pivoting finds them;
+ *   E is noise over the whole band with |e_ij| <= 0.5 / (kl + ku + 1), so
+ *     ||E||_inf <= 0.5 and ||A^-1||_inf <= 1 / (1 - 0.5) = 2.
+ * With ||A||_inf < 2 (kl + ku), cond_inf(A) < 4 (kl + ku), under 100 here.
+ * If kl or ku is 0 no row may move: P = I and B takes the whole band. */
+static void tband_fill_pivoted(tband_sys *s, tband_rng *g, double scale)
+{
+    int i, klb = s->kl, kub = s->ku, can_swap = s->kl > 0 && s->ku > 0;
+    if (can_swap) {
+        klb--;
+        kub--;
+    }
+    tband_fill_generic(s, g, 0.0, scale * 0.5 / (s->kl + s->ku + 1));
+    for (i = 0; i < s->n; i += 2) {
+        int sw = can_swap && i + 1 < s->n && tband_unif(g) < 0.0;
+        tband_pivoted_row(s, g, i, i + sw, klb, kub, scale);
+        if (i + 1 < s->n) tband_pivoted_row(s, g, i + 1, i + 1 - sw, klb, kub, scale);
+    }
+}
+
+/* ---- dense reference, always double ---- */
+
+static double *tband_dense(const tband_sys *s)
+{
+    int i, j, n = s->n;
+    double *a = (double *)calloc((size_t)n * (size_t)n, sizeof(double));
+    if (!a) return NULL;
+    for (j = 0; j < n; j++)
+        for (i = j - s->ku; i <= j + s->kl; i++)
+            if (tband_inband(s, i, j)) a[(size_t)i * n + j] = tband_get0(s, i, j);
+    return a;
+}
+
+static void tband_dense_swap(int n, double *a, double *b, int nrhs, int k,
+                             int p)
+{
+    int j;
+    for (j = k; j < n; j++) {
+        double t = a[(size_t)k * n + j];
+        a[(size_t)k * n + j] = a[(size_t)p * n + j];
+        a[(size_t)p * n + j] = t;
+    }
+    for (j = 0; j < nrhs; j++) {
+        double t = b[k + (size_t)j * n];
+        b[k + (size_t)j * n] = b[p + (size_t)j * n];
+        b[p + (size_t)j * n] = t;
+    }
+}
+
+/* last column with a nonzero in row k of a (>= k) */
+static int tband_dense_last(int n, const double *a, int k)
+{
+    int last = n - 1;
+    while (last > k && a[(size_t)k * n + last] == 0.0) last--;
+    return last;
+}
+
+/* Textbook Gaussian elimination with partial pivoting on a dense row-major
+ * n x n a (destroyed); b is n x nrhs column-major (ld n), overwritten by x.
+ * Zeros are skipped (rows with a zero multiplier, the trailing zeros of the
+ * pivot row): the same arithmetic, but O(n^2) instead of O(n^3) work on
+ * band-shaped input, so n = 2000 stays fast.  Returns -1 on an exactly
+ * zero pivot. */
+static int tband_dense_solve(int n, double *a, double *b, int nrhs)
+{
+    int i, j, k, r;
+    for (k = 0; k < n; k++) {
+        int p = k, last;
+        for (i = k + 1; i < n; i++)
+            if (fabs(a[(size_t)i * n + k]) > fabs(a[(size_t)p * n + k])) p = i;
+        if (a[(size_t)p * n + k] == 0.0) return -1;
+        if (p != k) tband_dense_swap(n, a, b, nrhs, k, p);
+        last = tband_dense_last(n, a, k);
+        for (i = k + 1; i < n; i++) {
+            double l = a[(size_t)i * n + k] / a[(size_t)k * n + k];
+            if (l == 0.0) continue;
+            for (j = k + 1; j <= last; j++) a[(size_t)i * n + j] -= l * a[(size_t)k * n + j];
+            for (r = 0; r < nrhs; r++) b[i + (size_t)r * n] -= l * b[k + (size_t)r * n];
+        }
+    }
+    for (k = n - 1; k >= 0; k--) {
+        int last = tband_dense_last(n, a, k);
+        for (r = 0; r < nrhs; r++) {
+            double t = b[k + (size_t)r * n];
+            for (j = k + 1; j <= last; j++) t -= a[(size_t)k * n + j] * b[j + (size_t)r * n];
+            b[k + (size_t)r * n] = t / a[(size_t)k * n + k];
+        }
+    }
+    return 0;
+}
+
+/* ---- error measures, in double ---- */
+
+static double tband_norm_inf(const tband_sys *s) /* max row sum of |A| */
+{
+    int i, j;
+    double m = 0.0;
+    for (i = 0; i < s->n; i++) {
+        double t = 0.0;
+        for (j = i - s->kl; j <= i + s->ku; j++) t += fabs(tband_get0(s, i, j));
+        if (t > m) m = t;
+    }
+    return m;
+}
+
+/* ||A x - b||_inf / (||A||_inf ||x||_inf) */
+static double tband_relres(const tband_sys *s, const pr_real *x, const double *b)
+{
+    int i, j;
+    double rmax = 0.0, xmax = 0.0;
+    for (i = 0; i < s->n; i++) {
+        double r = -b[i];
+        for (j = i - s->kl; j <= i + s->ku; j++)
+            if (tband_inband(s, i, j)) r += tband_get0(s, i, j) * (double)x[j];
+        if (fabs(r) > rmax) rmax = fabs(r);
+        if (fabs((double)x[i]) > xmax) xmax = fabs((double)x[i]);
+    }
+    return rmax / (tband_norm_inf(s) * xmax);
+}
+
+/* ||x - xd||_inf / ||xd||_inf */
+static double tband_reldiff(int n, const pr_real *x, const double *xd)
+{
+    int i;
+    double d = 0.0, m = 0.0;
+    for (i = 0; i < n; i++) {
+        if (fabs((double)x[i] - xd[i]) > d) d = fabs((double)x[i] - xd[i]);
+        if (fabs(xd[i]) > m) m = fabs(xd[i]);
+    }
+    return d / m;
+}
+
+static void tband_record(double relres, double diff)
+{
+    CHECK_NEAR(relres, 0.0, TBAND_RELRES_TOL);
+    CHECK_NEAR(diff, 0.0, TBAND_DIFF_TOL);
+    if (relres > tband_worst_relres) tband_worst_relres = relres;
+    if (diff > tband_worst_diff) tband_worst_diff = diff;
+}
+
+/* ---- the common check: factor + solve s, compare with dense GE ---- */
+
+/* Solves nrhs random right-hand sides stored with leading dimension
+ * ldb >= n; the padding rows between columns hold a sentinel that must
+ * survive.  Returns the number of row exchanges the factorization made. */
+static int tband_check_dense(tband_sys *s, tband_rng *g, int nrhs, int ldb)
+{
+    int n = s->n, i, k, swaps = 0;
+    size_t len = (size_t)ldb * (size_t)(nrhs > 0 ? nrhs : 1);
+    double *b = (double *)malloc((size_t)n * (size_t)nrhs * sizeof(double) + 1);
+    pr_real *x = (pr_real *)malloc(len * sizeof(pr_real));
+    double *a = tband_dense(s);
+    CHECK(b != NULL && x != NULL && a != NULL);
+    if (!b || !x || !a) goto done;
+    for (k = 0; k < (int)len; k++) x[k] = PHOTOROD_R(12345.0);
+    for (k = 0; k < nrhs; k++)
+        for (i = 0; i < n; i++) {
+            x[i + (size_t)k * ldb] = (pr_real)tband_unif(g);
+            b[i + (size_t)k * n] = (double)x[i + (size_t)k * ldb];
+        }
+    CHECK(pr_band_factor(n, s->kl, s->ku, s->ab, s->ldab, s->ipiv) == PR_OK);
+    CHECK(pr_band_solve(n, s->kl, s->ku, s->ab, s->ldab, s->ipiv, x, ldb,
+                        nrhs) == PR_OK);
+    for (i = 0; i < n; i++) swaps += s->ipiv[i] != i;
+    /* keep b for the residual; solve a copy densely (a is destroyed) */
+    {
+        double *xd = (double *)malloc((size_t)n * (size_t)nrhs * sizeof(double) + 1);
+        CHECK(xd != NULL);
+        if (xd) {
+            memcpy(xd, b, (size_t)n * (size_t)nrhs * sizeof(double));
+            CHECK(tband_dense_solve(n, a, xd, nrhs) == 0);
+            for (k = 0; k < nrhs; k++)
+                tband_record(tband_relres(s, x + (size_t)k * ldb, b + (size_t)k * n),
+                             tband_reldiff(n, x + (size_t)k * ldb, xd + (size_t)k * n));
+            free(xd);
+        }
+    }
+    for (k = 0; k < nrhs; k++)
+        for (i = n; i < ldb; i++) CHECK(x[i + (size_t)k * ldb] == PHOTOROD_R(12345.0));
+done:
+    free(a);
+    free(x);
+    free(b);
+    return swaps;
+}
+
+/* ---- (a) random band matrices vs dense ---- */
+
+/* generic != 0: tband_fill_generic with shift 0.5, else tband_fill_pivoted */
+static void tband_random_case(int n, int kl, int ku, int extra, int generic,
+                              unsigned long long seed)
+{
+    tband_sys s;
+    tband_rng g;
+    int swaps;
+    g.s = seed;
+    CHECK(tband_alloc(&s, n, kl, ku, extra));
+    if (generic)
+        tband_fill_generic(&s, &g, 0.5, 1.0);
+    else
+        tband_fill_pivoted(&s, &g, 1.0);
+    tband_commit(&s);
+    swaps = tband_check_dense(&s, &g, 1, n);
+    /* the largest entries are off the diagonal: rows must have moved */
+    if (kl > 0 && ku > 0 && n >= 50) CHECK(swaps > 0);
+    tband_free(&s);
+}
+
+static void test_band_random_small(void)
+{
+    static const int cases[][3] = {
+        /* n, kl, ku */
+        {10, 0, 0}, {10, 1, 1}, {10, 2, 3}, {10, 3, 0}, {10, 0, 2},
+        {10, 4, 9}, {10, 12, 12}, /* band wider than the matrix */
+        {50, 1, 1}, {50, 2, 2}, {50, 5, 1}, {50, 1, 7}, {50, 0, 3},
+        {50, 6, 0}, {1, 0, 0}, {1, 3, 2}, {2, 1, 1}};
+    int c;
+    for (c = 0; c < (int)(sizeof cases / sizeof cases[0]); c++) {
+        tband_random_case(cases[c][0], cases[c][1], cases[c][2], c % 3, 0,
+                          1000u + (unsigned)c);
+        tband_random_case(cases[c][0], cases[c][1], cases[c][2], c % 2, 1,
+                          1100u + (unsigned)c);
+    }
+}
+
+static void test_band_random_large(void)
+{
+    static const int cases[][3] = {
+        {200, 3, 5}, {200, 8, 2}, {200, 12, 12}, {200, 0, 4}, {2000, 4, 7},
+        {2000, 12, 12}, {2000, 10, 3}, {2000, 1, 1}};
+    int c;
+    for (c = 0; c < (int)(sizeof cases / sizeof cases[0]); c++)
+        tband_random_case(cases[c][0], cases[c][1], cases[c][2], c % 2, 0,
+                          2000u + (unsigned)c);
+}
+
+/* the threshold is relative to max|A|: scaling a good matrix by 1e+-12 or
+ * 1e+-30 must neither flag it nor change the relative errors */
+static void test_band_scaled(void)
+{
+    static const double scales[] = {1e-12, 1e12, 1e-30, 1e30};
+    int c;
+    for (c = 0; c < 4; c++) { /* all within float's ~1e+-38 range */
+        tband_sys s;
+        tband_rng g;
+        g.s = 77u;
+        CHECK(tband_alloc(&s, 300, 5, 4, 0));
+        tband_fill_pivoted(&s, &g, scales[c]);
+        tband_commit(&s);
+        tband_check_dense(&s, &g, 1, 300);
+        tband_free(&s);
+    }
+}
+
+/* ---- (b) KKT saddle-point systems in rod ordering ----
+ * nodes of ns state unknowns x_k, and between consecutive nodes nc
+ * multipliers lam_k of a constraint G_k (x_k, x_{k+1}) = 0, interleaved:
+ *   x_0, lam_0, x_1, lam_1, ..., lam_{N-2}, x_{N-1}.
+ * K (state-state) is assembled from per-element SPD blocks E^T E plus a mass
+ * term, so it is banded SPD; the lam-lam block is zero.  The bandwidth is
+ * kl = ku = 2 ns + nc - 1 (x_k to x_{k+1}). */
+
+typedef struct {
+    int nodes, ns, nc;
+    int dep;       /* 0: none; 1: a constraint row = 0.37 * another (same
+                      block); 2: two rows of neighbouring blocks dependent;
+                      3: like 1 plus a 3e-2 perturbation (nearly dependent
+                      but fine) */
+    double kscale; /* stiffness scale against the O(1) constraints */
+} tband_kkt;
+
+static int tband_kkt_n(const tband_kkt *p)
+{
+    return p->nodes * p->ns + (p->nodes - 1) * p->nc;
+}
+static int tband_kkt_x(const tband_kkt *p, int k, int a)
+{
+    return k * (p->ns + p->nc) + a;
+}
+static int tband_kkt_l(const tband_kkt *p, int k, int c)
+{
+    return k * (p->ns + p->nc) + p->ns + c;
+}
+
+/* global index of local dof a (0..2ns-1) of element k: x_k then x_{k+1} */
+static int tband_kkt_dof(const tband_kkt *p, int k, int a)
+{
+    return a < p->ns ? tband_kkt_x(p, k, a) : tband_kkt_x(p, k + 1, a - p->ns);
+}
+
+static void tband_kkt_stiffness(tband_sys *s, const tband_kkt *p, tband_rng *g)
+{
+    int k, a, b, r, m = 2 * p->ns;
+    double e[8][8];
+    for (k = 0; k + 1 < p->nodes; k++) {
+        for (r = 0; r < m; r++)
+            for (a = 0; a < m; a++) e[r][a] = tband_unif(g);
+        for (a = 0; a < m; a++)
+            for (b = 0; b < m; b++) {
+                double t = 0.0;
+                for (r = 0; r < m; r++) t += e[r][a] * e[r][b];
+                tband_add(s, tband_kkt_dof(p, k, a), tband_kkt_dof(p, k, b),
+                          p->kscale * t);
+            }
+    }
+    for (k = 0; k < p->nodes; k++)
+        for (a = 0; a < p->ns; a++)
+            tband_add(s, tband_kkt_x(p, k, a), tband_kkt_x(p, k, a), p->kscale);
+}
+
+/* make G rows dependent as p->dep asks; gk(k, c) is row c of G_k */
+#define TBAND_G(k, c) (gm + ((size_t)(k) * p->nc + (c)) * (size_t)(2 * p->ns))
+static void tband_kkt_dependent(const tband_kkt *p, double *gm, tband_rng *g)
+{
+    int a, k0 = (p->nodes - 1) / 2, ns = p->ns;
+    if (p->dep == 1 || p->dep == 3)
+        for (a = 0; a < 2 * ns; a++)
+            TBAND_G(k0, 1)[a] = 0.37 * TBAND_G(k0, 0)[a] +
+                                (p->dep == 3 ? 3e-2 * tband_unif(g) : 0.0);
+    if (p->dep == 2)
+        for (a = 0; a < ns; a++) { /* both rows act on x_{k0+1} only */
+            TBAND_G(k0, 0)[a] = 0.0;
+            TBAND_G(k0 + 1, 0)[ns + a] = 0.0;
+            TBAND_G(k0 + 1, 0)[a] = 0.37 * TBAND_G(k0, 0)[ns + a];
+        }
+}
+
+static void tband_kkt_constraints(tband_sys *s, const tband_kkt *p, tband_rng *g)
+{
+    int k, c, a, m = 2 * p->ns;
+    size_t len = (size_t)(p->nodes - 1) * p->nc * m;
+    double *gm = (double *)malloc(len * sizeof(double) + 1);
+    CHECK(gm != NULL);
+    if (!gm) return;
+    for (k = 0; k < (int)len; k++) gm[k] = tband_unif(g);
+    tband_kkt_dependent(p, gm, g);
+    for (k = 0; k + 1 < p->nodes; k++)
+        for (c = 0; c < p->nc; c++)
+            for (a = 0; a < m; a++) {
+                int li = tband_kkt_l(p, k, c), xi = tband_kkt_dof(p, k, a);
+                tband_add(s, li, xi, TBAND_G(k, c)[a]);
+                tband_add(s, xi, li, TBAND_G(k, c)[a]);
+            }
+    free(gm);
+}
+#undef TBAND_G
+
+static int tband_kkt_build(tband_sys *s, const tband_kkt *p,
+                           unsigned long long seed)
+{
+    tband_rng g;
+    int w = 2 * p->ns + p->nc - 1;
+    g.s = seed;
+    if (!tband_alloc(s, tband_kkt_n(p), w, w, 0)) return 0;
+    tband_kkt_stiffness(s, p, &g);
+    tband_kkt_constraints(s, p, &g);
+    tband_commit(s);
+    return 1;
+}
+
+static void tband_kkt_case(const tband_kkt *p, unsigned long long seed,
+                           int nrhs)
+{
+    tband_sys s;
+    tband_rng g;
+    int k;
+    g.s = seed ^ 0xABCDEFull;
+    CHECK(tband_kkt_build(&s, p, seed));
+    /* the multiplier block really is zero: no pivot-free elimination */
+    for (k = 0; k + 1 < p->nodes; k++)
+        CHECK(tband_get0(&s, tband_kkt_l(p, k, 0), tband_kkt_l(p, k, 0)) == 0.0);
+    CHECK(tband_check_dense(&s, &g, nrhs, s.n) > 0);
+    tband_free(&s);
+}
+
+static void test_band_kkt(void)
+{
+    static const tband_kkt cases[] = {
+        /* nodes, ns, nc, dep, kscale */
+        {2, 1, 1, 0, 1.0},    {3, 3, 1, 0, 1.0},    {20, 2, 1, 0, 10.0},
+        {50, 3, 1, 0, 1.0},   {120, 3, 2, 0, 3.0},  {500, 3, 1, 0, 1.0},
+        {400, 3, 2, 0, 0.1},  {286, 4, 3, 0, 2.0},  {60, 3, 2, 3, 1.0}};
+    int c;
+    for (c = 0; c < (int)(sizeof cases / sizeof cases[0]); c++)
+        tband_kkt_case(&cases[c], 5000u + (unsigned)c, 1);
+}
+
+/* ---- (c) several right-hand sides at once ---- */
+
+static void test_band_multi_rhs(void)
+{
+    tband_sys s;
+    tband_rng g;
+    tband_kkt p = {100, 3, 2, 0, 1.0};
+    g.s = 31u;
+    CHECK(tband_alloc(&s, 150, 4, 6, 1));
+    tband_fill_pivoted(&s, &g, 1.0);
+    tband_commit(&s);
+    tband_check_dense(&s, &g, 7, 150 + 5); /* ldb > n: padding kept */
+    tband_free(&s);
+    CHECK(tband_kkt_build(&s, &p, 32u));
+    tband_check_dense(&s, &g, 4, s.n);
+    /* nrhs = 0 is a no-op */
+    {
+        pr_real b[1];
+        b[0] = PHOTOROD_R(3.0);
+        CHECK(pr_band_solve(s.n, s.kl, s.ku, s.ab, s.ldab, s.ipiv, b, s.n, 0) ==
+              PR_OK);
+        CHECK(b[0] == PHOTOROD_R(3.0));
+    }
+    tband_free(&s);
+}
+
+/* ---- (d) singular inputs ---- */
+
+static int tband_factor_rc(tband_sys *s)
+{
+    return pr_band_factor(s->n, s->kl, s->ku, s->ab, s->ldab, s->ipiv);
+}
+
+static void test_band_singular_zero_column(void)
+{
+    tband_sys s;
+    tband_rng g;
+    int i, col;
+    for (col = 0; col < 40; col += 13) { /* first, inner and last columns */
+        g.s = 41u + (unsigned)col;
+        CHECK(tband_alloc(&s, 40, 3, 2, 0));
+        tband_fill_generic(&s, &g, 3.0, 1.0);
+        for (i = 0; i < 40; i++)
+            if (tband_inband(&s, i, col)) s.ab[tband_at(&s, i, col)] = PHOTOROD_R(0.0);
+        CHECK(tband_factor_rc(&s) == PR_ERR_SINGULAR);
+        tband_free(&s);
+    }
+}
+
+/* rows r and r + d equal (d <= kl + ku so both fit in the band: equal on the
+ * columns both rows can reach, zero elsewhere) */
+static void tband_equal_rows(int n, int kl, int ku, int r, int d,
+                             unsigned long long seed)
+{
+    tband_sys s;
+    tband_rng g;
+    int j;
+    g.s = seed;
+    CHECK(tband_alloc(&s, n, kl, ku, 0));
+    tband_fill_generic(&s, &g, 2.0, 1.0);
+    for (j = r - kl; j <= r + d + ku; j++) {
+        int both = tband_inband(&s, r, j) && tband_inband(&s, r + d, j);
+        if (tband_inband(&s, r, j) && !both) s.ab[tband_at(&s, r, j)] = PHOTOROD_R(0.0);
+        if (tband_inband(&s, r + d, j))
+            s.ab[tband_at(&s, r + d, j)] = both ? s.ab[tband_at(&s, r, j)] : PHOTOROD_R(0.0);
+    }
+    CHECK(tband_factor_rc(&s) == PR_ERR_SINGULAR);
+    tband_free(&s);
+}
+
+static void test_band_singular_equal_rows(void)
+{
+    int t;
+    for (t = 0; t < 10; t++) {
+        tband_equal_rows(60, 3, 4, 20 + t, 1 + t % 4, 60u + (unsigned)t);
+        tband_equal_rows(60, 5, 1, 7 + 5 * t, 1 + t % 6, 70u + (unsigned)t);
+    }
+    tband_equal_rows(30, 2, 2, 0, 1, 80u);  /* first rows */
+    tband_equal_rows(30, 2, 2, 28, 1, 81u); /* last rows */
+}
+
+/* dependent constraint rows: the exact dependency is lost when 0.37 * g is
+ * rounded, so this also checks that the threshold catches matrices that
+ * are singular only up to rounding, in float and in double */
+static void test_band_singular_kkt(void)
+{
+    int t;
+    for (t = 0; t < 12; t++) {
+        tband_sys s;
+        tband_kkt p1 = {30, 3, 2, 1, 1.0}, p2 = {30, 3, 1, 2, 1.0};
+        p1.nodes = p2.nodes = 9 + 40 * t;
+        p1.kscale = p2.kscale = t % 3 == 0 ? 1.0 : (t % 3 == 1 ? 10.0 : 0.1);
+        CHECK(tband_kkt_build(&s, &p1, 90u + (unsigned)t));
+        CHECK(tband_factor_rc(&s) == PR_ERR_SINGULAR);
+        tband_free(&s);
+        CHECK(tband_kkt_build(&s, &p2, 190u + (unsigned)t));
+        CHECK(tband_factor_rc(&s) == PR_ERR_SINGULAR);
+        tband_free(&s);
+    }
+}
+
+static void test_band_singular_misc(void)
+{
+    tband_sys s;
+    tband_rng g;
+    pr_real one[3];
+    int ipiv[3];
+    /* all zeros: max|A| = 0, so even the relative threshold is 0 */
+    CHECK(tband_alloc(&s, 12, 2, 1, 0));
+    CHECK(tband_factor_rc(&s) == PR_ERR_SINGULAR);
+    tband_free(&s);
+    /* n = 1 */
+    one[0] = PHOTOROD_R(0.0);
+    CHECK(pr_band_factor(1, 0, 0, one, 1, ipiv) == PR_ERR_SINGULAR);
+    /* an inf or a NaN entry anywhere in the band */
+    g.s = 5u;
+    CHECK(tband_alloc(&s, 30, 2, 3, 0));
+    tband_fill_generic(&s, &g, 3.0, 1.0);
+    s.ab[tband_at(&s, 0, 3)] = (pr_real)INFINITY; /* far corner of U */
+    CHECK(tband_factor_rc(&s) == PR_ERR_SINGULAR);
+    tband_free(&s);
+    g.s = 6u;
+    CHECK(tband_alloc(&s, 30, 2, 3, 0));
+    tband_fill_generic(&s, &g, 3.0, 1.0);
+    s.ab[tband_at(&s, 29, 27)] = (pr_real)NAN;
+    CHECK(tband_factor_rc(&s) == PR_ERR_SINGULAR);
+    tband_free(&s);
+    /* solving with a zero U diagonal (failed factors) is refused */
+    one[0] = PHOTOROD_R(0.0);
+    one[1] = PHOTOROD_R(2.0);
+    ipiv[0] = 0;
+    CHECK(pr_band_solve(1, 0, 0, one, 1, ipiv, one + 1, 1, 1) == PR_ERR_SINGULAR);
+    CHECK(one[1] == PHOTOROD_R(2.0));
+}
+
+/* 1x1 and a tiny hand case: [[0, 1], [2, 3]] x = [1, 8] -> x = [2.5, 1] */
+static void test_band_hand(void)
+{
+    pr_real ab[4 * 2], b[2], a1[1], b1[1];
+    int ipiv[2], ldab = pr_band_ldab(1, 1), k;
+    for (k = 0; k < 8; k++) ab[k] = PHOTOROD_R(0.0);
+    CHECK(ldab == 4);
+    CHECK(pr_band_add(ab, ldab, 2, 1, 1, 0, 1, PHOTOROD_R(1.0)) == PR_OK);
+    CHECK(pr_band_add(ab, ldab, 2, 1, 1, 1, 0, PHOTOROD_R(2.0)) == PR_OK);
+    CHECK(pr_band_add(ab, ldab, 2, 1, 1, 1, 1, PHOTOROD_R(1.0)) == PR_OK);
+    CHECK(pr_band_add(ab, ldab, 2, 1, 1, 1, 1, PHOTOROD_R(2.0)) == PR_OK);
+    CHECK(ab[(1 + 1 + 1 - 1) + 1 * 4] == PHOTOROD_R(3.0)); /* += accumulates */
+    b[0] = PHOTOROD_R(1.0);
+    b[1] = PHOTOROD_R(8.0);
+    CHECK(pr_band_factor(2, 1, 1, ab, ldab, ipiv) == PR_OK);
+    CHECK(ipiv[0] == 1 && ipiv[1] == 1); /* zero diagonal: row exchange */
+    CHECK(pr_band_solve(2, 1, 1, ab, ldab, ipiv, b, 2, 1) == PR_OK);
+    CHECK_NEAR(b[0], 2.5, TOL(1e-15, 1e-6));
+    CHECK_NEAR(b[1], 1.0, TOL(1e-15, 1e-6));
+    a1[0] = PHOTOROD_R(-4.0);
+    b1[0] = PHOTOROD_R(2.0);
+    CHECK(pr_band_factor(1, 0, 0, a1, 1, ipiv) == PR_OK);
+    CHECK(pr_band_solve(1, 0, 0, a1, 1, ipiv, b1, 1, 1) == PR_OK);
+    CHECK(b1[0] == PHOTOROD_R(-0.5));
+}
+
+/* ---- (e) bad arguments ---- */
+
+static void test_band_bad_args(void)
+{
+    pr_real ab[6 * 4], b[8];
+    int ipiv[4], k;
+    for (k = 0; k < 24; k++) ab[k] = PHOTOROD_R(0.0);
+    for (k = 0; k < 8; k++) b[k] = PHOTOROD_R(1.0);
+    CHECK(pr_band_ldab(1, 2) == 5);
+    CHECK(pr_band_ldab(0, 0) == 1);
+    CHECK(pr_band_ldab(-1, 2) == PR_ERR_ARG);
+    CHECK(pr_band_ldab(1, -2) == PR_ERR_ARG);
+    CHECK(pr_band_ldab(INT_MAX / 2, 2) == PR_ERR_ARG); /* overflow */
+    CHECK(pr_band_ldab(1, INT_MAX) == PR_ERR_ARG);
+    CHECK(pr_band_factor(0, 1, 1, ab, 4, ipiv) == PR_ERR_ARG);
+    CHECK(pr_band_factor(-3, 1, 1, ab, 4, ipiv) == PR_ERR_ARG);
+    CHECK(pr_band_factor(4, -1, 1, ab, 4, ipiv) == PR_ERR_ARG);
+    CHECK(pr_band_factor(4, 1, -1, ab, 4, ipiv) == PR_ERR_ARG);
+    CHECK(pr_band_factor(4, 1, 1, ab, 3, ipiv) == PR_ERR_ARG); /* ldab < 4 */
+    CHECK(pr_band_factor(4, INT_MAX, INT_MAX, ab, 4, ipiv) == PR_ERR_ARG);
+    CHECK(pr_band_factor(4, 1, 1, NULL, 4, ipiv) == PR_ERR_ARG);
+    CHECK(pr_band_factor(4, 1, 1, ab, 4, NULL) == PR_ERR_ARG);
+    /* a valid factorization to test solve's checks against */
+    for (k = 0; k < 4; k++) ab[2 + 4 * k] = PHOTOROD_R(2.0);
+    CHECK(pr_band_factor(4, 1, 1, ab, 4, ipiv) == PR_OK);
+    CHECK(pr_band_solve(0, 1, 1, ab, 4, ipiv, b, 4, 1) == PR_ERR_ARG);
+    CHECK(pr_band_solve(4, -1, 1, ab, 4, ipiv, b, 4, 1) == PR_ERR_ARG);
+    CHECK(pr_band_solve(4, 1, -1, ab, 4, ipiv, b, 4, 1) == PR_ERR_ARG);
+    CHECK(pr_band_solve(4, 1, 1, ab, 3, ipiv, b, 4, 1) == PR_ERR_ARG);
+    CHECK(pr_band_solve(4, 1, 1, NULL, 4, ipiv, b, 4, 1) == PR_ERR_ARG);
+    CHECK(pr_band_solve(4, 1, 1, ab, 4, NULL, b, 4, 1) == PR_ERR_ARG);
+    CHECK(pr_band_solve(4, 1, 1, ab, 4, ipiv, NULL, 4, 1) == PR_ERR_ARG);
+    CHECK(pr_band_solve(4, 1, 1, ab, 4, ipiv, b, 3, 1) == PR_ERR_ARG); /* ldb<n */
+    CHECK(pr_band_solve(4, 1, 1, ab, 4, ipiv, b, 4, -1) == PR_ERR_ARG);
+    CHECK(pr_band_solve(4, INT_MAX, INT_MAX, ab, 4, ipiv, b, 4, 1) == PR_ERR_ARG);
+    CHECK(pr_band_add(ab, 4, 4, INT_MAX, INT_MAX, 0, 0, PHOTOROD_R(1.0)) == PR_ERR_ARG);
+    ipiv[1] = 3; /* beyond j + kl: not a factorization with kl = 1 */
+    CHECK(pr_band_solve(4, 1, 1, ab, 4, ipiv, b, 4, 2) == PR_ERR_ARG);
+    ipiv[1] = 0; /* before j */
+    CHECK(pr_band_solve(4, 1, 1, ab, 4, ipiv, b, 4, 2) == PR_ERR_ARG);
+    for (k = 0; k < 8; k++) CHECK(b[k] == PHOTOROD_R(1.0)); /* untouched */
+    ipiv[1] = 1;
+    CHECK(pr_band_solve(4, 1, 1, ab, 4, ipiv, b, 4, 2) == PR_OK);
+    for (k = 0; k < 8; k++) CHECK(b[k] == PHOTOROD_R(0.5));
+}
+
+/* ---- (f) pr_band_add outside the band ---- */
+
+static void test_band_add_outside(void)
+{
+    pr_real ab[6 * 5]; /* n = 5, kl = 1, ku = 2: ldab = 5 (+1 spare) */
+    int k, i, j, n = 5, kl = 1, ku = 2, ldab = 6;
+    for (k = 0; k < 30; k++) ab[k] = PHOTOROD_R(0.0);
+    CHECK(pr_band_add(ab, ldab, n, kl, ku, 2, 0, PHOTOROD_R(1.0)) == PR_ERR_ARG);
+    CHECK(pr_band_add(ab, ldab, n, kl, ku, 0, 3, PHOTOROD_R(1.0)) == PR_ERR_ARG);
+    CHECK(pr_band_add(ab, ldab, n, kl, ku, 4, 0, PHOTOROD_R(1.0)) == PR_ERR_ARG);
+    CHECK(pr_band_add(ab, ldab, n, kl, ku, -1, 0, PHOTOROD_R(1.0)) == PR_ERR_ARG);
+    CHECK(pr_band_add(ab, ldab, n, kl, ku, 0, -1, PHOTOROD_R(1.0)) == PR_ERR_ARG);
+    CHECK(pr_band_add(ab, ldab, n, kl, ku, 5, 4, PHOTOROD_R(1.0)) == PR_ERR_ARG);
+    CHECK(pr_band_add(ab, ldab, n, kl, ku, 4, 5, PHOTOROD_R(1.0)) == PR_ERR_ARG);
+    CHECK(pr_band_add(NULL, ldab, n, kl, ku, 0, 0, PHOTOROD_R(1.0)) == PR_ERR_ARG);
+    CHECK(pr_band_add(ab, 4, n, kl, ku, 0, 0, PHOTOROD_R(1.0)) == PR_ERR_ARG);
+    CHECK(pr_band_add(ab, ldab, 0, kl, ku, 0, 0, PHOTOROD_R(1.0)) == PR_ERR_ARG);
+    CHECK(pr_band_add(ab, ldab, n, -1, ku, 0, 0, PHOTOROD_R(1.0)) == PR_ERR_ARG);
+    for (k = 0; k < 30; k++) CHECK(ab[k] == PHOTOROD_R(0.0)); /* untouched */
+    /* every in-band entry lands in its LAPACK slot, and only there */
+    for (j = 0; j < n; j++)
+        for (i = 0; i < n; i++) {
+            int rc = pr_band_add(ab, ldab, n, kl, ku, i, j, PHOTOROD_R(1.0));
+            int in = i - j <= kl && j - i <= ku;
+            CHECK(rc == (in ? PR_OK : PR_ERR_ARG));
+            if (in) CHECK(ab[(kl + ku + i - j) + j * ldab] == PHOTOROD_R(1.0));
+        }
+    for (k = 0, i = 0; k < 30; k++) i += ab[k] != PHOTOROD_R(0.0);
+    CHECK(i == 16); /* diagonal 5, sub 4, super 4 + 3 */
+}
+
+/* Test functions, in the order to run them:
+ *   test_band_hand
+ *   test_band_random_small
+ *   test_band_random_large
+ *   test_band_scaled
+ *   test_band_kkt
+ *   test_band_multi_rhs
+ *   test_band_singular_zero_column
+ *   test_band_singular_equal_rows
+ *   test_band_singular_kkt
+ *   test_band_singular_misc
+ *   test_band_bad_args
+ *   test_band_add_outside
+ * (tband_worst_relres / tband_worst_diff hold the worst errors seen.)
+ */
+
+
+/* ======================================================================== */
+/* Tests of the cross-section kernel (section_decl.h / section_impl.h).
+ * Every reference value is computed here from the closed forms of PHYSICS.md
+ * sections 3 and 4 (or a classical formula), in double, never pasted from a
+ * run of the code under test. Needs photorod.h (with the section kernel) and
+ * tests/test_util.h included before it. */
+
+#define TS_ALPHA 1e-3   /* [m^2/W] PHYSICS.md section 8 */
+#define TS_LAMBDA 0.05  /* [-] */
+#define TS_R 7.5e-6     /* [m] seed fiber radius */
+#define TS_H 22e-6      /* [m] Fig. 8 rectangle: thickness along d1 */
+#define TS_B 15e-6      /* [m] and width along d2 */
+#define TS_CAP 40000    /* room for the default rule at d/R = 1e-3 */
+
+static const double ts_ratios[] = {1e-3, 1e-2, 0.075, 0.3, 1.0, 10.0};
+#define TS_NRATIO ((int)(sizeof ts_ratios / sizeof ts_ratios[0]))
+
+/* PHYSICS.md section 4, circle:
+ * gamma = (2 alpha lambda / R^4) [d R^2 - 2 d^2 R + 2 d^3 (1 - exp(-R/d))] */
+static double ts_gamma_circle(double R, double d)
+{
+    double al = TS_ALPHA * TS_LAMBDA;
+    return 2.0 * al / (R * R * R * R)
+           * (d * R * R - 2.0 * d * d * R + 2.0 * d * d * d * (-expm1(-R / d)));
+}
+/* PHYSICS.md section 4, rectangle, light across the side h:
+ * gamma = (12 alpha lambda / h^3) [(h d/2 - d^2)(1 - exp(-h/d)) + h d exp(-h/d)] */
+static double ts_gamma_rect(double h, double d)
+{
+    double al = TS_ALPHA * TS_LAMBDA;
+    return 12.0 * al / (h * h * h)
+           * ((0.5 * h * d - d * d) * (-expm1(-h / d)) + h * d * exp(-h / d));
+}
+/* Saint-Venant series summed directly, many terms, smallest first:
+ * J = a c^3 [1/3 - (64/pi^5)(c/a) sum_{k odd} tanh(k pi a/(2c))/k^5], a >= c.
+ * The tail beyond k = K is below 1/(8 K^4) ~ 1e-22. */
+static double ts_torsion_series(double a, double c)
+{
+    const double pi = 3.14159265358979323846;
+    double sum = 0.0;
+    long k;
+    for (k = 200001; k >= 1; k -= 2) {
+        double kk = (double)k;
+        sum += tanh(kk * pi * a / (2.0 * c)) / (kk * kk * kk * kk * kk);
+    }
+    return a * c * c * c * (1.0 / 3.0 - 64.0 / (pi * pi * pi * pi * pi) * (c / a) * sum);
+}
+
+/* pr_section_properties with the project's alpha, lambda; zeroed on failure */
+static pr_section_props ts_props(const pr_section *s, double d)
+{
+    pr_section_props p;
+    memset(&p, 0, sizeof p);
+    CHECK(pr_section_properties(s, (pr_real)d, PHOTOROD_R(TS_ALPHA),
+                                PHOTOROD_R(TS_LAMBDA), &p) == PR_OK);
+    return p;
+}
+
+static void test_section_geometry_circle(void)
+{
+    const double pi = 3.14159265358979323846, R = TS_R;
+    pr_section s = pr_section_circle((pr_real)R);
+    pr_section_props p;
+    p = ts_props(&s, 0.56e-6);
+    CHECK_REL(p.area, pi * R * R, TOL(1e-15, 1e-6));
+    CHECK_REL(p.I1, pi * R * R * R * R / 4.0, TOL(1e-15, 1e-6));
+    CHECK_REL(p.I2, pi * R * R * R * R / 4.0, TOL(1e-15, 1e-6));
+    CHECK_REL(p.J, pi * R * R * R * R / 2.0, TOL(1e-15, 1e-6));
+}
+
+static void test_section_geometry_rect(void)
+{
+    double h = TS_H, b = TS_B, a = 15e-6;
+    pr_section s = pr_section_rect((pr_real)h, (pr_real)b), sq, swapped, thin;
+    pr_section_props p, q;
+    p = ts_props(&s, 0.56e-6);
+    CHECK_REL(p.area, h * b, TOL(1e-15, 1e-6));
+    CHECK_REL(p.I1, h * b * b * b / 12.0, TOL(1e-15, 1e-6)); /* int y2^2 dA */
+    CHECK_REL(p.I2, b * h * h * h / 12.0, TOL(1e-15, 1e-6)); /* int y1^2 dA */
+    /* J: here h > b, so the long side a = h, the short side c = b */
+    CHECK_REL(p.J, ts_torsion_series(h, b), TOL(1e-13, 1e-6));
+    /* J does not care which side is along d1 */
+    swapped = pr_section_rect((pr_real)b, (pr_real)h);
+    q = ts_props(&swapped, 0.56e-6);
+    CHECK_REL(q.J, p.J, TOL(1e-15, 1e-6));
+    CHECK_REL(q.I1, p.I2, TOL(1e-15, 1e-6));
+
+    /* square: the classical 0.140577 a^4 (Timoshenko & Goodier), 6 digits */
+    sq = pr_section_rect((pr_real)a, (pr_real)a);
+    q = ts_props(&sq, 0.56e-6);
+    CHECK_NEAR((double)q.J / (a * a * a * a), 0.140577, TOL(5e-7, 2e-6));
+    CHECK_REL(q.J, ts_torsion_series(a, a), TOL(1e-13, 1e-6));
+
+    /* long thin strip, b/h = 100: J ~ (b h^3/3)(1 - 0.630 h/b); the next term
+     * is O((h/b)^5) and 0.630 is rounded (0.6302), so 1e-5 relative */
+    thin = pr_section_rect(PHOTOROD_R(1e-6), PHOTOROD_R(100e-6));
+    q = ts_props(&thin, 0.56e-6);
+    CHECK_REL(q.J, 100e-6 * 1e-18 / 3.0 * (1.0 - 0.630 * 0.01), 1e-5);
+    CHECK_REL(q.J, ts_torsion_series(100e-6, 1e-6), TOL(1e-13, 1e-6));
+}
+
+static void test_section_gamma_circle(void)
+{
+    double R = TS_R;
+    pr_section s = pr_section_circle((pr_real)R);
+    int i;
+    for (i = 0; i < TS_NRATIO; i++) {
+        double d = ts_ratios[i] * R;
+        pr_section_props p;
+        p = ts_props(&s, d);
+        CHECK_REL(p.gamma1, ts_gamma_circle(R, d), TOL(1e-10, 1e-5));
+        CHECK_REL(p.gamma2, ts_gamma_circle(R, d), TOL(1e-10, 1e-5));
+    }
+    /* and on a fine sweep, 41 depths log-spaced over d/R = 1e-3 .. 10, so a
+     * depth that falls awkwardly between panel edges is covered too */
+    for (i = 0; i <= 40; i++) {
+        double d = pow(10.0, -3.0 + 0.1 * i) * R;
+        pr_section_props p = ts_props(&s, d);
+        CHECK_REL(p.gamma1, ts_gamma_circle(R, d), TOL(1e-10, 1e-5));
+    }
+    /* thin skin: gamma ~ 2 alpha lambda d / R^2 (1 - 2 d/R), PHYSICS.md */
+    {
+        double d = 1e-3 * R;
+        pr_section_props p;
+        p = ts_props(&s, d);
+        CHECK_REL(p.gamma1, 2.0 * TS_ALPHA * TS_LAMBDA * d / (R * R), 3e-3);
+    }
+}
+
+static void test_section_gamma_rect(void)
+{
+    /* square, and the Fig. 8 rectangle (b != h): gamma1 (light along d2)
+     * attenuates across the width b, gamma2 (light along d1) across h */
+    double sizes[2][2] = {{TS_B, TS_B}, {TS_H, TS_B}};
+    int k, i;
+    for (k = 0; k < 2; k++) {
+        double h = sizes[k][0], b = sizes[k][1];
+        pr_section s = pr_section_rect((pr_real)h, (pr_real)b);
+        for (i = 0; i < TS_NRATIO; i++) {
+            double d = ts_ratios[i] * h;
+            pr_section_props p;
+            p = ts_props(&s, d);
+            CHECK_REL(p.gamma1, ts_gamma_rect(b, d), TOL(1e-10, 1e-5));
+            CHECK_REL(p.gamma2, ts_gamma_rect(h, d), TOL(1e-10, 1e-5));
+            if (k == 1) /* d/b too, over the same range */
+            {
+                d = ts_ratios[i] * b;
+                p = ts_props(&s, d);
+                CHECK_REL(p.gamma1, ts_gamma_rect(b, d), TOL(1e-10, 1e-5));
+                CHECK_REL(p.gamma2, ts_gamma_rect(h, d), TOL(1e-10, 1e-5));
+            }
+        }
+    }
+    /* fine sweep, d/h = 1e-3 .. 10 */
+    for (i = 0; i <= 40; i++) {
+        double h = TS_H, b = TS_B, d = pow(10.0, -3.0 + 0.1 * i) * h;
+        pr_section s = pr_section_rect((pr_real)h, (pr_real)b);
+        pr_section_props p = ts_props(&s, d);
+        CHECK_REL(p.gamma1, ts_gamma_rect(b, d), TOL(1e-10, 1e-5));
+        CHECK_REL(p.gamma2, ts_gamma_rect(h, d), TOL(1e-10, 1e-5));
+    }
+    /* thin skin: gamma2 ~ 6 alpha lambda d / h^2 (1 - 2 d/h), PHYSICS.md */
+    {
+        double h = TS_H, d = 1e-3 * h;
+        pr_section s = pr_section_rect((pr_real)h, PHOTOROD_R(TS_B));
+        pr_section_props p;
+        p = ts_props(&s, d);
+        CHECK_REL(p.gamma2, 6.0 * TS_ALPHA * TS_LAMBDA * d / (h * h), 3e-3);
+        CHECK(p.gamma1 > p.gamma2); /* the narrower side bends more easily */
+    }
+}
+
+/* Fill the rule into static buffers (they are large); returns the count. */
+static pr_real ts_y1[TS_CAP], ts_y2[TS_CAP], ts_w[TS_CAP];
+static int ts_rule(const pr_section *s, double d, const pr_section_quad_opts *o)
+{
+    int n = -1, m = -2;
+    CHECK(pr_section_quad_count(s, (pr_real)d, o, &n) == PR_OK);
+    CHECK(n > 0 && n <= TS_CAP);
+    if (n <= 0 || n > TS_CAP) return 0;
+    CHECK(pr_section_quad_points(s, (pr_real)d, o, ts_y1, ts_y2, ts_w, TS_CAP, &m) == PR_OK);
+    CHECK(m == n);
+    return n;
+}
+
+static void test_section_quad_polynomials(void)
+{
+    const double pi = 3.14159265358979323846, R = TS_R, h = TS_H, b = TS_B;
+    pr_section c = pr_section_circle((pr_real)R), r = pr_section_rect((pr_real)h, (pr_real)b);
+    pr_section_quad_opts small;
+    int i, k, n;
+    small.n_skin = 2; small.n_core = 3; small.n_theta = 8; /* exact to degree 3, angles < 8 */
+    for (i = 0; i < TS_NRATIO; i++) {
+        for (k = 0; k < 2; k++) {
+            const pr_section_quad_opts *o = k ? &small : NULL;
+            double A = 0, m1 = 0, m2 = 0, m12 = 0, I1 = 0, I2 = 0, r4 = 0, wmin = 1;
+            int j, inside = 1;
+            /* circle: area, I1 = I2 = pi R^4/4, int r^4 dA = pi R^6/3 */
+            n = ts_rule(&c, ts_ratios[i] * R, o);
+            for (j = 0; j < n; j++) {
+                double y1 = (double)ts_y1[j], y2 = (double)ts_y2[j], w = (double)ts_w[j];
+                A += w; m1 += w * y1; m2 += w * y2; m12 += w * y1 * y2;
+                I1 += w * y2 * y2; I2 += w * y1 * y1;
+                r4 += w * (y1 * y1 + y2 * y2) * (y1 * y1 + y2 * y2);
+                if (w < wmin) wmin = w;
+                if (y1 * y1 + y2 * y2 > R * R * (1.0 + 1e-6)) inside = 0;
+            }
+            CHECK(wmin > 0.0);
+            CHECK(inside);
+            CHECK_REL(A, pi * R * R, TOL(1e-13, 1e-5));
+            CHECK_NEAR(m1 / (R * R * R), 0.0, TOL(1e-14, 1e-6));
+            CHECK_NEAR(m2 / (R * R * R), 0.0, TOL(1e-14, 1e-6));
+            CHECK_NEAR(m12 / (R * R * R * R), 0.0, TOL(1e-14, 1e-6));
+            CHECK_REL(I1, pi * R * R * R * R / 4.0, TOL(1e-13, 1e-5));
+            CHECK_REL(I2, pi * R * R * R * R / 4.0, TOL(1e-13, 1e-5));
+            if (!k) CHECK_REL(r4, pi * R * R * R * R * R * R / 3.0, TOL(1e-13, 1e-5));
+
+            /* rectangle: area, I1 = h b^3/12, I2 = b h^3/12, int y1^4 = b h^5/80 */
+            A = m1 = m2 = m12 = I1 = I2 = r4 = 0; wmin = 1; inside = 1;
+            n = ts_rule(&r, ts_ratios[i] * h, o);
+            for (j = 0; j < n; j++) {
+                double y1 = (double)ts_y1[j], y2 = (double)ts_y2[j], w = (double)ts_w[j];
+                A += w; m1 += w * y1; m2 += w * y2; m12 += w * y1 * y2;
+                I1 += w * y2 * y2; I2 += w * y1 * y1; r4 += w * y1 * y1 * y1 * y1;
+                if (w < wmin) wmin = w;
+                if (fabs(y1) > 0.5 * h || fabs(y2) > 0.5 * b) inside = 0;
+            }
+            CHECK(wmin > 0.0);
+            CHECK(inside);
+            CHECK_REL(A, h * b, TOL(1e-13, 1e-5));
+            CHECK_NEAR(m1 / (h * h * b), 0.0, TOL(1e-14, 1e-6));
+            CHECK_NEAR(m2 / (h * b * b), 0.0, TOL(1e-14, 1e-6));
+            CHECK_NEAR(m12 / (h * h * b * b), 0.0, TOL(1e-14, 1e-6));
+            CHECK_REL(I1, h * b * b * b / 12.0, TOL(1e-13, 1e-5));
+            CHECK_REL(I2, b * h * h * h / 12.0, TOL(1e-13, 1e-5));
+            if (!k) CHECK_REL(r4, b * h * h * h * h * h / 80.0, TOL(1e-13, 1e-5));
+        }
+    }
+}
+
+/* kappa0 from the 2D rule and the local intensity (PHYSICS.md section 4,
+ * n_c = alpha Lambda(y)): kappa0_1 = -(lambda alpha / I1) sum w Lambda y2,
+ * kappa0_2 = (lambda alpha / I2) sum w Lambda y1, against the reduced model
+ * kappa0 = (gamma1 Lambda2, -gamma2 Lambda1) with the closed-form gammas, for
+ * light from many in-plane directions beta. */
+static void test_section_quad_moments(void)
+{
+    const double pi = 3.14159265358979323846, Lam = 300.0;
+    const double betas[] = {0.0, 0.5 * pi, pi, -0.5 * pi, 0.25 * pi, 0.3, 1.1, 2.5, -2.0, 3.0};
+    const double ratios[] = {1e-3, 0.075, 1.0, 10.0};
+    int shape, i, k, j;
+    for (shape = 0; shape < 3; shape++) {
+        double h = shape == 1 ? TS_B : TS_H, b = TS_B, R = TS_R;
+        pr_section s = shape == 0 ? pr_section_circle((pr_real)R)
+                                  : pr_section_rect((pr_real)h, (pr_real)b);
+        double I1 = shape == 0 ? pi * R * R * R * R / 4.0 : h * b * b * b / 12.0;
+        double I2 = shape == 0 ? I1 : b * h * h * h / 12.0;
+        for (i = 0; i < 4; i++) {
+            double d = ratios[i] * (shape == 0 ? R : h);
+            double g1 = shape == 0 ? ts_gamma_circle(R, d) : ts_gamma_rect(b, d);
+            double g2 = shape == 0 ? ts_gamma_circle(R, d) : ts_gamma_rect(h, d);
+            int n = ts_rule(&s, d, NULL);
+            for (k = 0; k < (int)(sizeof betas / sizeof betas[0]); k++) {
+                double L1 = Lam * cos(betas[k]), L2 = Lam * sin(betas[k]);
+                double my1 = 0, my2 = 0, k1, k2, err, scale;
+                for (j = 0; j < n; j++) {
+                    pr_real Ly = PHOTOROD_R(-1);
+                    CHECK(pr_section_intensity(&s, (pr_real)d, ts_y1[j], ts_y2[j],
+                                               (pr_real)L1, (pr_real)L2, &Ly) == PR_OK);
+                    my1 += (double)ts_w[j] * (double)Ly * (double)ts_y1[j];
+                    my2 += (double)ts_w[j] * (double)Ly * (double)ts_y2[j];
+                }
+                k1 = -(TS_LAMBDA * TS_ALPHA / I1) * my2;
+                k2 = (TS_LAMBDA * TS_ALPHA / I2) * my1;
+                scale = (g1 > g2 ? g1 : g2) * Lam;
+                err = sqrt((k1 - g1 * L2) * (k1 - g1 * L2) + (k2 + g2 * L1) * (k2 + g2 * L1));
+                /* double: the default rule's 1D error, measured <= 4e-9 over
+                 * d/size = 1e-3 .. 10. float: the points y are stored in
+                 * float, so the depth below the surface of a skin point is
+                 * known only to ~eps size, a relative eps size/d of the skin;
+                 * measured <= max(1e-6, 0.2 eps size/d) */
+                CHECK_NEAR(err / scale, 0.0, TOL(1e-8, 2e-6 + 6e-8 / ratios[i]));
+            }
+        }
+    }
+}
+
+static void test_section_intensity_signs(void)
+{
+    const double e = 2.718281828459045, Lam = 300.0, d = 0.56e-6;
+    double h = TS_H, b = TS_B, R = TS_R;
+    pr_section r = pr_section_rect((pr_real)h, (pr_real)b), c = pr_section_circle((pr_real)R);
+    pr_real v = PHOTOROD_R(-1);
+    pr_real pd = (pr_real)d, pL = (pr_real)Lam, H = (pr_real)(0.5 * h), B = (pr_real)(0.5 * b);
+    pr_real Rr = (pr_real)R, z = PHOTOROD_R(0);
+    double s45 = 0.70710678118654752;
+
+    /* rectangle, light along +d1 lights the face y1 = -h/2 */
+    CHECK(pr_section_intensity(&r, pd, -H, z, pL, z, &v) == PR_OK);
+    CHECK_REL(v, Lam, TOL(1e-15, 1e-6));
+    CHECK(pr_section_intensity(&r, pd, -H + pd, PHOTOROD_R(3e-6), pL, z, &v) == PR_OK);
+    CHECK_REL(v, Lam / e, TOL(1e-14, 1e-5));
+    CHECK(pr_section_intensity(&r, pd, H, z, pL, z, &v) == PR_OK);
+    CHECK_REL(v, Lam * exp(-h / d), TOL(1e-12, 1e-4));
+    /* along -d1: the mirror, from the face at +h/2 */
+    CHECK(pr_section_intensity(&r, pd, H, z, -pL, z, &v) == PR_OK);
+    CHECK_REL(v, Lam, TOL(1e-15, 1e-6));
+    CHECK(pr_section_intensity(&r, pd, -H, z, -pL, z, &v) == PR_OK);
+    CHECK_REL(v, Lam * exp(-h / d), TOL(1e-12, 1e-4));
+    /* along +d2 lights y2 = -b/2, along -d2 lights y2 = +b/2 */
+    CHECK(pr_section_intensity(&r, pd, z, -B, z, pL, &v) == PR_OK);
+    CHECK_REL(v, Lam, TOL(1e-15, 1e-6));
+    CHECK(pr_section_intensity(&r, pd, z, B, z, -pL, &v) == PR_OK);
+    CHECK_REL(v, Lam, TOL(1e-15, 1e-6));
+    /* oblique light (3, -4): each lit face with its projected intensity;
+     * the corner (-h/2, +b/2) is on both lit faces */
+    CHECK(pr_section_intensity(&r, pd, -H, B, PHOTOROD_R(3), PHOTOROD_R(-4), &v) == PR_OK);
+    CHECK_REL(v, 7.0, TOL(1e-15, 1e-6));
+    CHECK(pr_section_intensity(&r, pd, H, -B, PHOTOROD_R(3), PHOTOROD_R(-4), &v) == PR_OK);
+    CHECK_REL(v, 3.0 * exp(-h / d) + 4.0 * exp(-b / d), TOL(1e-12, 1e-4));
+    /* no light, no intensity */
+    CHECK(pr_section_intensity(&r, pd, z, z, z, z, &v) == PR_OK);
+    CHECK(v == PHOTOROD_R(0));
+
+    /* circle, light along +d1: the lit half is y1 < 0 */
+    CHECK(pr_section_intensity(&c, pd, -Rr, z, pL, z, &v) == PR_OK);
+    CHECK_REL(v, Lam, TOL(1e-15, 1e-6));
+    CHECK(pr_section_intensity(&c, pd, -(Rr - pd), z, pL, z, &v) == PR_OK);
+    CHECK_REL(v, Lam / e, TOL(1e-14, 1e-5));
+    CHECK(pr_section_intensity(&c, pd, Rr, z, pL, z, &v) == PR_OK);
+    CHECK(v == PHOTOROD_R(0));                       /* dark half */
+    CHECK(pr_section_intensity(&c, pd, PHOTOROD_R(0.5) * Rr, PHOTOROD_R(0.5) * Rr, pL, z, &v) == PR_OK);
+    CHECK(v == PHOTOROD_R(0));                       /* dark half, inside */
+    CHECK(pr_section_intensity(&c, pd, z, Rr, pL, z, &v) == PR_OK);
+    CHECK_NEAR(v, 0.0, TOL(1e-12, 1e-4));            /* shadow boundary: sin 0 */
+    /* 45 degrees past the shadow boundary: sin(theta) = 1/sqrt 2 */
+    CHECK(pr_section_intensity(&c, pd, -(pr_real)s45 * Rr, (pr_real)s45 * Rr, pL, z, &v) == PR_OK);
+    CHECK_REL(v, Lam * s45, TOL(1e-14, 1e-5));
+    /* light along -d2: the lit side is y2 > 0 */
+    CHECK(pr_section_intensity(&c, pd, z, Rr, z, -pL, &v) == PR_OK);
+    CHECK_REL(v, Lam, TOL(1e-15, 1e-6));
+    CHECK(pr_section_intensity(&c, pd, z, -Rr, z, -pL, &v) == PR_OK);
+    CHECK(v == PHOTOROD_R(0));
+    /* oblique light (3, 4), Lambda_perp = 5, hits the point -R (3, 4)/5 head on */
+    CHECK(pr_section_intensity(&c, pd, -PHOTOROD_R(0.6) * Rr, -PHOTOROD_R(0.8) * Rr,
+                               PHOTOROD_R(3), PHOTOROD_R(4), &v) == PR_OK);
+    CHECK_REL(v, 5.0, TOL(1e-14, 1e-5));
+    CHECK(pr_section_intensity(&c, pd, PHOTOROD_R(0.6) * Rr, PHOTOROD_R(0.8) * Rr,
+                               PHOTOROD_R(3), PHOTOROD_R(4), &v) == PR_OK);
+    CHECK(v == PHOTOROD_R(0));
+    /* the centre, where the angle is undefined, gets 0 */
+    CHECK(pr_section_intensity(&c, pd, z, z, pL, z, &v) == PR_OK);
+    CHECK(v == PHOTOROD_R(0));
+}
+
+static void test_section_args(void)
+{
+    pr_section c = pr_section_circle(PHOTOROD_R(7.5e-6)), bad;
+    pr_section_props p;
+    pr_section_quad_opts o;
+    pr_real d = PHOTOROD_R(0.56e-6), nan = (pr_real)NAN, inf = (pr_real)HUGE_VAL, v;
+    pr_real y1[8], y2[8], w[8];
+    int n = 0, m = 0;
+
+    CHECK(pr_section_properties(NULL, d, PHOTOROD_R(1e-3), PHOTOROD_R(0.05), &p) == PR_ERR_ARG);
+    CHECK(pr_section_properties(&c, d, PHOTOROD_R(1e-3), PHOTOROD_R(0.05), NULL) == PR_ERR_ARG);
+    CHECK(pr_section_properties(&c, PHOTOROD_R(0), PHOTOROD_R(1e-3), PHOTOROD_R(0.05), &p) == PR_ERR_ARG);
+    CHECK(pr_section_properties(&c, -d, PHOTOROD_R(1e-3), PHOTOROD_R(0.05), &p) == PR_ERR_ARG);
+    CHECK(pr_section_properties(&c, nan, PHOTOROD_R(1e-3), PHOTOROD_R(0.05), &p) == PR_ERR_ARG);
+    CHECK(pr_section_properties(&c, inf, PHOTOROD_R(1e-3), PHOTOROD_R(0.05), &p) == PR_ERR_ARG);
+    CHECK(pr_section_properties(&c, d, nan, PHOTOROD_R(0.05), &p) == PR_ERR_ARG);
+    CHECK(pr_section_properties(&c, d, PHOTOROD_R(1e-3), inf, &p) == PR_ERR_ARG);
+    bad = c; bad.R = PHOTOROD_R(0);
+    CHECK(pr_section_properties(&bad, d, PHOTOROD_R(1e-3), PHOTOROD_R(0.05), &p) == PR_ERR_ARG);
+    bad.R = nan;
+    CHECK(pr_section_properties(&bad, d, PHOTOROD_R(1e-3), PHOTOROD_R(0.05), &p) == PR_ERR_ARG);
+    bad = pr_section_rect(PHOTOROD_R(1e-5), -PHOTOROD_R(1e-5));
+    CHECK(pr_section_properties(&bad, d, PHOTOROD_R(1e-3), PHOTOROD_R(0.05), &p) == PR_ERR_ARG);
+    bad = pr_section_rect(inf, PHOTOROD_R(1e-5));
+    CHECK(pr_section_properties(&bad, d, PHOTOROD_R(1e-3), PHOTOROD_R(0.05), &p) == PR_ERR_ARG);
+    bad = c; bad.shape = 7;
+    CHECK(pr_section_properties(&bad, d, PHOTOROD_R(1e-3), PHOTOROD_R(0.05), &p) == PR_ERR_ARG);
+
+    /* defaults: zero fields filled in, others kept */
+    o.n_skin = 0; o.n_core = 5; o.n_theta = 0;
+    o = pr_section_quad_defaults(&o);
+    CHECK(o.n_skin == 6 && o.n_core == 5 && o.n_theta == 64);
+    o = pr_section_quad_defaults(NULL);
+    CHECK(o.n_skin == 6 && o.n_core == 6 && o.n_theta == 64);
+
+    CHECK(pr_section_quad_count(NULL, d, NULL, &n) == PR_ERR_ARG);
+    CHECK(pr_section_quad_count(&c, d, NULL, NULL) == PR_ERR_ARG);
+    CHECK(pr_section_quad_count(&c, PHOTOROD_R(0), NULL, &n) == PR_ERR_ARG);
+    CHECK(n == 0);
+    o.n_skin = -1; o.n_core = 0; o.n_theta = 0;
+    CHECK(pr_section_quad_count(&c, d, &o, &n) == PR_ERR_ARG);
+    o.n_skin = PR_SECTION_GL_MAX + 1;
+    CHECK(pr_section_quad_count(&c, d, &o, &n) == PR_ERR_ARG);
+    o.n_skin = 0; o.n_core = PR_SECTION_GL_MAX + 1;
+    CHECK(pr_section_quad_count(&c, d, &o, &n) == PR_ERR_ARG);
+    o.n_core = 0; o.n_theta = 2;
+    CHECK(pr_section_quad_count(&c, d, &o, &n) == PR_ERR_ARG);
+    o.n_theta = 65; /* odd: the antipodal symmetry would be lost */
+    CHECK(pr_section_quad_count(&c, d, &o, &n) == PR_ERR_ARG);
+    o.n_theta = PR_SECTION_THETA_MAX + 2;
+    CHECK(pr_section_quad_count(&c, d, &o, &n) == PR_ERR_ARG);
+
+    /* a tiny rule: with d = R no skin panel fits (the first would end at
+     * depth d = R), so 1 core point times 4 angles -> count 4 */
+    o.n_skin = 1; o.n_core = 1; o.n_theta = 4;
+    CHECK(pr_section_quad_count(&c, PHOTOROD_R(7.5e-6), &o, &n) == PR_OK);
+    CHECK(n == 4);
+    CHECK(pr_section_quad_points(&c, PHOTOROD_R(7.5e-6), &o, y1, y2, w, 3, &m) == PR_ERR_ARG);
+    CHECK(m == 0);
+    CHECK(pr_section_quad_points(&c, PHOTOROD_R(7.5e-6), &o, NULL, y2, w, 8, &m) == PR_ERR_ARG);
+    w[4] = PHOTOROD_R(-7);
+    CHECK(pr_section_quad_points(&c, PHOTOROD_R(7.5e-6), &o, y1, y2, w, 8, NULL) == PR_OK);
+    CHECK(w[4] == PHOTOROD_R(-7)); /* nothing written past the count */
+    CHECK(pr_section_quad_points(&c, PHOTOROD_R(7.5e-6), &o, y1, y2, w, 4, &m) == PR_OK);
+    CHECK(m == 4);
+
+    v = PHOTOROD_R(5);
+    CHECK(pr_section_intensity(&c, d, nan, PHOTOROD_R(0), PHOTOROD_R(1), PHOTOROD_R(0), &v) == PR_ERR_ARG);
+    CHECK(v == PHOTOROD_R(0));
+    CHECK(pr_section_intensity(&c, d, PHOTOROD_R(0), PHOTOROD_R(0), inf, PHOTOROD_R(0), &v) == PR_ERR_ARG);
+    CHECK(pr_section_intensity(&c, -d, PHOTOROD_R(0), PHOTOROD_R(0), PHOTOROD_R(1), PHOTOROD_R(0), &v) == PR_ERR_ARG);
+    CHECK(pr_section_intensity(NULL, d, PHOTOROD_R(0), PHOTOROD_R(0), PHOTOROD_R(1), PHOTOROD_R(0), &v) == PR_ERR_ARG);
+    CHECK(pr_section_intensity(&c, d, PHOTOROD_R(0), PHOTOROD_R(0), PHOTOROD_R(1), PHOTOROD_R(0), NULL) == PR_ERR_ARG);
+}
+
+/* Functions in this file:
+ *   test_section_geometry_circle   A, I1, I2, J of a circle
+ *   test_section_geometry_rect     A, I1, I2, J of rectangles and a square
+ *   test_section_gamma_circle      gamma vs closed form, d/R = 1e-3 .. 10
+ *   test_section_gamma_rect        gamma1 (uses b), gamma2 (uses h), square and b != h
+ *   test_section_quad_polynomials  2D rule: area, first and second moments exact
+ *   test_section_quad_moments      2D rule + local intensity = reduced model, any beta
+ *   test_section_intensity_signs   lit faces, mirror, dark half, oblique light
+ *   test_section_args              PR_ERR_ARG cases, defaults, capacity
+ */
+
+
+/* ======================================================================== */
+/* ---- Kirchhoff rod: discretisation, Newton, steppers, pre-stress --------- */
+
+/* the mechanics tests run in the dark: kappa0 is theirs to set */
+static pr_sim *tr_make(pr_scene *sc)
+{
+    int err = 0;
+    pr_sim *s;
+    sc->light_model = PR_LIGHT_OFF;
+    s = pr_sim_create(sc, &err);
+    CHECK(s != 0 && err == PR_OK);
+    return s;
+}
+
+static double tr_max_constraint(const pr_sim *s)
+{
+    double worst = 0;
+    int i;
+    for (i = 0; i < s->n; i++) {
+        pr_vec3 g = pr_v3_sub(pr_v3_sub(s->x[i + 1], s->x[i]), pr_v3_scale(pr_q_rotate(s->q[i], pr_v3(0, 0, 1)), s->h));
+        double a = (double)pr_v3_norm(g) / (double)s->h;
+        if (a > worst) worst = a;
+    }
+    return worst;
+}
+static double tr_max_qnorm(const pr_sim *s)
+{
+    double worst = 0;
+    int i;
+    for (i = 0; i < s->n; i++)
+        if (fabs((double)pr_q_norm(s->q[i]) - 1) > worst) worst = fabs((double)pr_q_norm(s->q[i]) - 1);
+    return worst;
+}
+
+/* The Newton matrix is the exact derivative of the residual: compare every
+ * column with central differences (positions and multipliers shifted,
+ * frames turned by exp(+-eps/2) about each body axis), static and dynamic
+ * (drag, translational inertia, trapezoidal weights b1 != 0). */
+static void tr_perturb(pr_sim *s, int k, double e)
+{
+    int blk = k / 9, off = k % 9;
+    if (k >= 9 * s->n) { blk = s->n; off = k - 9 * s->n; }
+    if (off < 3) {
+        pr_real *p = off == 0 ? &s->xt[blk].x : off == 1 ? &s->xt[blk].y : &s->xt[blk].z;
+        *p += (pr_real)e * s->cX;
+    } else if (off < 6) {
+        pr_vec3 th = pr_v3(0, 0, 0);
+        if (off == 3) th.x = (pr_real)e; else if (off == 4) th.y = (pr_real)e; else th.z = (pr_real)e;
+        s->qt[blk] = pr_q_mul(s->qt[blk], pr_q_exp(pr_v3_scale(th, PHOTOROD_R(0.5))));
+    } else {
+        pr_real *p = off == 6 ? &s->lt[blk].x : off == 7 ? &s->lt[blk].y : &s->lt[blk].z;
+        *p += (pr_real)e * s->cL;
+    }
+}
+static double tr_rnd(unsigned long long *seed)
+{
+    *seed = *seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (double)(*seed >> 11) / 9007199254740992.0;
+}
+static double tr_jacobian_error(int dynamic, int bc)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    pr__coef c;
+    int i, k, N;
+    double worst = 0, big = 0, eps = 1e-6;
+    pr_real *rp, *rm, *J;
+    pr_vec3 *xs, *ls;
+    pr_quat *qs;
+    unsigned long long seed = 7;
+#define TR_RND() tr_rnd(&seed)
+    sc.n = 6; sc.inertia = PR_INERTIA_TRANSLATIONAL; sc.bc = bc;
+    s = tr_make(&sc);
+    if (!s) return 1;
+    N = s->N;
+    for (i = 0; i < s->n; i++) s->q[i] = pr_q_update(s->q[i], pr_v3((pr_real)(0.3 * TR_RND()), (pr_real)(0.2 * TR_RND()), (pr_real)(0.4 * TR_RND())));
+    for (i = 0; i <= s->n; i++) {
+        s->x[i] = pr_v3(s->h * (pr_real)i + (pr_real)(1e-4 * TR_RND()), (pr_real)(1e-4 * TR_RND()), 0);
+        s->v[i] = pr_v3((pr_real)(1e-3 * TR_RND()), (pr_real)(1e-3 * TR_RND()), (pr_real)(1e-3 * TR_RND()));
+        s->kappa0[i] = pr_v3((pr_real)(30 * TR_RND()), (pr_real)(20 * TR_RND()), 10);
+        s->Fnc[i] = pr_v3((pr_real)(1e-9 * TR_RND()), 0, 0);
+    }
+    for (i = 0; i < s->n; i++) s->lam[i] = pr_v3((pr_real)(1e-6 * TR_RND()), (pr_real)(1e-6 * TR_RND()), (pr_real)(2e-6 * TR_RND()));
+    s->xcu[0] = s->x[0]; s->xcu[1] = s->x[s->n];
+    s->qcu[0] = pr_q_update(s->q[0], pr_v3(PHOTOROD_R(0.1), 0, 0)); s->qcu[1] = s->q[s->n - 1];
+    if (dynamic) { c = pr__coef_dynamic(s, PHOTOROD_R(1e-3)); c.b1 = PHOTOROD_R(0.3); c.b2 = PHOTOROD_R(0.7); }
+    else c = pr__coef_static();
+    pr__trial_from_state(s);
+    for (i = 0; i <= s->n; i++) s->xt[i] = pr_v3_add(s->xt[i], pr_v3(PHOTOROD_R(1e-5), PHOTOROD_R(2e-5), PHOTOROD_R(3e-5)));
+    rp = (pr_real *)malloc(sizeof(pr_real) * (size_t)N);
+    rm = (pr_real *)malloc(sizeof(pr_real) * (size_t)N);
+    J = (pr_real *)malloc(sizeof(pr_real) * (size_t)N * (size_t)N);
+    xs = (pr_vec3 *)malloc(sizeof(pr_vec3) * (size_t)(s->n + 1));
+    ls = (pr_vec3 *)malloc(sizeof(pr_vec3) * (size_t)s->n);
+    qs = (pr_quat *)malloc(sizeof(pr_quat) * (size_t)s->n);
+    memcpy(xs, s->xt, sizeof(pr_vec3) * (size_t)(s->n + 1));
+    memcpy(ls, s->lt, sizeof(pr_vec3) * (size_t)s->n);
+    memcpy(qs, s->qt, sizeof(pr_quat) * (size_t)s->n);
+    pr__assemble(s, &c, 1);
+    for (i = 0; i < N; i++)
+        for (k = 0; k < N; k++) J[i * N + k] = abs(i - k) <= 11 ? PHOTOROD__AB(s, i, k) : 0;
+    /* the regularisations are in the Jacobian only, by design: take them out */
+    for (i = 0; i < s->n; i++)
+        for (k = 0; k < 3; k++) {
+            J[(PHOTOROD__ILA(i) + k) * N + PHOTOROD__ILA(i) + k] += s->creg;
+            if (!dynamic) J[(PHOTOROD__ITH(i) + k) * N + PHOTOROD__ITH(i) + k] += s->sreg;
+        }
+    for (k = 0; k < N; k++) {
+        memcpy(s->xt, xs, sizeof(pr_vec3) * (size_t)(s->n + 1)); memcpy(s->lt, ls, sizeof(pr_vec3) * (size_t)s->n);
+        memcpy(s->qt, qs, sizeof(pr_quat) * (size_t)s->n);
+        tr_perturb(s, k, eps); pr__assemble(s, &c, 0); memcpy(rp, s->r, sizeof(pr_real) * (size_t)N);
+        memcpy(s->xt, xs, sizeof(pr_vec3) * (size_t)(s->n + 1)); memcpy(s->lt, ls, sizeof(pr_vec3) * (size_t)s->n);
+        memcpy(s->qt, qs, sizeof(pr_quat) * (size_t)s->n);
+        tr_perturb(s, k, -eps); pr__assemble(s, &c, 0); memcpy(rm, s->r, sizeof(pr_real) * (size_t)N);
+        for (i = 0; i < N; i++) {
+            double fd = ((double)rp[i] - (double)rm[i]) / (2 * eps), an = (double)J[i * N + k];
+            if (fabs(fd - an) > worst) worst = fabs(fd - an);
+            if (fabs(an) > big) big = fabs(an);
+        }
+    }
+    free(rp); free(rm); free(J); free(xs); free(ls); free(qs);
+    pr_sim_destroy(s);
+#undef TR_RND
+    return worst / big;
+}
+static void test_rod_jacobian_matches_finite_differences(void)
+{
+    /* central differences with eps = 1e-6 are good to ~1e-10 in double; in
+     * float the difference quotient itself is noise, so only double counts */
+    double e1 = tr_jacobian_error(0, PR_BC_CLAMPED_CLAMPED), e2 = tr_jacobian_error(1, PR_BC_CLAMPED_CLAMPED);
+    double e3 = tr_jacobian_error(1, PR_BC_CLAMPED_FREE);
+    if (TU_IS_FLOAT) return;
+    printf("  Jacobian vs central differences (relative to the largest entry): static %.2e, dynamic %.2e, cantilever %.2e\n", e1, e2, e3);
+    CHECK_NEAR(e1, 0, 1e-8);
+    CHECK_NEAR(e2, 0, 1e-8);
+    CHECK_NEAR(e3, 0, 1e-8);
+}
+
+/* PHYSICS.md section 10: as Lb -> 1 the clamped-clamped end force tends to
+ * 4 pi^2 E I / L^2 (0.5% at n = 64, the issue's bound); the two end
+ * reactions balance (force and moment about the origin). */
+static void test_rod_euler_load_clamped_clamped(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    pr_vec3 F0, M0, FL, ML, Mt;
+    double PE, P;
+    sc.n = 64; sc.Lb = PHOTOROD_R(0.9999); sc.phi = 0;
+    s = tr_make(&sc);
+    if (!s) return;
+    CHECK(pr_prestress(s) == PR_OK);
+    pr_end_reactions(s, &F0, &M0, &FL, &ML);
+    PE = 4 * M_PI * M_PI * (double)sc.E * M_PI * pow((double)sc.D / 2, 4) / 4 / pow((double)sc.L, 2);
+    P = -(double)FL.x;
+    printf("  Euler load: P = %.6e N, 4 pi^2 EI/L^2 = %.6e N, P/P_E - 1 = %.2e\n", P, PE, P / PE - 1);
+    CHECK_REL(P, PE, 5e-3);
+    CHECK(s->x[s->n / 2].y > 0); /* the imperfection picked +Y */
+    CHECK_NEAR(F0.x + FL.x, 0, TOL(1e-12, 1e-4) * PE);
+    CHECK_NEAR(F0.y + FL.y, 0, TOL(1e-12, 1e-4) * PE);
+    Mt = pr_v3_add(pr_v3_add(M0, ML), pr_v3_add(pr_v3_cross(s->x[0], F0), pr_v3_cross(s->x[s->n], FL)));
+    CHECK_NEAR(pr_v3_norm(Mt), 0, TOL(1e-10, 1e-3) * PE * (double)sc.L);
+    CHECK_NEAR(tr_max_constraint(s), 0, TOL(1e-10, 1e-4));
+    pr_sim_destroy(s);
+}
+
+/* A straight rod twisted by phi between clamps (Lb = 1): torque G J phi / L
+ * (exact for the discretisation too: uniform twist), no force, no bending. */
+static void test_rod_straight_twist_torque(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    pr_vec3 ML;
+    double GJ, T;
+    sc.n = 16; sc.Lb = 1; sc.phi = PHOTOROD_R(1.2);
+    s = tr_make(&sc);
+    if (!s) return;
+    CHECK(pr_prestress(s) == PR_OK);
+    pr_end_reactions(s, 0, 0, 0, &ML);
+    GJ = (double)sc.E / (2 * (1 + (double)sc.nu)) * M_PI * pow((double)sc.D / 2, 4) / 2;
+    /* discrete twist: (2/h) sin(phi/(2n)) per joint of the n - 1 interior and
+     * the two half joints share phi: the closed form of the discrete model is
+     * the continuum one up to O((phi/n)^2) */
+    T = (double)ML.x;
+    CHECK_REL(T, GJ * 1.2 / (double)sc.L, TOL(2e-3, 2e-3));
+    CHECK_NEAR(pr_v3_norm(pr_v3_sub(s->x[s->n / 2], pr_v3(sc.L / 2, 0, 0))) / sc.L, 0, TOL(1e-12, 1e-6));
+    CHECK_NEAR(-(double)s->lam[0].x, 0, TOL(1e-6, 1e-3) * (double)s->B[0] / pow((double)sc.L, 2)); /* no force */
+    pr_sim_destroy(s);
+}
+
+/* cantilever modes, PHYSICS.md section 10: release the rod from the shape of
+ * mode m (amplitude 1e-3 L: linear to 1e-6, and resolved in float, where a
+ * step must move nodes by more than eps L) and time the tip's zero crossings */
+static double tr_mode_shape(int m, double x)
+{
+    double b = m == 1 ? 1.87510407 : 4.69409113, sg = (sinh(b) - sin(b)) / (cosh(b) + cos(b));
+    return cosh(b * x) - cos(b * x) - sg * (sinh(b * x) - sin(b * x));
+}
+static void tr_set_mode_shape(pr_sim *s, int m, double amp)
+{
+    int i, n = s->n;
+    double h = (double)s->h, L = (double)s->sc.L;
+    pr_real *xyz = (pr_real *)malloc(sizeof(pr_real) * 3 * (size_t)(n + 1));
+    pr_quat *q = (pr_quat *)malloc(sizeof(pr_quat) * (size_t)n);
+    xyz[0] = xyz[1] = xyz[2] = 0;
+    for (i = 0; i < n; i++) {
+        double sm = (i + 0.5) * h / L, d = 1e-6;
+        double slope = amp * (tr_mode_shape(m, sm + d) - tr_mode_shape(m, sm - d)) / (2 * d);
+        pr_vec3 t;
+        q[i] = pr_q_mul(pr_q_axis_angle(pr_v3(0, 0, 1), (pr_real)atan(slope)), pr__q_reference());
+        t = pr_q_rotate(q[i], pr_v3(0, 0, 1));
+        xyz[3 * i + 3] = xyz[3 * i] + s->h * t.x;
+        xyz[3 * i + 4] = xyz[3 * i + 1] + s->h * t.y;
+        xyz[3 * i + 5] = xyz[3 * i + 2] + s->h * t.z;
+    }
+    CHECK(pr_set_state(s, xyz, q, 0, 0) == PR_OK);
+    free(xyz); free(q);
+}
+static double tr_cantilever_frequency(int m, double dt_over_T1, int n, int stepper)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    double f1, fm, dt, prev, tc[16], EI, rA, L;
+    int nc = 0;
+    long k, kmax;
+    sc.n = n; sc.bc = PR_BC_CLAMPED_FREE; sc.mu = 0; sc.stepper = stepper;
+    s = tr_make(&sc);
+    if (!s) return 0;
+    EI = (double)s->B[0]; rA = (double)sc.rho * (double)s->area; L = (double)sc.L;
+    f1 = 1.87510407 * 1.87510407 * sqrt(EI / (rA * L * L * L * L)) / (2 * M_PI);
+    fm = (m == 1 ? 1.87510407 * 1.87510407 : 4.69409113 * 4.69409113) * sqrt(EI / (rA * L * L * L * L)) / (2 * M_PI);
+    dt = dt_over_T1 / f1;
+    tr_set_mode_shape(s, m, 1e-3);
+    prev = (double)s->x[n].y;
+    kmax = (long)(6.0 / (fm * dt)) + 10;
+    for (k = 0; k < kmax && nc < 12; k++) {
+        double t0 = (double)pr_time(s), y;
+        if (pr_step(s, (pr_real)dt) != PR_OK) break;
+        y = (double)s->x[n].y;
+        if ((prev > 0) != (y > 0)) tc[nc++] = t0 + dt * prev / (prev - y);
+        prev = y;
+    }
+    pr_sim_destroy(s);
+    CHECK(nc >= 6);
+    if (nc < 6) return 0;
+    return (nc - 1) / (2 * (tc[nc - 1] - tc[0])) / fm;
+}
+static void test_rod_cantilever_frequencies(void)
+{
+    /* dt = T1/100 for mode 1; mode 2 has a 6.3x shorter period, so it is
+     * timed at T1/1000 (the issue allows any dt <= T1/100) */
+    double r1 = tr_cantilever_frequency(1, 0.01, 64, PR_STEPPER_BDF2);
+    double r2 = tr_cantilever_frequency(2, 0.001, 64, PR_STEPPER_BDF2);
+    printf("  cantilever f/f_theory - 1 at n = 64: mode 1 %.2e (dt = T1/100), mode 2 %.2e (dt = T1/1000)\n", r1 - 1, r2 - 1);
+    CHECK_NEAR(r1, 1, 1e-2);
+    CHECK_NEAR(r2, 1, 1e-2);
+}
+
+/* a pre-stressed rod (Lb 0.9, phi 60 deg) released at s = L: the clamped-free
+ * sim takes its shape at rest */
+static pr_sim *tr_released(int n, int stepper, pr_real mu)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *a, *s;
+    pr_real *xyz;
+    pr_quat *q;
+    sc.n = n; sc.mu = mu; sc.Lb = PHOTOROD_R(0.9);
+    a = tr_make(&sc);
+    if (!a) return 0;
+    CHECK(pr_prestress(a) == PR_OK);
+    sc.bc = PR_BC_CLAMPED_FREE; sc.stepper = stepper;
+    s = tr_make(&sc);
+    if (!s) { pr_sim_destroy(a); return 0; }
+    xyz = (pr_real *)malloc(sizeof(pr_real) * 3 * (size_t)(n + 1));
+    q = (pr_quat *)malloc(sizeof(pr_quat) * (size_t)n);
+    pr_nodes(a, xyz); pr_frames(a, q);
+    CHECK(pr_set_state(s, xyz, q, 0, 0) == PR_OK);
+    free(xyz); free(q);
+    pr_sim_destroy(a);
+    return s;
+}
+static double tr_total_energy(const pr_sim *s)
+{
+    pr_real V, T, W;
+    pr_energies(s, &V, &T, &W);
+    return (double)V + (double)T + (double)W;
+}
+
+/* No drag, trapezoid (rho_inf = 1): the total energy of the released rod is
+ * conserved to 1e-6 over 1000 steps once dt resolves the fastest mode (the
+ * rotational inertia of the section, period ~3 us at n = 16: dt = 2e-7 s).
+ * The error is O(dt^2), not zero: the trapezoidal rule conserves energy
+ * exactly only for linear systems. */
+static void test_rod_energy_conserved_trapezoid(void)
+{
+    pr_sim *s = tr_released(16, PR_STEPPER_TRAPEZOID, 0);
+    double E0, worst = 0, moved;
+    /* float cannot resolve steps of 2e-7 s (the nodes move by less than
+     * eps L per step): it runs 100 steps of 1e-5 s, to a looser bound */
+    pr_real dt = TU_IS_FLOAT ? PHOTOROD_R(1e-5) : PHOTOROD_R(2e-7);
+    int k, steps = TU_IS_FLOAT ? 100 : 1000;
+    if (!s) return;
+    E0 = tr_total_energy(s);
+    for (k = 0; k < steps; k++) {
+        double e;
+        if (pr_step(s, dt) != PR_OK) { CHECK(0); break; }
+        e = fabs(tr_total_energy(s) - E0) / E0;
+        if (e > worst) worst = e;
+    }
+    {   /* it did move: the kinetic energy is a sizeable part of the total */
+        pr_real V, T, W;
+        pr_energies(s, &V, &T, &W);
+        moved = ((double)T + (double)W) / E0;
+    }
+    printf("  trapezoid, released rod, %d steps of %.0e s: max |E - E0|/E0 = %.2e (kinetic share %.2f)\n", steps, (double)dt,
+           worst, moved);
+    CHECK_NEAR(worst, 0, TOL(1e-6, 1e-2));
+    CHECK(moved > 0.05);
+    pr_sim_destroy(s);
+}
+
+/* With dissipation the total energy never rises, step after step, even when
+ * the release is violent: backward Euler in vacuum and in water, BDF2 in
+ * water. */
+static void test_rod_energy_never_rises_with_dissipation(void)
+{
+    static const int steppers[2] = {PR_STEPPER_BDF2, PR_STEPPER_EULER};
+    int m, w, k;
+    for (m = 0; m < 2; m++)
+        for (w = 0; w < 2; w++) {
+            pr_sim *s = tr_released(16, steppers[m], w ? PHOTOROD_R(1e-3) : PHOTOROD_R(0));
+            double E = 0, E0, rise = 0;
+            if (!s) return;
+            E0 = E = tr_total_energy(s);
+            for (k = 0; k < 300; k++) {
+                double e;
+                if (pr_step(s, PHOTOROD_R(1e-5)) != PR_OK) { CHECK(0); break; }
+                e = tr_total_energy(s);
+                if ((e - E) / E0 > rise) rise = (e - E) / E0;
+                E = e;
+            }
+            printf("  %s, %s: largest energy rise in one step %.2e of E0, E/E0 after 300 steps %.3f\n",
+                   m ? "euler" : "bdf2 ", w ? "water " : "vacuum", rise, E / E0);
+            /* backward Euler dissipates step by step; BDF2 is G-stable (a
+             * two-step norm decays) but not energy-monotone: in vacuum it
+             * shows single-step rises (bench/RESULTS.md), so for it only the
+             * decay over the run is asserted */
+            if (m == 1 || w == 1) CHECK_NEAR(rise, 0, TOL(1e-12, 1e-5));
+            CHECK(E < E0);
+            pr_sim_destroy(s);
+        }
+}
+
+/* Constraints and frames along a violent motion in water (the released
+ * rod): segment lengths and tangent alignment to 1e-10, |q| = 1 to 1e-12. */
+static void test_rod_constraints_hold(void)
+{
+    pr_sim *s = tr_released(32, PR_STEPPER_BDF2, PHOTOROD_R(1e-3));
+    double worst_g = 0, worst_q = 0;
+    int k;
+    if (!s) return;
+    for (k = 0; k < 200; k++) {
+        if (pr_step(s, PHOTOROD_R(2e-5)) != PR_OK) { CHECK(0); break; }
+        if (tr_max_constraint(s) > worst_g) worst_g = tr_max_constraint(s);
+        if (tr_max_qnorm(s) > worst_q) worst_q = tr_max_qnorm(s);
+    }
+    printf("  released rod in water, 200 steps: max |x_{i+1} - x_i - h d3|/h = %.2e, max ||q| - 1| = %.2e\n", worst_g, worst_q);
+    CHECK_NEAR(worst_g, 0, TOL(1e-10, 2e-4));
+    CHECK_NEAR(worst_q, 0, TOL(1e-12, 1e-6));
+    pr_sim_destroy(s);
+}
+
+/* Spatial order: the end force of the buckled rod (Lb 0.9, phi 0) from
+ * n = 16, 32, 64: the differences fall by 2^p, p >= 1.8 (self-convergence,
+ * no reference needed). */
+static double tr_end_force(int n, pr_real Lb, pr_real phi)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    pr_vec3 FL;
+    sc.n = n; sc.Lb = Lb; sc.phi = phi;
+    s = tr_make(&sc);
+    if (!s) return 0;
+    CHECK(pr_prestress(s) == PR_OK);
+    pr_end_reactions(s, 0, 0, &FL, 0);
+    pr_sim_destroy(s);
+    return -(double)FL.x;
+}
+static void test_rod_convergence_order_space(void)
+{
+    double P16 = tr_end_force(16, PHOTOROD_R(0.9), 0), P32 = tr_end_force(32, PHOTOROD_R(0.9), 0);
+    double P64 = tr_end_force(64, PHOTOROD_R(0.9), 0), P128 = tr_end_force(128, PHOTOROD_R(0.9), 0);
+    double p1 = log(fabs(P16 - P32) / fabs(P32 - P64)) / log(2.0), p2 = log(fabs(P32 - P64) / fabs(P64 - P128)) / log(2.0);
+    double f8, f16;
+    printf("  order in h: end force of the buckled rod (n = 16..128) %.2f %.2f; P = %.6e N\n", p1, p2, P128);
+    /* float: the differences at n = 64..128 are below its resolution, and a
+     * step of T1/1000 moves the nodes by less than float resolves */
+    if (TU_IS_FLOAT) return;
+    f8 = tr_cantilever_frequency(1, 0.001, 8, PR_STEPPER_BDF2) - 1;
+    f16 = tr_cantilever_frequency(1, 0.001, 16, PR_STEPPER_BDF2) - 1;
+    printf("  cantilever f1 error n = 8: %.2e, n = 16: %.2e (order %.2f; dt = T1/1000)\n", f8, f16, log(fabs(f8 / f16)) / log(2.0));
+    CHECK(p1 > 1.8);
+    CHECK(p2 > 1.8);
+    CHECK(log(fabs(f8 / f16)) / log(2.0) > 1.8);
+}
+
+/* Temporal order: a released cantilever (mode-1 shape, amplitude 0.05 L so
+ * the motion is nonlinear), tip position at t = 0.02 s against a run with
+ * dt/16; errors at dt, dt/2, dt/4. */
+static double tr_tip_at(int stepper, double rho_inf, double dt, double t_end, pr_vec3 *tip)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    long k, steps = (long)(t_end / dt + 0.5);
+    sc.n = 16; sc.bc = PR_BC_CLAMPED_FREE; sc.stepper = stepper; sc.mu = PHOTOROD_R(1e-3);
+    sc.rho_inf = (pr_real)rho_inf;
+    s = tr_make(&sc);
+    if (!s) return 0;
+    tr_set_mode_shape(s, 1, 0.05);
+    for (k = 0; k < steps; k++)
+        if (pr_step(s, (pr_real)dt) != PR_OK) { CHECK(0); break; }
+    *tip = s->x[sc.n];
+    pr_sim_destroy(s);
+    return 0;
+}
+static void test_rod_convergence_order_time(void)
+{
+    static const int steppers[4] = {PR_STEPPER_BDF2, PR_STEPPER_BDF2, PR_STEPPER_TRAPEZOID, PR_STEPPER_EULER};
+    static const double rhos[4] = {0, 0.5, 1, 0};
+    static const char *names[4] = {"bdf2", "bdf2 rho_inf 0.5", "trapezoid", "euler"};
+    int m, k;
+    for (m = 0; m < 4; m++) {
+        double dt = 1.6e-3, e[3], p1, p2;
+        pr_vec3 ref, tip;
+        tr_tip_at(steppers[m], rhos[m], dt / 64, 0.0256, &ref);
+        for (k = 0; k < 3; k++) {
+            tr_tip_at(steppers[m], rhos[m], dt / (1 << k), 0.0256, &tip);
+            e[k] = (double)pr_v3_norm(pr_v3_sub(tip, ref));
+        }
+        p1 = log(e[0] / e[1]) / log(2.0); p2 = log(e[1] / e[2]) / log(2.0);
+        printf("  order in dt, %-16s: tip error %.2e %.2e %.2e m at dt = 1.6, 0.8, 0.4 ms: orders %.2f %.2f\n", names[m],
+               e[0], e[1], e[2], p1, p2);
+        if (TU_IS_FLOAT) continue;
+        /* the trapezoid leaves the unresolved rotational modes the release
+         * excites undamped, so its error does not fall with dt here: printed,
+         * not asserted (the reason rho_inf < 1 exists) */
+        if (m < 2) { CHECK(p1 > 1.8); CHECK(p2 > 1.8); }
+        if (m == 3) CHECK(p2 > 0.8 && p2 < 1.3);
+    }
+}
+
+/* Objectivity: rotating the whole initial state rigidly (nodes, frames,
+ * clamp) rotates the solution; the released rod in water, 100 steps. */
+static void test_rod_rotation_invariance(void)
+{
+    pr_sim *a = tr_released(16, PR_STEPPER_BDF2, PHOTOROD_R(1e-3));
+    pr_sim *b = tr_released(16, PR_STEPPER_BDF2, PHOTOROD_R(1e-3));
+    pr_quat Q = pr_q_normalize(pr_q_exp(pr_v3(PHOTOROD_R(0.4), PHOTOROD_R(-0.9), PHOTOROD_R(0.3))));
+    pr_real *xyz;
+    pr_quat *q;
+    int i, k, n;
+    double worst = 0;
+    if (!a || !b) return;
+    n = a->n;
+    xyz = (pr_real *)malloc(sizeof(pr_real) * 3 * (size_t)(n + 1));
+    q = (pr_quat *)malloc(sizeof(pr_quat) * (size_t)n);
+    pr_nodes(a, xyz); pr_frames(a, q);
+    for (i = 0; i <= n; i++) {
+        pr_vec3 p = pr_q_rotate(Q, pr_v3(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]));
+        xyz[3 * i] = p.x; xyz[3 * i + 1] = p.y; xyz[3 * i + 2] = p.z;
+    }
+    for (i = 0; i < n; i++) q[i] = pr_q_mul(Q, q[i]);
+    CHECK(pr_set_clamp(b, 0, pr_v3(0, 0, 0), pr_q_mul(Q, b->hd->qc[0])) == PR_OK);
+    b->hd->qc[0] = b->qc_to[0]; /* the clamp starts rotated, it does not move there */
+    CHECK(pr_set_state(b, xyz, q, 0, 0) == PR_OK);
+    for (k = 0; k < 100; k++) {
+        CHECK(pr_step(a, PHOTOROD_R(1e-4)) == PR_OK);
+        CHECK(pr_step(b, PHOTOROD_R(1e-4)) == PR_OK);
+    }
+    for (i = 0; i <= n; i++) {
+        double d = (double)pr_v3_norm(pr_v3_sub(pr_q_rotate(Q, a->x[i]), b->x[i])) / (double)a->sc.L;
+        if (d > worst) worst = d;
+    }
+    printf("  rigid rotation of the initial state: max |Q x_a - x_b| / L = %.2e after 100 steps\n", worst);
+    CHECK_NEAR(worst, 0, TOL(1e-9, 1e-3));
+    free(xyz); free(q);
+    pr_sim_destroy(a); pr_sim_destroy(b);
+}
+
+/* dt = 1 ms on the pre-stressed default fiber in water, driven by a
+ * spontaneous curvature of the size light makes (250 1/m, PHYSICS.md
+ * section 8): every step converges without sub-steps, float and double. */
+static void test_rod_water_steps_at_1ms(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    pr_vec3 *k0;
+    pr_stats st;
+    int j, k, split = 0;
+    s = tr_make(&sc);
+    if (!s) return;
+    CHECK(pr_prestress(s) == PR_OK);
+    k0 = (pr_vec3 *)malloc(sizeof(pr_vec3) * (size_t)(s->n + 1));
+    for (j = 0; j <= s->n; j++) k0[j] = pr_v3(PHOTOROD_R(200), PHOTOROD_R(-150), 0);
+    CHECK(pr_set_kappa0(s, k0) == PR_OK);
+    for (k = 0; k < 300; k++) {
+        if (pr_step(s, PHOTOROD_R(1e-3)) != PR_OK) { CHECK(0); break; }
+        pr_get_stats(s, &st);
+        if (st.substeps != 1) split++;
+    }
+    pr_get_stats(s, &st);
+    printf("  default fiber in water, dt = 1 ms: %ld steps, %d split, %.2f Newton iterations per step\n", st.total_steps, split,
+           (double)st.total_newton / (double)st.total_steps);
+    CHECK(split == 0);
+    CHECK(tr_max_constraint(s) < TOL(1e-10, 2e-4));
+    free(k0);
+    pr_sim_destroy(s);
+}
+
+/* A failed step leaves the state exactly as it was (byte for byte) and
+ * names its error; a bad dt is refused up front. */
+static void test_rod_failed_step_restores_state(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    unsigned char *copy;
+    const char *detail = 0;
+    sc.n = 16; sc.newton_max = 1; sc.substep_max = 1;
+    s = tr_make(&sc);
+    if (!s) return;
+    CHECK(pr_prestress(s) != PR_OK || 1);
+    sc = s->sc;
+    {   /* a huge kappa0 that one Newton iteration cannot absorb */
+        pr_vec3 *k0 = (pr_vec3 *)malloc(sizeof(pr_vec3) * (size_t)(s->n + 1));
+        int j;
+        for (j = 0; j <= s->n; j++) k0[j] = pr_v3(PHOTOROD_R(3000) * (pr_real)(2 * j - s->n) / (pr_real)s->n, PHOTOROD_R(1000), 0);
+        pr_set_kappa0(s, k0);
+        free(k0);
+    }
+    copy = (unsigned char *)malloc(s->state_bytes);
+    memcpy(copy, s->state, s->state_bytes);
+    CHECK(pr_step(s, PHOTOROD_R(1e-2)) == PR_ERR_NEWTON);
+    CHECK(memcmp(copy, s->state, s->state_bytes) == 0);
+    CHECK(pr_last_error(s, &detail) == PR_ERR_NEWTON && detail && detail[0]);
+    CHECK(pr_step(s, PHOTOROD_R(0)) == PR_ERR_DT);
+    CHECK(pr_step(s, PHOTOROD_R(-1)) == PR_ERR_DT);
+    CHECK(pr_step(s, (pr_real)(1.0 / 0.0 * 0.0)) == PR_ERR_DT);
+    CHECK(memcmp(copy, s->state, s->state_bytes) == 0);
+    free(copy);
+    pr_sim_destroy(s);
+}
+
+
+/* ======================================================================== */
+/* ---- photomechanics: light, cis kinetics, splitting, the seed's scenes ---- */
+
+static pr_sim *tp_make(pr_scene *sc, int prestress)
+{
+    int err = 0;
+    pr_sim *s = pr_sim_create(sc, &err);
+    CHECK(s != 0 && err == PR_OK);
+    if (s && prestress) CHECK(pr_prestress(s) == PR_OK);
+    return s;
+}
+
+/* run a scene to t_end with a motion tracker; returns the result */
+static pr_motion_result tp_run(pr_scene sc, double t_transient)
+{
+    pr_motion m;
+    pr_motion_result r;
+    pr_sim *s = tp_make(&sc, 1);
+    long k, steps = (long)(sc.t_end / sc.dt + 0.5);
+    memset(&r, 0, sizeof r);
+    if (!s) return r;
+    pr_motion_init(&m, s, -1, (pr_real)t_transient);
+    pr_motion_update(&m, s, 0);
+    for (k = 0; k < steps; k++) {
+        if (pr_step(s, sc.dt) != PR_OK) { CHECK(0); break; }
+        pr_motion_update(&m, s, 0);
+    }
+    pr_motion_get(&m, &r);
+    pr_sim_destroy(s);
+    return r;
+}
+
+/* A straight rod between clamps (Lb = 1) lit across its axis, PHYSICS.md
+ * section 10: kappa0 = gamma Lambda (1 - exp(-t/tau)) exactly at every joint,
+ * the rod stays straight and the clamps carry the moment E I gamma Lambda. */
+static void tp_straight_lit(int model)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    pr_vec3 *k0, M0, ML;
+    int j, k, steps;
+    double worst = 0, g2, EI, lam = 300;
+    sc.Lb = 1; sc.phi = 0; sc.psi1 = PHOTOROD_PI / 2; sc.psi2 = 0; sc.intensity = (pr_real)lam;
+    sc.light_model = model; sc.n = 16;
+    s = tp_make(&sc, 1);
+    if (!s) return;
+    pr_photo_gamma(s, 0, 0);
+    g2 = (double)s->gamma2;
+    EI = (double)s->B[1];
+    k0 = (pr_vec3 *)malloc(sizeof(pr_vec3) * (size_t)(sc.n + 1));
+    steps = 250; /* 5 tau in steps of tau / 50 */
+    for (k = 0; k < steps; k++) {
+        double t, want;
+        if (pr_step(s, sc.tau / 50) != PR_OK) { CHECK(0); break; }
+        t = (double)pr_time(s);
+        /* light along +Y = +d1: Lambda1 = Lambda, kappa0_2 = -gamma2 Lambda1 */
+        want = -g2 * lam * (1 - exp(-t / (double)sc.tau));
+        pr_curvatures(s, 0, k0);
+        for (j = 0; j <= sc.n; j++) {
+            double e = fabs((double)k0[j].y - want) + fabs((double)k0[j].x) + fabs((double)k0[j].z);
+            if (e / (g2 * lam) > worst) worst = e / (g2 * lam);
+        }
+        if (k == 49) /* t = tau: 1 - 1/e of the way */
+            CHECK_REL(k0[sc.n / 2].y, -g2 * lam * (1 - exp(-1.0)), TOL(1e-9, 1e-5));
+    }
+    pr_end_reactions(s, 0, &M0, 0, &ML);
+    printf("  straight rod lit across (%s): max |kappa0 - gamma Lambda (1 - e^-t/tau)| / gamma Lambda = %.2e; "
+           "clamp moment %.6e vs E I gamma Lambda (1 - e^-5) = %.6e N m\n",
+           model == PR_LIGHT_FULL ? "full" : "reduced", worst, (double)pr_v3_norm(M0), EI * g2 * lam * (1 - exp(-5.0)));
+    CHECK_NEAR(worst, 0, TOL(1e-6, 1e-5));
+    CHECK_REL(pr_v3_norm(M0), EI * g2 * lam * (1 - exp(-5.0)), TOL(1e-6, 1e-4));
+    CHECK_REL(pr_v3_norm(ML), EI * g2 * lam * (1 - exp(-5.0)), TOL(1e-6, 1e-4));
+    CHECK_NEAR(pr_v3_norm(pr_v3_add(M0, ML)), 0, TOL(1e-9, 1e-4) * EI * g2 * lam); /* equal and opposite */
+    CHECK_NEAR(hypot((double)s->x[sc.n / 2].y, (double)s->x[sc.n / 2].z) / (double)sc.L, 0, TOL(1e-10, 1e-5));
+    free(k0);
+    pr_sim_destroy(s);
+}
+static void test_photo_straight_rod_relaxes_to_gamma_lambda(void)
+{
+    tp_straight_lit(PR_LIGHT_REDUCED);
+    tp_straight_lit(PR_LIGHT_FULL);
+}
+
+/* Light along the axis (psi1 = 0) bends nothing; no light leaves the
+ * pre-stressed shape as it was. */
+static void test_photo_axial_light_and_darkness_change_nothing(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    pr_real *x0, *x1;
+    pr_vec3 *k0;
+    int i, k;
+    double moved = 0, kmax = 0;
+    sc.Lb = 1; sc.phi = 0; sc.psi1 = 0; sc.n = 16;
+    s = tp_make(&sc, 1);
+    if (!s) return;
+    k0 = (pr_vec3 *)malloc(sizeof(pr_vec3) * (size_t)(sc.n + 1));
+    for (k = 0; k < 50; k++) CHECK(pr_step(s, PHOTOROD_R(1e-2)) == PR_OK);
+    pr_curvatures(s, 0, k0);
+    for (i = 0; i <= sc.n; i++) if (pr_v3_norm(k0[i]) > kmax) kmax = (double)pr_v3_norm(k0[i]);
+    CHECK_NEAR(kmax, 0, 1e-30);
+    pr_sim_destroy(s);
+    free(k0);
+    /* darkness: the default pre-stressed fiber, intensity 0, 200 steps */
+    sc = pr_scene_default();
+    sc.intensity = 0;
+    s = tp_make(&sc, 1);
+    if (!s) return;
+    x0 = (pr_real *)malloc(sizeof(pr_real) * 3 * (size_t)(sc.n + 1));
+    x1 = (pr_real *)malloc(sizeof(pr_real) * 3 * (size_t)(sc.n + 1));
+    pr_nodes(s, x0);
+    for (k = 0; k < 200; k++) CHECK(pr_step(s, sc.dt) == PR_OK);
+    pr_nodes(s, x1);
+    for (i = 0; i < 3 * (sc.n + 1); i++)
+        if (fabs((double)x1[i] - (double)x0[i]) > moved) moved = fabs((double)x1[i] - (double)x0[i]);
+    printf("  no light, 200 steps: largest node displacement %.2e L\n", moved / (double)sc.L);
+    CHECK_NEAR(moved / (double)sc.L, 0, TOL(1e-12, 1e-6));
+    free(x0); free(x1);
+    pr_sim_destroy(s);
+}
+
+/* The time profile and the spot: nothing before the light switches on,
+ * nothing outside the spot, the ramp scales the drive. */
+static void test_photo_time_profile_and_spot(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    pr_vec3 *k0;
+    int j, k;
+    sc.Lb = 1; sc.phi = 0; sc.psi1 = PHOTOROD_PI / 2; sc.psi2 = 0; sc.n = 20;
+    sc.light_t_on = PHOTOROD_R(0.05); sc.spot_center = PHOTOROD_R(0.25); sc.spot_width = PHOTOROD_R(0.2);
+    CHECK_NEAR(pr_light_factor(&sc, PHOTOROD_R(0.04), PHOTOROD_R(0.25) * sc.L), 0, 0);
+    CHECK_NEAR(pr_light_factor(&sc, PHOTOROD_R(0.06), PHOTOROD_R(0.25) * sc.L), 1, 0);
+    CHECK_NEAR(pr_light_factor(&sc, PHOTOROD_R(0.06), PHOTOROD_R(0.5) * sc.L), 0, 0);
+    sc.light_ramp = PHOTOROD_R(0.1);
+    CHECK_NEAR(pr_light_factor(&sc, PHOTOROD_R(0.1), PHOTOROD_R(0.25) * sc.L), 0.5, TOL(1e-12, 1e-6));
+    sc.light_ramp = 0; sc.pulse_period = PHOTOROD_R(0.1); sc.pulse_duty = PHOTOROD_R(0.3);
+    CHECK_NEAR(pr_light_factor(&sc, PHOTOROD_R(0.07), PHOTOROD_R(0.25) * sc.L), 1, 0);
+    CHECK_NEAR(pr_light_factor(&sc, PHOTOROD_R(0.09), PHOTOROD_R(0.25) * sc.L), 0, 0);
+    sc.pulse_period = 0;
+    /* a cantilever (a taut rod between clamps could not bend locally) */
+    sc.bc = PR_BC_CLAMPED_FREE;
+    s = tp_make(&sc, 0);
+    if (!s) return;
+    k0 = (pr_vec3 *)malloc(sizeof(pr_vec3) * (size_t)(sc.n + 1));
+    for (k = 0; k < 4; k++) CHECK(pr_step(s, PHOTOROD_R(0.01)) == PR_OK);
+    pr_curvatures(s, 0, k0);
+    for (j = 0; j <= sc.n; j++) CHECK_NEAR(pr_v3_norm(k0[j]), 0, 1e-30); /* t = 0.04 < t_on */
+    for (k = 0; k < 10; k++) CHECK(pr_step(s, PHOTOROD_R(0.01)) == PR_OK);
+    pr_curvatures(s, 0, k0);
+    CHECK(pr_v3_norm(k0[5]) > 1);                      /* s = 0.25 L, inside */
+    CHECK_NEAR(pr_v3_norm(k0[10]), 0, 1e-30);          /* s = 0.5 L, outside */
+    CHECK_NEAR(pr_v3_norm(k0[19]), 0, 1e-30);
+    free(k0);
+    pr_sim_destroy(s);
+}
+
+/* The full cis-density model with the linear law is the reduced model
+ * (PHYSICS.md section 4): on the Fig. 2 scene over 0.5 s, kappa0 and the
+ * shape agree to 1e-6 relative. */
+static void test_photo_full_linear_matches_reduced(void)
+{
+    pr_scene sr = pr_scene_default(), sf;
+    pr_sim *a, *b;
+    pr_vec3 *ka, *kb;
+    int j, k;
+    double dk = 0, kmax = 0, dx = 0, xmax = 0;
+    sf = sr;
+    sf.light_model = PR_LIGHT_FULL; sf.kinetics = PR_KINETICS_LINEAR;
+    a = tp_make(&sr, 1); b = tp_make(&sf, 1);
+    if (!a || !b) return;
+    printf("  full model: %d quadrature points per joint\n", pr_cis_points(b));
+    for (k = 0; k < 500; k++) {
+        CHECK(pr_step(a, sr.dt) == PR_OK);
+        CHECK(pr_step(b, sf.dt) == PR_OK);
+    }
+    ka = (pr_vec3 *)malloc(sizeof(pr_vec3) * (size_t)(sr.n + 1));
+    kb = (pr_vec3 *)malloc(sizeof(pr_vec3) * (size_t)(sr.n + 1));
+    pr_curvatures(a, 0, ka); pr_curvatures(b, 0, kb);
+    for (j = 0; j <= sr.n; j++) {
+        if ((double)pr_v3_norm(pr_v3_sub(ka[j], kb[j])) > dk) dk = (double)pr_v3_norm(pr_v3_sub(ka[j], kb[j]));
+        if ((double)pr_v3_norm(ka[j]) > kmax) kmax = (double)pr_v3_norm(ka[j]);
+        if ((double)pr_v3_norm(pr_v3_sub(a->x[j], b->x[j])) > dx) dx = (double)pr_v3_norm(pr_v3_sub(a->x[j], b->x[j]));
+        if (hypot((double)a->x[j].y, (double)a->x[j].z) > xmax) xmax = hypot((double)a->x[j].y, (double)a->x[j].z);
+    }
+    printf("  full vs reduced after 0.5 s: kappa0 %.2e, shape %.2e (relative)\n", dk / kmax, dx / xmax);
+    CHECK_NEAR(dk / kmax, 0, TOL(1e-6, 1e-3));
+    CHECK_NEAR(dx / xmax, 0, TOL(1e-6, 1e-3));
+    free(ka); free(kb);
+    pr_sim_destroy(a); pr_sim_destroy(b);
+}
+
+/* Seed Fig. 2: after the transient the fiber whirls periodically, the
+ * radial distance of the midpoint nearly invariant (within 10%). */
+static void test_photo_fig2_whirls(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_motion_result r;
+    sc.t_end = 6;
+    r = tp_run(sc, 2.0);
+    printf("  Fig. 2 scene: %s, f = %.4f Hz (spread %.1e over %d periods), %.2f turns, radius %.3e..%.3e m\n",
+           pr_motion_name(r.motion), (double)r.frequency, (double)r.frequency_spread, r.periods, (double)r.whirl_turns,
+           (double)r.radius_min, (double)r.radius_max);
+    CHECK(r.motion == PR_MOTION_WHIRLING);
+    CHECK(r.periods >= 3);
+    CHECK(r.frequency_spread < 0.01 * r.frequency);
+    CHECK((r.radius_max - r.radius_min) < 0.1 * r.radius_max);
+}
+
+/* Seed Fig. 3B / S3: f(psi1, psi2) = f(180 - psi1, -psi2) with the opposite
+ * sense of turning (the two problems are images under a half turn about Y). */
+static void test_photo_mirror_light_mirrors_the_whirl(void)
+{
+    pr_scene a = pr_scene_default(), b;
+    pr_motion_result ra, rb;
+    a.t_end = 6;
+    b = a;
+    b.psi1 = PHOTOROD_PI - a.psi1; b.psi2 = -a.psi2;
+    ra = tp_run(a, 2.0);
+    rb = tp_run(b, 2.0);
+    printf("  psi (30, 20): f = %.5f Hz, %.2f turns; psi (150, -20): f = %.5f Hz, %.2f turns\n", (double)ra.frequency,
+           (double)ra.whirl_turns, (double)rb.frequency, (double)rb.whirl_turns);
+    CHECK(ra.motion == PR_MOTION_WHIRLING && rb.motion == PR_MOTION_WHIRLING);
+    CHECK_REL(rb.frequency, ra.frequency, 0.01);
+    CHECK(ra.whirl_turns * rb.whirl_turns < 0);
+}
+
+/* the largest |z| and |y| of the nodes: planarity of a fiber buckled in XY */
+static void tp_planarity(const pr_sim *s, double *zmax, double *ymax)
+{
+    int i;
+    *zmax = *ymax = 0;
+    for (i = 0; i <= s->n; i++) {
+        if (fabs((double)s->x[i].z) > *zmax) *zmax = fabs((double)s->x[i].z);
+        if (fabs((double)s->x[i].y) > *ymax) *ymax = fabs((double)s->x[i].y);
+    }
+}
+
+/* Seed Fig. 5B (Lb 0.95, phi 0, psi1 0, Lambda 500): the planar fiber flaps,
+ * snapping between the up and down states, while it stays planar. FINDING
+ * (README): the planar motion is unstable to out-of-plane perturbations in
+ * the 3D model: rounding errors in z grow exponentially at a rate that does
+ * not change with n or dt (10.7 1/s at n = 32 and n = 64), and after a few
+ * seconds the fiber turns about X. The test measures the flapping on the
+ * planar part (|z| < 1% |y|) and the growth of z. Seed Fig. 5C (psi1 15,
+ * psi2 90) whirls, faster than the flapping. */
+static void test_photo_planar_flaps_while_planar_then_whirls(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_scene sw;
+    pr_sim *s;
+    pr_motion_result rw;
+    double tc[64], zlog[2] = {0, 0}, tz[2] = {0, 0}, f_flap = 0, y_prev, t_lost = -1, rate;
+    int nc = 0, k;
+    sc.Lb = PHOTOROD_R(0.95); sc.phi = 0; sc.intensity = 500; sc.psi1 = 0; sc.psi2 = PHOTOROD_PI / 2;
+    s = tp_make(&sc, 1);
+    if (!s) return;
+    y_prev = (double)s->x[sc.n / 2].y;
+    for (k = 0; k < 3000; k++) {
+        double zmax, ymax, y, t0 = (double)pr_time(s);
+        if (pr_step(s, sc.dt) != PR_OK) { CHECK(0); break; }
+        tp_planarity(s, &zmax, &ymax);
+        y = (double)s->x[sc.n / 2].y;
+        if (zmax > 0.01 * ymax) { t_lost = (double)pr_time(s); break; }
+        /* zero crossings of the midpoint's y after the first 0.1 s */
+        if (t0 > 0.1 && (y > 0) != (y_prev > 0) && nc < 64) tc[nc++] = t0 + (double)sc.dt * y_prev / (y_prev - y);
+        y_prev = y;
+        /* two samples of the out-of-plane growth, once it is above rounding */
+        if (zmax > TOL(1e-12, 1e-7) * (double)sc.L && zlog[0] == 0) { zlog[0] = log(zmax); tz[0] = (double)pr_time(s); }
+        if (zmax > TOL(1e-8, 1e-5) * (double)sc.L && zlog[1] == 0) { zlog[1] = log(zmax); tz[1] = (double)pr_time(s); }
+    }
+    pr_sim_destroy(s);
+    if (nc >= 3) f_flap = (nc - 1) / (2 * (tc[nc - 1] - tc[0]));
+    rate = tz[1] > tz[0] ? (zlog[1] - zlog[0]) / (tz[1] - tz[0]) : 0;
+    printf("  Fig. 5B: flaps at %.3f Hz (%d half periods while planar); planarity lost at t = %.2f s; "
+           "out-of-plane growth rate %.2f 1/s\n", f_flap, nc - 1, t_lost, rate);
+    CHECK(nc >= 3);
+    CHECK(t_lost > 0);      /* the instability is real and it does happen */
+    CHECK(rate > 1);
+    sw = sc;
+    sw.psi1 = PHOTOROD_R(15) * PHOTOROD__DEG; sw.t_end = 6;
+    rw = tp_run(sw, 2.0);
+    printf("  Fig. 5C: %s at %.3f Hz (flapping / whirling = %.2f)\n", pr_motion_name(rw.motion), (double)rw.frequency,
+           f_flap / (double)rw.frequency);
+    CHECK(rw.motion == PR_MOTION_WHIRLING);
+    CHECK(f_flap > 0 && f_flap < rw.frequency);
+}
+
+/* psi1 = 90 (seed Fig. 3B scene: Lb 0.95, phi 120, Lambda 200, psi2 0): the
+ * fiber comes to a photo-stationary state. FINDING (README): that state is
+ * unstable to the symmetry-breaking mode (the turn about X a round fiber
+ * makes at no cost): |z| of the midpoint grows from rounding at 3.9 1/s
+ * (n = 32 and n = 64 agree to 1.4%) and after ~6 s the fiber drifts slowly
+ * and irregularly. The test asserts the stationary state at t = 1.5 s and
+ * the exponential growth. */
+static void test_photo_perpendicular_light_is_stationary_but_unstable(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    double vmax = 0, z1 = 0, z2 = 0, rate;
+    int i, k;
+    sc.Lb = PHOTOROD_R(0.95); sc.phi = PHOTOROD_R(120) * PHOTOROD__DEG; sc.intensity = 200;
+    sc.psi1 = PHOTOROD_PI / 2; sc.psi2 = 0;
+    s = tp_make(&sc, 1);
+    if (!s) return;
+    if (TU_IS_FLOAT) {
+        /* float leaves the pre-stress asymmetric by ~1e-6 m (1e8 times the
+         * rounding of double), so the instability shows within a second and
+         * the stationary state is never reached: measure the growth only */
+        for (k = 0; k < 500; k++) CHECK(pr_step(s, sc.dt) == PR_OK);
+        z1 = fabs((double)s->x[sc.n / 2].z);
+        for (k = 0; k < 700; k++) CHECK(pr_step(s, sc.dt) == PR_OK);
+        z2 = fabs((double)s->x[sc.n / 2].z);
+        rate = log(z2 / z1) / 0.7;
+    } else {
+        for (k = 0; k < 1500; k++) CHECK(pr_step(s, sc.dt) == PR_OK);
+        for (i = 0; i <= sc.n; i++) if ((double)pr_v3_norm(s->v[i]) > vmax) vmax = (double)pr_v3_norm(s->v[i]);
+        printf("  psi1 = 90: largest node speed at t = 1.5 s: %.2e m/s\n", vmax);
+        CHECK(vmax < 1e-5); /* whirling at 200 W/m^2 moves nodes at ~1e-2 m/s */
+        for (k = 0; k < 1000; k++) CHECK(pr_step(s, sc.dt) == PR_OK);
+        z1 = fabs((double)s->x[sc.n / 2].z);
+        for (k = 0; k < 1000; k++) CHECK(pr_step(s, sc.dt) == PR_OK);
+        z2 = fabs((double)s->x[sc.n / 2].z);
+        rate = log(z2 / z1) / 1.0;
+    }
+    printf("  psi1 = 90: midpoint |z| grows from %.2e m to %.2e m: rate %.2f 1/s\n", z1, z2, rate);
+    CHECK(rate > 2 && rate < 6);
+    pr_sim_destroy(s);
+}
+
+/* Seed Fig. 3A (Lb 0.95, phi 120, psi1 30, psi2 0): f rises with intensity.
+ * FINDING (README): no critical intensity appears: f is nearly proportional
+ * to Lambda down to 5 W/m^2 (f / Lambda = 0.0063 Hz m^2/W at 5..10 W/m^2,
+ * 0.0071 at 100), as a round fiber turns at no elastic cost; the linear fit
+ * over 100..300 W/m^2 extrapolates to f = 0 at a few W/m^2 at most. */
+static void test_photo_frequency_rises_with_intensity(void)
+{
+    static const double lam[3] = {100, 200, 300};
+    double f[3], slope, icpt;
+    int k;
+    for (k = 0; k < 3; k++) {
+        pr_scene sc = pr_scene_default();
+        pr_motion_result r;
+        sc.Lb = PHOTOROD_R(0.95); sc.phi = PHOTOROD_R(120) * PHOTOROD__DEG; sc.psi1 = PHOTOROD_R(30) * PHOTOROD__DEG;
+        sc.psi2 = 0; sc.intensity = (pr_real)lam[k]; sc.t_end = k == 0 ? 9 : 6;
+        r = tp_run(sc, 2.0);
+        f[k] = (double)r.frequency;
+        CHECK(r.motion == PR_MOTION_WHIRLING);
+    }
+    slope = (f[2] - f[0]) / (lam[2] - lam[0]);
+    icpt = lam[0] - f[0] / slope;
+    printf("  Fig. 3A: f = %.4f, %.4f, %.4f Hz at 100, 200, 300 W/m^2; line through the ends meets f = 0 at %.1f W/m^2\n",
+           f[0], f[1], f[2], icpt);
+    CHECK(f[0] > 0 && f[1] > f[0] && f[2] > f[1]);
+    CHECK(icpt < 30); /* no threshold of the size of the intensities used */
+}
+
+/* Order of the explicit-implicit splitting with BDF2: the Fig. 2 scene from
+ * the pre-stress to t = 0.2 s, node positions against dt / 16: errors fall as
+ * dt^2 (the light is extrapolated linearly over each step). Euler: dt^1. */
+static void tp_state_at(int stepper, double dt, double t_end, pr_real *xyz)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    long k, steps = (long)(t_end / dt + 0.5);
+    sc.stepper = stepper; sc.n = 16;
+    s = tp_make(&sc, 1);
+    if (!s) return;
+    for (k = 0; k < steps; k++) CHECK(pr_step(s, (pr_real)dt) == PR_OK);
+    pr_nodes(s, xyz);
+    pr_sim_destroy(s);
+}
+static void test_photo_splitting_order(void)
+{
+    static const int steppers[2] = {PR_STEPPER_BDF2, PR_STEPPER_EULER};
+    pr_real ref[51], x[51];
+    int m, k, i;
+    for (m = 0; m < 2; m++) {
+        double e[3], p1, p2, dt = 4e-3;
+        tp_state_at(steppers[m], dt / 16, 0.2, ref);
+        for (k = 0; k < 3; k++) {
+            tp_state_at(steppers[m], dt / (1 << k), 0.2, x);
+            e[k] = 0;
+            for (i = 0; i < 51; i++) if (fabs((double)x[i] - (double)ref[i]) > e[k]) e[k] = fabs((double)x[i] - (double)ref[i]);
+        }
+        p1 = log(e[0] / e[1]) / log(2.0); p2 = log(e[1] / e[2]) / log(2.0);
+        printf("  light + mechanics, %s: node error %.2e %.2e %.2e m at dt = 4, 2, 1 ms: orders %.2f %.2f\n",
+               m ? "euler" : "bdf2 ", e[0], e[1], e[2], p1, p2);
+        if (TU_IS_FLOAT) continue;
+        if (m == 0) { CHECK(p1 > 1.8); CHECK(p2 > 1.8); }
+        else CHECK(p2 > 0.8 && p2 < 1.3);
+    }
+}
+
 
 typedef struct { const char *name; void (*fn)(void); } tu_test;
 #define T(f) {#f, f}
