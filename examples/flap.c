@@ -296,7 +296,7 @@ static void plot_series(const char *dir, int rows, const pr_real *t, const pr_re
     ex_plot_begin(&p, svg, 0, 540, 860, 270);
     ex_plot_line(&p, rows, t, log_y, 1, "largest |y|");
     ex_plot_line(&p, rows, t, log_z, 1, "largest |z|");
-    if (rate > 0) { /* the fit, dashed, over the time it was fitted on */
+    if (rate > 0) { /* the fit, dotted, over the time it was fitted on */
         double t1 = planar_lost >= 0 ? planar_lost : (double)t[rows - 1];
         double a = log10_fit + rate / log(10.0) * (t_transient - t_fit), b = log10_fit + rate / log(10.0) * (t1 - t_fit);
         fprintf(svg, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" stroke=\"black\" stroke-dasharray=\"2,3\" stroke-width=\"2\"/>\n",

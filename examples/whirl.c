@@ -260,7 +260,7 @@ int main(int argc, char **argv)
     /* ---- parameters: the scene (SI units) and this example's options ---- */
     pr_scene sc = pr_scene_default(); /* Fig. 2: Lb 0.9, phi 60 deg, 300 W/m^2, psi1 30 deg, psi2 20 deg,
                                          a circular fiber D 15 um, L 15 mm in water */
-    sc.t_end = PHOTOROD_R(6);         /* [s] the transient takes ~1-2 s; then several whole turns */
+    sc.t_end = PHOTOROD_R(6);         /* [s] it whirls within a second; t_end/3 leaves ~7 turns to measure */
     const char *out = NULL;           /* --out DIR: where to write the files; none by default */
     double t_transient = -1;          /* [s] the tracker ignores what happens before; -1 = t_end / 3 */
     int K = 12;                       /* [-] snapshots over one period in cycle.svg and radial.svg */
@@ -359,7 +359,7 @@ int main(int argc, char **argv)
     pr_real *snap_r = ex_alloc((size_t)K * (size_t)(n + 1), sizeof *snap_r);   /* [mm] radial distance */
     for (i = 0; i < 3 * (n + 1); i++) snap[i] = xyz[i] * PHOTOROD_R(1e3);
     ex_check(sim, pr_radial_distance(sim, snap_r), "pr_radial_distance");
-    if (out && period > 0 && period <= 4 * (double)sc.t_end) {
+    if (out && period > 0 && period <= 4 * (double)sc.t_end) { /* (not a crawl that would take for ever) */
         long cycle_steps = (long)(period / dt + 0.5), done = 0;
         int k;
         for (k = 1; k < K; k++) {

@@ -2357,6 +2357,120 @@ static void test_photo_splitting_order(void)
 }
 
 
+/* ---- the public API: scene keys, memory, errors ---------------------------- */
+
+/* pr_scene_set: every listed key parses; angles are degrees; bad keys and
+ * values give the named error and leave the scene as it was. */
+static void test_api_scene_set(void)
+{
+    pr_scene sc = pr_scene_default(), before;
+    const char *const *keys = pr_scene_keys();
+    const char *field = 0;
+    int k;
+    CHECK(pr_scene_check(&sc, &field) == PR_OK && field == 0);
+    CHECK(pr_scene_set(&sc, "psi1", "90") == PR_OK);
+    CHECK_NEAR(sc.psi1, M_PI / 2, TOL(1e-15, 1e-7));
+    CHECK(pr_scene_set(&sc, "n", "64") == PR_OK && sc.n == 64);
+    CHECK(pr_scene_set(&sc, "E", "1.5e9") == PR_OK);
+    CHECK_REL(sc.E, 1.5e9, TOL(1e-15, 1e-7));
+    CHECK(pr_scene_set(&sc, "bc", "clamped-free") == PR_OK && sc.bc == PR_BC_CLAMPED_FREE);
+    CHECK(pr_scene_set(&sc, "section", "square") == PR_OK && sc.section == PR_SECTION_RECT && sc.width == sc.thickness);
+    CHECK(pr_scene_set(&sc, "stepper", "trapezoid") == PR_OK && sc.stepper == PR_STEPPER_TRAPEZOID);
+    CHECK(pr_scene_set(&sc, "light_model", "full") == PR_OK && sc.light_model == PR_LIGHT_FULL);
+    before = sc;
+    CHECK(pr_scene_set(&sc, "nope", "1") == PR_ERR_KEY);
+    CHECK(pr_scene_set(&sc, "Lb", "abc") == PR_ERR_VALUE);
+    CHECK(pr_scene_set(&sc, "Lb", "1.5") == PR_ERR_VALUE);
+    CHECK(pr_scene_set(&sc, "Lb", "0") == PR_ERR_VALUE);
+    CHECK(pr_scene_set(&sc, "n", "1") == PR_ERR_VALUE);
+    CHECK(pr_scene_set(&sc, "n", "2.5") == PR_ERR_VALUE);
+    CHECK(pr_scene_set(&sc, "L", "-1") == PR_ERR_VALUE);
+    CHECK(pr_scene_set(&sc, "mu", "nan") == PR_ERR_VALUE);
+    CHECK(pr_scene_set(&sc, "dt", "1e999") == PR_ERR_VALUE);
+    CHECK(pr_scene_set(&sc, "bc", "pinned") == PR_ERR_VALUE);
+    CHECK(pr_scene_set(&sc, "dt", "") == PR_ERR_VALUE);
+    CHECK(pr_scene_set(&sc, "dt", "1e-3x") == PR_ERR_VALUE);
+    CHECK(pr_scene_set(0, "dt", "1") == PR_ERR_ARG);
+    CHECK(memcmp(&sc, &before, sizeof sc) == 0);
+    /* every key the library lists is accepted with some value */
+    for (k = 0; keys[k]; k++) {
+        pr_scene t = pr_scene_default();
+        static const char *tries[] = {"1", "0.5", "2", "16", "0", "clamped-clamped", "circle", "bdf2", "full", "linear", 0};
+        int ok = 0, i;
+        for (i = 0; tries[i] && !ok; i++) ok = pr_scene_set(&t, keys[k], tries[i]) == PR_OK;
+        if (!ok) printf("  key %s accepts none of the trial values\n", keys[k]);
+        CHECK(ok);
+    }
+    /* a scene that parses but is inconsistent: D too large for the drag law */
+    sc = pr_scene_default();
+    sc.D = sc.L;
+    CHECK(pr_scene_check(&sc, &field) == PR_ERR_SCENE && field && strcmp(field, "D") == 0);
+    CHECK(strcmp(pr_error_string(PR_ERR_NEWTON), pr_error_string(PR_ERR_DT)) != 0);
+}
+
+/* pr_sim_init on caller memory: no heap; too small a block is refused. */
+static void test_api_sim_init_in_caller_memory(void)
+{
+    pr_scene sc = pr_scene_default();
+    size_t need = pr_sim_size(&sc);
+    unsigned char *mem = (unsigned char *)malloc(need + 64);
+    pr_sim *s;
+    int err = 123;
+    CHECK(need > 0);
+    s = pr_sim_init(mem, need - 1, &sc, &err);
+    CHECK(s == 0 && err == PR_ERR_MEMORY);
+    s = pr_sim_init(mem + 3, need, &sc, &err); /* unaligned start is fine */
+    CHECK(s != 0 && err == PR_OK);
+    if (s) {
+        CHECK(pr_prestress(s) == PR_OK);
+        CHECK(pr_step(s, sc.dt) == PR_OK);
+        CHECK(pr_segments(s) == sc.n);
+    }
+    sc.n = 1;
+    CHECK(pr_sim_size(&sc) == 0);
+    CHECK(pr_sim_init(mem, need, &sc, &err) == 0 && err == PR_ERR_SCENE);
+    CHECK(pr_sim_create(0, &err) == 0 && err == PR_ERR_ARG);
+    free(mem);
+}
+
+/* A moving clamp: a cantilever in vacuum moving with its clamp at constant
+ * velocity translates rigidly (Galilean invariance of the discrete model). */
+static void test_rod_moving_clamp_translates_rigidly(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    pr_real *v;
+    pr_quat q0;
+    int i, k;
+    double worst = 0;
+    const double u = 0.01; /* [m/s] along Y */
+    sc.n = 16; sc.bc = PR_BC_CLAMPED_FREE; sc.mu = 0; sc.light_model = PR_LIGHT_OFF;
+    s = tp_make(&sc, 0);
+    if (!s) return;
+    v = (pr_real *)calloc(3 * (size_t)(sc.n + 1), sizeof(pr_real));
+    for (i = 0; i <= sc.n; i++) v[3 * i + 1] = (pr_real)u;
+    {
+        pr_real *xyz = (pr_real *)malloc(sizeof(pr_real) * 3 * (size_t)(sc.n + 1));
+        pr_quat *q = (pr_quat *)malloc(sizeof(pr_quat) * (size_t)sc.n);
+        pr_nodes(s, xyz); pr_frames(s, q);
+        q0 = q[0];
+        CHECK(pr_set_state(s, xyz, q, v, 0) == PR_OK);
+        free(xyz); free(q);
+    }
+    for (k = 1; k <= 100; k++) {
+        CHECK(pr_set_clamp(s, 0, pr_v3(0, (pr_real)(u * k * 1e-3), 0), q0) == PR_OK);
+        CHECK(pr_step(s, PHOTOROD_R(1e-3)) == PR_OK);
+    }
+    for (i = 0; i <= sc.n; i++) {
+        double d = fabs((double)s->x[i].y - u * 0.1) + fabs((double)s->x[i].z) + fabs((double)s->x[i].x - (double)s->h * i);
+        if (d > worst) worst = d;
+    }
+    printf("  moving clamp, 100 steps: largest departure from rigid translation %.2e m\n", worst);
+    CHECK_NEAR(worst / (double)sc.L, 0, TOL(1e-10, 1e-5));
+    free(v);
+    pr_sim_destroy(s);
+}
+
 typedef struct { const char *name; void (*fn)(void); } tu_test;
 #define T(f) {#f, f}
 static const tu_test tu_tests[] = {
@@ -2379,6 +2493,7 @@ static const tu_test tu_tests[] = {
     T(test_photo_mirror_light_mirrors_the_whirl), T(test_photo_planar_flaps_while_planar_then_whirls),
     T(test_photo_perpendicular_light_is_stationary_but_unstable), T(test_photo_frequency_rises_with_intensity),
     T(test_photo_splitting_order),
+    T(test_api_scene_set), T(test_api_sim_init_in_caller_memory), T(test_rod_moving_clamp_translates_rigidly),
 };
 
 int main(int argc, char **argv)
