@@ -408,7 +408,8 @@ typedef struct pr_scene {
     pr_real lambda;     /* [-] cis strain per cis fraction, 0.05 */
     pr_real depth;      /* [m] Beer's-law penetration depth d, 0.56e-6 */
     pr_real mu;         /* [Pa s] fluid viscosity (0 = vacuum), 1e-3 (water) */
-    pr_real bead_drag;  /* [N s/m] bead drag C_b (identity times this), 1 */
+    pr_real bead_drag;  /* [N s/m] bead drag C_b (identity times this), 1 (the seed's) */
+    pr_real bead_radius;/* [m] if > 0, C_b = 6 pi mu a of a Stokes sphere instead, 0 */
     int bc;             /* PR_BC_*, clamped-clamped */
     pr_real dt;         /* [s] time step the examples use, 1e-3 */
     pr_real t_end;      /* [s] simulated time the examples run, 2 */
@@ -602,6 +603,21 @@ PHOTOROD_DEF int pr_motion_get(const pr_motion *m, pr_motion_result *res);
 PHOTOROD_DEF const char *pr_motion_name(int motion);
 /* radial distance sqrt(y^2 + z^2) of every node from the X axis, n+1 values */
 PHOTOROD_DEF int pr_radial_distance(const pr_sim *sim, pr_real *r);
+
+/* ---- propulsion (PHYSICS.md section 6) -------------------------------------
+ * The propulsive force F(t) = int_0^L f_drag ds [N, lab frame] of the last
+ * step (the resistive-force drag of every segment at the new state). */
+PHOTOROD_DEF int pr_propulsive_force(const pr_sim *sim, pr_vec3 *F);
+/* The same drag for given node velocities v (3(n+1) values) and the current
+ * frames, without stepping: F = -sum_i h [Cn v_perp + Ct v_par] with v the
+ * segment's mean velocity. */
+PHOTOROD_DEF int pr_drag_force(const pr_sim *sim, const pr_real *v, pr_vec3 *F);
+/* Bead drag C_b [N s/m] of the scene (the seed's identity times bead_drag,
+ * or 6 pi mu a for a Stokes sphere of radius bead_radius) and the bead:
+ * V = -F / C_b, position = int V dt since t = 0 (trapezoidal, every step;
+ * no feedback on the fiber). */
+PHOTOROD_DEF pr_real pr_bead_drag(const pr_scene *sc);
+PHOTOROD_DEF int pr_bead(const pr_sim *sim, pr_vec3 *position, pr_vec3 *velocity);
 #endif /* PHOTOROD_H */
 
 #ifdef PHOTOROD_IMPLEMENTATION
@@ -1571,6 +1587,7 @@ PHOTOROD_DEF pr_scene pr_scene_default(void)
     s.depth = PHOTOROD_R(0.56e-6);
     s.mu = PHOTOROD_R(1e-3);
     s.bead_drag = PHOTOROD_R(1);
+    s.bead_radius = PHOTOROD_R(0);
     s.bc = PR_BC_CLAMPED_CLAMPED;
     s.dt = PHOTOROD_R(1e-3);
     s.t_end = PHOTOROD_R(2);
@@ -1629,6 +1646,7 @@ static const pr__key pr__keys[] = {
     {"depth", PR__K_REAL, PHOTOROD__OFF(depth), 0, 1, 1, 0},
     {"mu", PR__K_REAL, PHOTOROD__OFF(mu), 0, 1e6, 0, 0},
     {"bead_drag", PR__K_REAL, PHOTOROD__OFF(bead_drag), 0, 1e12, 1, 0},
+    {"bead_radius", PR__K_REAL, PHOTOROD__OFF(bead_radius), 0, 1, 0, 0},
     {"bc", PR__K_ENUM, PHOTOROD__OFF(bc), 0, 0, 0, "clamped-clamped|clamped-free|free-free"},
     {"dt", PR__K_REAL, PHOTOROD__OFF(dt), 0, 1e6, 1, 0},
     {"t_end", PR__K_REAL, PHOTOROD__OFF(t_end), 0, 1e9, 0, 0},
@@ -1657,7 +1675,7 @@ PHOTOROD_DEF const char *const *pr_scene_keys(void)
 {
     static const char *const names[] = {
         "n", "L", "D", "section", "width", "thickness", "E", "nu", "rho", "Lb", "phi",
-        "intensity", "psi1", "psi2", "alpha", "tau", "lambda", "depth", "mu", "bead_drag",
+        "intensity", "psi1", "psi2", "alpha", "tau", "lambda", "depth", "mu", "bead_drag", "bead_radius",
         "bc", "dt", "t_end", "stepper", "rho_inf", "inertia", "light_model", "kinetics",
         "newton_max", "newton_tol", "substep_max", "light_t_on", "light_duration", "light_ramp",
         "pulse_period", "pulse_duty", "spot_center", "spot_width", "quad_skin", "quad_core", "quad_theta", 0};
@@ -1806,6 +1824,7 @@ typedef struct pr__head {
     pr_real dt_prev;    /* [s] last accepted step (variable-step BDF2) */
     int have_prev;      /* the history x1, v1, q1, w1 is valid */
     int have_light;     /* lb_prev holds the body light of the previous step */
+    pr_vec3 bead;       /* [m] bead position, int V dt */
     pr_vec3 xc[2];      /* [m] clamp positions at s = 0, L */
     pr_quat qc[2];      /* clamp frames at s = 0, L */
 } pr__head;
@@ -2807,6 +2826,13 @@ static void pr__clamps_at(pr_sim *s, pr_real f)
 static void pr__commit_dynamic(pr_sim *s, const pr__coef *c)
 {
     int i;
+    {   /* the bead: V = -F / C_b, trapezoidal in time */
+        pr_vec3 F0 = pr_v3(0, 0, 0), F1 = pr_v3(0, 0, 0);
+        pr_real Cb = pr_bead_drag(&s->sc);
+        for (i = 0; i <= s->n; i++) { F0 = pr_v3_add(F0, s->Fnc[i]); F1 = pr_v3_add(F1, s->Fnew[i]); }
+        if (Cb > PHOTOROD_R(0))
+            s->hd->bead = pr_v3_sub(s->hd->bead, pr_v3_scale(pr_v3_add(F0, F1), PHOTOROD_R(0.5) * c->dt / Cb));
+    }
     for (i = 0; i <= s->n; i++) {
         pr_vec3 vn = pr__new_velocity(s, c, i);
         s->x1[i] = s->x[i]; s->v1[i] = s->v[i];
@@ -3237,6 +3263,45 @@ PHOTOROD_DEF int pr_radial_distance(const pr_sim *s, pr_real *r)
     return PR_OK;
 }
 
+/* ==== propulsion (PHYSICS.md section 6) =================================== */
+PHOTOROD_DEF int pr_propulsive_force(const pr_sim *s, pr_vec3 *F)
+{
+    int i;
+    if (!s || !F) return PR_ERR_ARG;
+    *F = pr_v3(0, 0, 0);
+    for (i = 0; i <= s->n; i++) *F = pr_v3_add(*F, s->Fnc[i]);
+    return PR_OK;
+}
+PHOTOROD_DEF int pr_drag_force(const pr_sim *s, const pr_real *v, pr_vec3 *F)
+{
+    int i;
+    if (!s || !v || !F) return PR_ERR_ARG;
+    *F = pr_v3(0, 0, 0);
+    for (i = 0; i < s->n; i++) {
+        pr_vec3 vbar = pr_v3((v[3 * i] + v[3 * i + 3]) * PHOTOROD_R(0.5), (v[3 * i + 1] + v[3 * i + 4]) * PHOTOROD_R(0.5),
+                             (v[3 * i + 2] + v[3 * i + 5]) * PHOTOROD_R(0.5));
+        *F = pr_v3_add(*F, pr__segment_drag(s, vbar, pr_q_rotate(s->q[i], pr_v3(0, 0, 1))));
+    }
+    return PR_OK;
+}
+PHOTOROD_DEF pr_real pr_bead_drag(const pr_scene *sc)
+{
+    if (!sc) return PHOTOROD_R(0);
+    if (sc->bead_radius > PHOTOROD_R(0)) return PHOTOROD_R(6) * PHOTOROD_PI * sc->mu * sc->bead_radius;
+    return sc->bead_drag;
+}
+PHOTOROD_DEF int pr_bead(const pr_sim *s, pr_vec3 *position, pr_vec3 *velocity)
+{
+    pr_vec3 F;
+    pr_real Cb;
+    if (!s) return PR_ERR_ARG;
+    pr_propulsive_force(s, &F);
+    Cb = pr_bead_drag(&s->sc);
+    if (position) *position = s->hd->bead;
+    if (velocity) *velocity = Cb > PHOTOROD_R(0) ? pr_v3_scale(F, -PHOTOROD_R(1) / Cb) : pr_v3(0, 0, 0);
+    return PR_OK;
+}
+
 PHOTOROD_DEF int pr_motion_init(pr_motion *m, const pr_sim *s, int node, pr_real t_transient)
 {
     if (!m || !s || node > s->n || !pr__finite(t_transient)) return PR_ERR_ARG;
@@ -3277,8 +3342,16 @@ PHOTOROD_DEF int pr_motion_update(pr_motion *m, const pr_sim *s, const pr_vec3 *
         m->r_min = m->r_max = r;
         return PR_OK;
     }
-    /* the turn between the two radial vectors, in (-pi, pi] */
-    da = PHOTOROD_ATAN2(m->p_prev.y * p.z - m->p_prev.z * p.y, m->p_prev.y * p.y + m->p_prev.z * p.z);
+    /* the turn between the two radial vectors, in (-pi, pi]; when they are
+     * antiparallel to rounding (a planar motion crossing the axis in one
+     * step) the sign of +-pi is noise: take the one back toward the last
+     * full turn, so that flapping through the axis adds no turns */
+    {
+        pr_real cr = m->p_prev.y * p.z - m->p_prev.z * p.y, dt_ = m->p_prev.y * p.y + m->p_prev.z * p.z;
+        da = PHOTOROD_ATAN2(cr, dt_);
+        if (dt_ < PHOTOROD_R(0) && PHOTOROD_FABS(cr) <= PHOTOROD_R(1e-3) * PHOTOROD_FABS(dt_))
+            da = (m->angle > m->angle_last_turn ? PHOTOROD_R(-1) : PHOTOROD_R(1)) * PHOTOROD_FABS(da);
+    }
     a_prev = m->angle;
     m->angle += da;
     /* trapezoidal integral of the quantity */
@@ -3349,7 +3422,8 @@ static int pr__motion_periods(const pr_motion_events *e, pr_motion_result *res)
 /* Classification: at rest if the fastest node is slower than speed_tol;
  * turning if at least two full turns after the transient, then whirling when
  * the radius holds within 10% (coupled flapping-whirling otherwise); flapping
- * if y crosses its mean periodically with less than half a turn net;
+ * if y crosses its mean periodically with less than 3/4 turn net (a motion
+ * through the axis may end half a turn off);
  * irregular if moving otherwise, or if the periods spread by more than 10%. */
 PHOTOROD_DEF int pr_motion_get(const pr_motion *m, pr_motion_result *res)
 {
@@ -3366,7 +3440,7 @@ PHOTOROD_DEF int pr_motion_get(const pr_motion *m, pr_motion_result *res)
     if (m->speed_last < m->speed_tol) { res->motion = PR_MOTION_STATIONARY; return PR_OK; }
     if (PHOTOROD_FABS(turns) >= PHOTOROD_R(2) && pr__motion_periods(&m->turns, res)) {
         res->motion = (m->r_max - m->r_min) <= PHOTOROD_R(0.1) * m->r_max ? PR_MOTION_WHIRLING : PR_MOTION_COUPLED;
-    } else if (PHOTOROD_FABS(turns) < PHOTOROD_R(0.5) && m->flaps.count >= 3 && pr__motion_periods(&m->flaps, res)) {
+    } else if (PHOTOROD_FABS(turns) < PHOTOROD_R(0.75) && m->flaps.count >= 3 && pr__motion_periods(&m->flaps, res)) {
         res->motion = PR_MOTION_FLAPPING;
     } else {
         if (!pr__motion_periods(&m->flaps, res)) pr__motion_periods(&m->turns, res);
