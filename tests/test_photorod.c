@@ -2471,6 +2471,171 @@ static void test_rod_moving_clamp_translates_rigidly(void)
     pr_sim_destroy(s);
 }
 
+/* ---- propulsion (PHYSICS.md section 6) -------------------------------------- */
+
+/* PHYSICS.md section 10: a straight rod translated rigidly at v feels
+ * -Cn L v across and -Ct L v along its axis, in any orientation. */
+static void test_prop_rigid_translation_drag(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    pr_quat Q = pr_q_normalize(pr_q_exp(pr_v3(PHOTOROD_R(0.7), PHOTOROD_R(-0.4), PHOTOROD_R(1.3))));
+    pr_real *xyz, *v;
+    pr_quat *q;
+    pr_vec3 t, F;
+    double L, D, Cn, Ct, lnr;
+    int i, k;
+    sc.n = 12; sc.bc = PR_BC_FREE_FREE;
+    s = tp_make(&sc, 0);
+    if (!s) return;
+    xyz = (pr_real *)malloc(sizeof(pr_real) * 3 * (size_t)(sc.n + 1));
+    v = (pr_real *)malloc(sizeof(pr_real) * 3 * (size_t)(sc.n + 1));
+    q = (pr_quat *)malloc(sizeof(pr_quat) * (size_t)sc.n);
+    pr_nodes(s, xyz); pr_frames(s, q);
+    for (i = 0; i <= sc.n; i++) {
+        pr_vec3 p = pr_q_rotate(Q, pr_v3(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]));
+        xyz[3 * i] = p.x; xyz[3 * i + 1] = p.y; xyz[3 * i + 2] = p.z;
+    }
+    for (i = 0; i < sc.n; i++) q[i] = pr_q_mul(Q, q[i]);
+    CHECK(pr_set_state(s, xyz, q, 0, 0) == PR_OK);
+    t = pr_q_rotate(Q, pr_v3(1, 0, 0)); /* the axis */
+    L = (double)sc.L; D = (double)sc.D; lnr = log(L / D);
+    Cn = 4 * M_PI * (double)sc.mu / (lnr + 0.84);
+    Ct = 2 * M_PI * (double)sc.mu / (lnr - 0.2);
+    for (k = 0; k < 2; k++) {
+        /* k = 0: across (a direction perpendicular to t), k = 1: along */
+        pr_vec3 u = k == 0 ? pr_v3_cross(t, pr_v3(0, 0, 1)) : t, want;
+        u = pr_v3_scale(u, PHOTOROD_R(1e-3) / pr_v3_norm(u));
+        for (i = 0; i <= sc.n; i++) { v[3 * i] = u.x; v[3 * i + 1] = u.y; v[3 * i + 2] = u.z; }
+        CHECK(pr_drag_force(s, v, &F) == PR_OK);
+        want = pr_v3_scale(u, (pr_real)(-(k == 0 ? Cn : Ct) * L));
+        CHECK_NEAR(pr_v3_norm(pr_v3_sub(F, want)) / pr_v3_norm(want), 0, TOL(1e-10, 1e-5));
+    }
+    free(xyz); free(v); free(q);
+    pr_sim_destroy(s);
+}
+
+/* run with the propulsive force fed to the tracker; amplitude of F after the
+ * transient (half the largest component range) */
+static pr_motion_result tp_run_force(pr_scene sc, double t_transient, double *amp)
+{
+    pr_motion m;
+    pr_motion_result r;
+    pr_sim *s = tp_make(&sc, 1);
+    pr_vec3 F = pr_v3(0, 0, 0);
+    double lo[3] = {1e30, 1e30, 1e30}, hi[3] = {-1e30, -1e30, -1e30};
+    long k, steps = (long)(sc.t_end / sc.dt + 0.5);
+    int c;
+    memset(&r, 0, sizeof r);
+    *amp = 0;
+    if (!s) return r;
+    pr_motion_init(&m, s, -1, (pr_real)t_transient);
+    pr_motion_update(&m, s, &F);
+    for (k = 0; k < steps; k++) {
+        if (pr_step(s, sc.dt) != PR_OK) { CHECK(0); break; }
+        pr_propulsive_force(s, &F);
+        pr_motion_update(&m, s, &F);
+        if ((double)pr_time(s) > t_transient) {
+            double f[3];
+            f[0] = (double)F.x; f[1] = (double)F.y; f[2] = (double)F.z;
+            for (c = 0; c < 3; c++) { if (f[c] < lo[c]) lo[c] = f[c]; if (f[c] > hi[c]) hi[c] = f[c]; }
+        }
+    }
+    for (c = 0; c < 3; c++) if (0.5 * (hi[c] - lo[c]) > *amp) *amp = 0.5 * (hi[c] - lo[c]);
+    pr_motion_get(&m, &r);
+    pr_sim_destroy(s);
+    return r;
+}
+
+/* A whirling fiber (Fig. 2 scene): mean Fy, Fz below 2% of the amplitude of
+ * F(t); mean Fx non-zero, reversed between psi1 and 180 - psi1 (psi2 -> -psi2). */
+static void test_prop_whirling_fiber_pushes_along_x(void)
+{
+    pr_scene a = pr_scene_default(), b;
+    pr_motion_result ra, rb;
+    double amp_a, amp_b;
+    a.t_end = 6;
+    b = a; b.psi1 = PHOTOROD_PI - a.psi1; b.psi2 = -a.psi2;
+    ra = tp_run_force(a, 2.0, &amp_a);
+    rb = tp_run_force(b, 2.0, &amp_b);
+    printf("  mean F over whole periods: (%.3e, %.3e, %.3e) N, amplitude %.3e N; mirrored light: Fx = %.3e N\n",
+           (double)ra.mean_quantity.x, (double)ra.mean_quantity.y, (double)ra.mean_quantity.z, amp_a,
+           (double)rb.mean_quantity.x);
+    CHECK(ra.motion == PR_MOTION_WHIRLING);
+    CHECK(fabs((double)ra.mean_quantity.y) < 0.02 * amp_a);
+    CHECK(fabs((double)ra.mean_quantity.z) < 0.02 * amp_a);
+    CHECK(fabs((double)ra.mean_quantity.x) > 0.02 * amp_a);
+    CHECK(ra.mean_quantity.x * rb.mean_quantity.x < 0);
+    CHECK_REL(-rb.mean_quantity.x, ra.mean_quantity.x, 0.01);
+}
+
+/* The planar swimmer (Fig. 6A: Lb 0.95, phi 0, Lambda 500, psi1 30, psi2 0):
+ * while it is planar, Fx comes in spikes during the snap-through, always of
+ * one sign: every sample with |Fx| above a quarter of the largest has the
+ * same sign (the opposite side's largest excursion is printed). Its planar
+ * phase is short: see the flapping test. */
+static void test_prop_planar_spikes_one_sign(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    static double fx[3000];
+    double fbig = 0, zmax, ymax, t_lost = -1, opposite = 0, y_prev;
+    int k, nf = 0, snaps = 0, pos = 0, neg = 0;
+    sc.Lb = PHOTOROD_R(0.95); sc.phi = 0; sc.intensity = 500; sc.psi1 = PHOTOROD_R(30) * PHOTOROD__DEG; sc.psi2 = 0;
+    s = tp_make(&sc, 1);
+    if (!s) return;
+    y_prev = (double)s->x[sc.n / 2].y;
+    for (k = 0; k < 3000; k++) {
+        pr_vec3 F;
+        double y;
+        if (pr_step(s, sc.dt) != PR_OK) { CHECK(0); break; }
+        tp_planarity(s, &zmax, &ymax);
+        if (zmax > 0.01 * ymax) { t_lost = (double)pr_time(s); break; }
+        pr_propulsive_force(s, &F);
+        y = (double)s->x[sc.n / 2].y;
+        if ((y > 0) != (y_prev > 0)) snaps++;
+        y_prev = y;
+        fx[nf++] = (double)F.x;
+        if (fabs((double)F.x) > fbig) fbig = fabs((double)F.x);
+    }
+    pr_sim_destroy(s);
+    for (k = 0; k < nf; k++) {
+        if (fx[k] > 0.25 * fbig) pos++;
+        if (fx[k] < -0.25 * fbig) neg++;
+    }
+    for (k = 0; k < nf; k++)
+        if ((neg > pos ? fx[k] : -fx[k]) > opposite) opposite = neg > pos ? fx[k] : -fx[k];
+    printf("  planar swimmer: %d snaps while planar (lost at %.2f s); spikes: %d samples above |Fx|/4 negative, %d positive; "
+           "largest Fx %.3e N, opposite side up to %.1f%% of it\n", snaps, t_lost, neg, pos, fbig, 100 * opposite / fbig);
+    CHECK(snaps >= 1);
+    CHECK(pos + neg > 0 && (pos == 0 || neg == 0));
+}
+
+/* Fig. 7A, 7D (Fig. 3A scene): mean Fx grows with intensity up to 500 W/m^2
+ * and, across the runs, Fx against f is close to a straight line. */
+static void test_prop_thrust_grows_with_intensity_and_frequency(void)
+{
+    static const double lam[4] = {100, 200, 350, 500};
+    double f[4], fx[4], mf = 0, mx = 0, sxy = 0, sxx = 0, syy = 0, r2, amp;
+    int k;
+    for (k = 0; k < 4; k++) {
+        pr_scene sc = pr_scene_default();
+        pr_motion_result r;
+        sc.Lb = PHOTOROD_R(0.95); sc.phi = PHOTOROD_R(120) * PHOTOROD__DEG; sc.psi1 = PHOTOROD_R(30) * PHOTOROD__DEG;
+        sc.psi2 = 0; sc.intensity = (pr_real)lam[k]; sc.t_end = k == 0 ? 8 : 5;
+        r = tp_run_force(sc, 2.0, &amp);
+        f[k] = (double)r.frequency; fx[k] = fabs((double)r.mean_quantity.x);
+        CHECK(r.periods >= 2);
+    }
+    for (k = 0; k < 4; k++) { mf += f[k] / 4; mx += fx[k] / 4; }
+    for (k = 0; k < 4; k++) { sxy += (f[k] - mf) * (fx[k] - mx); sxx += (f[k] - mf) * (f[k] - mf); syy += (fx[k] - mx) * (fx[k] - mx); }
+    r2 = sxy * sxy / (sxx * syy);
+    printf("  thrust |mean Fx| = %.3e %.3e %.3e %.3e N at f = %.3f %.3f %.3f %.3f Hz (100..500 W/m^2); R^2 of Fx vs f = %.4f\n",
+           fx[0], fx[1], fx[2], fx[3], f[0], f[1], f[2], f[3], r2);
+    for (k = 1; k < 4; k++) CHECK(fx[k] > fx[k - 1]);
+    CHECK(r2 > 0.95);
+}
+
 typedef struct { const char *name; void (*fn)(void); } tu_test;
 #define T(f) {#f, f}
 static const tu_test tu_tests[] = {
@@ -2493,6 +2658,8 @@ static const tu_test tu_tests[] = {
     T(test_photo_mirror_light_mirrors_the_whirl), T(test_photo_planar_flaps_while_planar_then_whirls),
     T(test_photo_perpendicular_light_is_stationary_but_unstable), T(test_photo_frequency_rises_with_intensity),
     T(test_photo_splitting_order),
+    T(test_prop_rigid_translation_drag), T(test_prop_whirling_fiber_pushes_along_x), T(test_prop_planar_spikes_one_sign),
+    T(test_prop_thrust_grows_with_intensity_and_frequency),
     T(test_api_scene_set), T(test_api_sim_init_in_caller_memory), T(test_rod_moving_clamp_translates_rigidly),
 };
 
