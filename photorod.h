@@ -111,7 +111,8 @@ enum {
     PR_ERR_NEWTON = -7,     /* a step did not converge, even in sub-steps */
     PR_ERR_NONFINITE = -8,  /* a NaN or Inf appeared; the state was restored */
     PR_ERR_BC = -9,         /* the operation needs other boundary conditions */
-    PR_ERR_DT = -10         /* dt not finite or not positive */
+    PR_ERR_DT = -10,        /* dt not finite or not positive */
+    PR_ERR_EIGEN = -11      /* the eigenvalue iteration did not converge */
 };
 
 
@@ -618,6 +619,110 @@ PHOTOROD_DEF int pr_drag_force(const pr_sim *sim, const pr_real *v, pr_vec3 *F);
  * no feedback on the fiber). */
 PHOTOROD_DEF pr_real pr_bead_drag(const pr_scene *sc);
 PHOTOROD_DEF int pr_bead(const pr_sim *sim, pr_vec3 *position, pr_vec3 *velocity);
+
+/* ---- stability (PHYSICS.md section 7) --------------------------------------
+ * The lowest eigenvalue of the second variation of the potential energy at
+ * the current state: elastic energy with the current kappa0 (no inertia, no
+ * drag), restricted to the constraints x_{i+1} - x_i = h d3_i and to the
+ * boundary conditions (clamped nodes and clamp frames fixed). Negative: the
+ * state is not a stable equilibrium shape (snap-through); positive: it is.
+ * O(n) per call: inertia counts on the symmetric KKT matrix (Sylvester's law,
+ * frontal block LDL^T) bracket it, shifted inverse iteration with the band LU
+ * of [[H - s M, G^T], [G, 0]] (the Newton system's banded order, kl = ku = 11)
+ * converges to it from below, the Rayleigh quotient gives the value.
+ *
+ * THE QUADRATIC FORM. H is the Hessian of the Lagrangian
+ *     W(x, q) = U(q) + sum_i lambda_i . (x_{i+1} - x_i - h d3(q_i)),
+ * U the elastic energy with the current kappa0 and lambda_i the sim's
+ * current internal forces (pr_internal_forces: the reactions at an
+ * equilibrium; during a motion they also carry the inertia and the drag), in
+ * the chart (dx, dtheta) -> (x + dx, q_i exp(dtheta_i)), dtheta_i a BODY
+ * rotation vector: v^T H v = d^2/dt^2 W(x + t dx, q exp(t dtheta)) at t = 0,
+ * the second derivative along geodesics. It is the symmetric part of the
+ * static Newton matrix; away from an equilibrium that matrix is not
+ * symmetric (its antisymmetric part is 1/2 [g]x of the torque residual g),
+ * at an equilibrium it is. The tangent space is G v = 0, G the linearised
+ * constraints; clamped node displacements are zero.
+ *
+ * THE METRIC. As in the seed (supplement, the constraint int eta^T eta ds =
+ * 1 on the rotations), the rotations only:
+ *     m(v) = sum_i h |dtheta_i|^2   (the discrete int_0^L |dtheta|^2 ds) [m],
+ * positive definite on the tangent space when at least one end is clamped.
+ * The eigenvalue sigma = min v^T H v / m(v) over the tangent space is a force
+ * [N]; it is REPORTED NONDIMENSIONAL, as sigma L^2 / (E I), E I the smaller
+ * bending stiffness min(E I1, E I2). Scale: for a straight clamped-clamped
+ * rod under end compression P the first bending mode has, in the continuum,
+ * sigma = 4 pi^2 E I / L^2 - P exactly (reported: 4 pi^2 - P L^2 / (E I)), so
+ * it crosses zero at the Euler load; the first twist mode of the straight rod
+ * is at pi^2 G J / (E I) (6.58 for a round fiber with nu = 0.5). The sign, and
+ * the number of negative eigenvalues, do not depend on the metric (Sylvester).
+ *
+ * THE MULTIPLIERS lambda_i. An equilibrium has them; any other state (a
+ * fiber in motion, a shape set by hand) does not, and the Hessian depends on
+ * them through the geometric stiffness. PR_MULTIPLIERS_STATIC (the default)
+ * takes those of the potential energy alone, without drag or inertia: every
+ * segment carries one force F (the node balances), F the least-squares fit of
+ * the torque balance, sum_i |T_i + h e3 x R_i^T F|^2 -> min (the part the
+ * torques leave open, the tension of a straight rod, is the mean of the
+ * current internal forces); with one free end F = 0. This makes H the
+ * Riemannian Hessian of the energy on the constraint manifold (the frames,
+ * with the metric m, the positions following from them). At an equilibrium F
+ * is its reaction. PR_MULTIPLIERS_CURRENT takes the sim's internal forces as
+ * they are (pr_internal_forces; in a motion they carry the drag).
+ *
+ * THE TURN ABOUT THE CLAMP AXIS. Between two clamps on one axis (tangents
+ * along it), turning the whole fiber about the axis while each frame turns
+ * back about its own tangent moves no clamp. With B1 = B2 and no spontaneous
+ * bending (kappa0_1 = kappa0_2 = 0 at every joint) it changes no energy
+ * either: the round-fiber NULL MODE, an exact zero eigenvalue at an
+ * equilibrium. PR_EXCLUDE_NULL (the default) excludes that mode when it
+ * exists: the eigenproblem is solved on the m-orthogonal complement of the
+ * turn in the tangent space (one more, bordering, constraint); excluded = 1
+ * says so and excluded_sigma is the turn's own Rayleigh quotient (0 to
+ * rounding at an equilibrium). PR_EXCLUDE_TURN excludes the turn whenever the
+ * clamps allow it, also under light (where it is not a null mode: a whirling
+ * fiber moves along it, driven, and the geodesic Hessian is negative along
+ * it during part of every turn while the energy along the turn itself stays
+ * convex). PR_EXCLUDE_NONE never excludes. A straight fiber on the axis is
+ * carried into itself by the turn: nothing is excluded then. */
+enum { PR_EXCLUDE_NULL = 0, PR_EXCLUDE_TURN = 1, PR_EXCLUDE_NONE = 2 };
+enum { PR_MULTIPLIERS_STATIC = 0, PR_MULTIPLIERS_CURRENT = 1 };
+typedef struct pr_stability_opts {
+    int exclude;           /* PR_EXCLUDE_*, null (zero-initialised = the defaults) */
+    int multipliers;       /* PR_MULTIPLIERS_*, static */
+} pr_stability_opts;
+typedef struct pr_stability {
+    pr_real sigma;         /* [-] lowest eigenvalue, as sigma L^2 / (E I) (above) */
+    pr_real sigma_N;       /* [N] the same in SI: sigma of m(v) = int |dtheta|^2 ds */
+    pr_real residual;      /* [-] |(H - sigma M) v + G^T mu| / |v| in the metric's norms,
+                              like sigma: an eigenvalue lies within it of sigma */
+    int unstable_modes;    /* eigenvalues below 0 (an excluded turn not counted) */
+    int excluded;          /* 1: the turn about the clamp axis was excluded */
+    pr_real excluded_sigma;/* [-] Rayleigh quotient of the excluded turn (0 if none), like sigma */
+    int iterations;        /* inverse iterations (band solves) */
+    int factorizations;    /* band LU factorizations (shifts) */
+    int counts;            /* inertia counts */
+} pr_stability;
+/* Number of entries of a mode shape: 6 n + 3 (below). */
+#define PR_MODE_SIZE(n) (6 * (n) + 3)
+/* The lowest eigenvalue and its mode at the current state. opts may be NULL
+ * (the defaults). res receives the figures above; mode (may be NULL) receives PR_MODE_SIZE(n) values: the node
+ * displacements dx_i / L (lab frame, 3 (n+1) values x0 y0 z0 x1 ...), then
+ * the segment rotations dtheta_i (body frame, radians, 3 n values),
+ * normalised to m(v) / L = sum_i (h/L) |dtheta_i|^2 = 1, its sign such that
+ * its largest displacement component is positive. It leaves the simulation
+ * exactly as it was (it uses the sim's work arrays; pr_step continues
+ * identically) and allocates nothing. Returns PR_OK, PR_ERR_ARG, PR_ERR_BC
+ * (free-free: the rigid translations have no metric), PR_ERR_SINGULAR or
+ * PR_ERR_EIGEN (no convergence; res then holds the last iterate). */
+PHOTOROD_DEF int pr_stability_analysis(pr_sim *sim, const pr_stability_opts *opts, pr_stability *res,
+                                       pr_real *mode);
+/* The same with the default options, the value only: *sigma as
+ * sigma L^2 / (E I); mode and iterations (inverse iterations) may be NULL. */
+PHOTOROD_DEF int pr_lowest_eigenvalue(pr_sim *sim, pr_real *sigma, pr_real *mode, int *iterations);
+/* How many eigenvalues of the same problem lie below sigma_below (as
+ * sigma L^2 / (E I)): an inertia count, no iteration (opts may be NULL). */
+PHOTOROD_DEF int pr_eigenvalues_below(pr_sim *sim, const pr_stability_opts *opts, pr_real sigma_below, int *count);
 #endif /* PHOTOROD_H */
 
 #ifdef PHOTOROD_IMPLEMENTATION
@@ -1556,6 +1661,7 @@ PHOTOROD_DEF const char *pr_error_string(int err)
     case PR_ERR_NONFINITE: return "non-finite value in the state";
     case PR_ERR_BC: return "operation not possible with these boundary conditions";
     case PR_ERR_DT: return "time step not finite or not positive";
+    case PR_ERR_EIGEN: return "eigenvalue iteration did not converge";
     default: return "unknown error code";
     }
 }
@@ -1852,6 +1958,9 @@ struct pr_sim {
     pr_real creg;        /* Jacobian-only compliance of the constraints, see pr__assemble */
     pr_real sreg;        /* Jacobian-only rotational stiffness of static solves */
     int use_creg;        /* dynamic steps: creg on (only after a failed attempt) */
+    int no_reg;          /* stability analysis: the Jacobian without creg and sreg */
+    int eig_lambda;      /* stability analysis: 0 least-squares static multipliers, 1 the current ones */
+    int eig_turn;        /* stability analysis: exclude the turn about the clamp axis whenever it exists */
     pr_real rmag[3];     /* largest scaled term of the last residual assembly, per
                             row kind: node force, torque, constraint */
     pr_real rtol;        /* Newton also stops when the scaled residual is below this */
@@ -1874,6 +1983,8 @@ struct pr_sim {
     pr_quat *qt;
     pr_real *ab, *r;
     int *ipiv;
+    pr_real *ek;         /* stability: the symmetric KKT matrix, 12 diagonals (see pr__eig_build) */
+    pr_real *ew;         /* stability: 4 vectors of N: iterate, solve, bordered solve, null mode */
 };
 
 #define PHOTOROD__ALIGN(b) (((b) + 15u) & ~(size_t)15u)
@@ -1882,7 +1993,7 @@ struct pr_sim {
  * pr_sim_size and pr_sim_init alike */
 typedef struct pr__layout {
     size_t state, backup, state_bytes, x, v, w, lam, x1, v1, w1, Fnc, Tnc, kappa0, q, q1,
-        xt, lt, Fnew, Tnew, qt, ab, r, ipiv, xc_to, qc_to, lb_prev, nc, kt, lb_now, nct, qy1, qy2, qw, total;
+        xt, lt, Fnew, Tnew, qt, ab, r, ipiv, ek, ew, xc_to, qc_to, lb_prev, nc, kt, lb_now, nct, qy1, qy2, qw, total;
 } pr__layout;
 
 static size_t pr__take(size_t *at, size_t bytes)
@@ -1937,6 +2048,8 @@ static pr__layout pr__layout_for(int n, int npts)
     L.r = pr__take(&at, N * sizeof(pr_real));
     L.ab = pr__take(&at, N * ldab * sizeof(pr_real));
     L.ipiv = pr__take(&at, N * sizeof(int));
+    L.ek = pr__take(&at, N * (size_t)(kl + 1) * sizeof(pr_real));
+    L.ew = pr__take(&at, 4 * N * sizeof(pr_real));
     L.total = at;
     return L;
 }
@@ -2097,6 +2210,8 @@ PHOTOROD_DEF pr_sim *pr_sim_init(void *mem, size_t bytes, const pr_scene *sc, in
     s->r = PHOTOROD__AT(pr_real, L.r);
     s->ab = PHOTOROD__AT(pr_real, L.ab);
     s->ipiv = PHOTOROD__AT(int, L.ipiv);
+    s->ek = PHOTOROD__AT(pr_real, L.ek);
+    s->ew = PHOTOROD__AT(pr_real, L.ew);
 #undef PHOTOROD__AT
     pr__set_straight(s);
     return s;
@@ -2393,7 +2508,7 @@ static void pr__assemble(pr_sim *s, const pr__coef *c, int jac)
              * on a retry after a failed solve: in a slightly bent rod the
              * tension is determined, but so weakly (near a clamp, behind
              * inertia, or in float) that creg would take over the step. */
-            if (s->use_creg || taut)
+            if ((s->use_creg || taut) && !s->no_reg)
                 for (k = 0; k < 3; k++) PHOTOROD__AB(s, ila + k, ila + k) -= taut ? PHOTOROD_R(1e-3) : s->creg;
             pr__jadd(s, ix0, ila, I, s->sF * s->cL);
             pr__jadd(s, ix1, ila, I, -s->sF * s->cL);
@@ -2449,7 +2564,7 @@ static void pr__assemble(pr_sim *s, const pr__coef *c, int jac)
      * clamp. Its Jacobian is singular; a tiny rotational stiffness -sreg in
      * the Jacobian only keeps Newton steps out of that mode (the residual, and
      * so the solution, is exact). Dynamic steps have inertia or drag there. */
-    if (jac && !c->dynamic)
+    if (jac && !c->dynamic && !s->no_reg)
         for (i = 0; i < n; i++)
             for (k = 0; k < 3; k++) PHOTOROD__AB(s, PHOTOROD__ITH(i) + k, PHOTOROD__ITH(i) + k) -= s->sreg;
 
@@ -2721,21 +2836,23 @@ static int pr__apply_update(pr_sim *s, pr_real *step_out)
     return damp < PHOTOROD_R(1) ? 1 : PR_OK;
 }
 
-/* The static null mode of a round rod between clamps on one axis a (see
- * pr__assemble): nodes turn about a, each frame by a about the lab axis and
- * back about its own tangent, the forces turn with the nodes. It exists when
- * B1 = B2, no spontaneous bending, both clamps on the axis with tangents
- * along it. Returns 1 and fills u (scaled unknowns) if so. */
-static int pr__null_mode(pr_sim *s, pr_real *u)
+/* The turn about the clamp axis a: nodes turn about a, each frame by a about
+ * the lab axis and back about its own tangent, the forces turn with the
+ * nodes. It moves no clamp when both clamps lie on the axis with tangents
+ * along it; with null_only it is also required to be the static null mode of
+ * a round rod (see pr__assemble): B1 = B2 and no spontaneous bending.
+ * Returns 1 and fills u (scaled unknowns) if so. */
+static int pr__turn_mode(pr_sim *s, pr_real *u, int null_only)
 {
     pr_vec3 a = pr_v3_sub(s->xcu[1], s->xcu[0]), e3 = pr_v3(0, 0, 1);
     pr_real na = pr_v3_norm(a);
     int i, j, e;
-    if (!s->clamped[0] || !s->clamped[1] || s->B[0] != s->B[1] || !(na > PHOTOROD_R(0))) return 0;
+    if (!s->clamped[0] || !s->clamped[1] || !(na > PHOTOROD_R(0))) return 0;
+    if (null_only && s->B[0] != s->B[1]) return 0;
     a = pr_v3_scale(a, PHOTOROD_R(1) / na);
     for (e = 0; e < 2; e++)
         if (pr_v3_norm(pr_v3_cross(pr_q_rotate(s->qcu[e], e3), a)) > PHOTOROD_R(1e3) * PHOTOROD_EPS) return 0;
-    for (j = 0; j <= s->n; j++)
+    for (j = 0; null_only && j <= s->n; j++)
         if (s->k0[j].x != PHOTOROD_R(0) || s->k0[j].y != PHOTOROD_R(0)) return 0;
     for (i = 0; i <= s->n; i++) {
         pr_vec3 dx = pr_v3_scale(pr_v3_cross(a, pr_v3_sub(s->xt[i], s->xcu[0])), PHOTOROD_R(1) / s->cX);
@@ -2750,6 +2867,8 @@ static int pr__null_mode(pr_sim *s, pr_real *u)
     }
     return 1;
 }
+
+static int pr__null_mode(pr_sim *s, pr_real *u) { return pr__turn_mode(s, u, 1); }
 
 /* remove the null-mode part of a static Newton step (r holds the step):
  * rounding noise alone would move the solution along it */
@@ -3448,6 +3567,578 @@ PHOTOROD_DEF int pr_motion_get(const pr_motion *m, pr_motion_result *res)
         return PR_OK;
     }
     if (res->frequency_spread > PHOTOROD_R(0.1) * res->frequency) res->motion = PR_MOTION_IRREGULAR;
+    return PR_OK;
+}
+
+/* ==== stability (PHYSICS.md section 7) ====================================
+ * The constrained eigenproblem of pr_stability_analysis, in the Newton
+ * system's scaled unknowns (positions in L, rotations in radians,
+ * multipliers in B/L^2) and order:
+ *     [[Hs - s M, Gs^T], [Gs, 0]] [v; mu] = [M w; 0],
+ * Hs = (L/B) H (B = min(B1, B2)) and Gs the scaled constraint rows, both
+ * read off the static Newton matrix A = [[-Hns, -Gs^T], [Gs, 0]] (without the
+ * Jacobian-only regularisations): Hs is minus the symmetric part of its
+ * primal block. M = (h/L) I on the rotations, 0 elsewhere, so the scaled
+ * eigenvalue is sigma L^2 / B. Clamped node rows and columns are the
+ * identity (their displacement is 0).
+ * Two degeneracies are removed exactly:
+ *   - taut (a straight rod between clamps L apart): the axial components of
+ *     the constraints sum to the fixed clamp distance, one of them is
+ *     redundant and G loses a rank. The axial multiplier of the middle
+ *     segment is then made soft (-a a^T in its diagonal block): its
+ *     constraint still holds, implied by the others, so the eigenproblem is
+ *     unchanged and the matrix regular.
+ *   - the round-fiber null mode u (pr__null_mode): one more constraint
+ *     b^T v = 0, b = M u, by bordering: two solves per iteration, and one
+ *     more row in the inertia count.
+ * Inertia: for G of full rank m, the KKT matrix K(s) has m + (eigenvalues
+ * below s) negative eigenvalues (m + 1 + ... with the border), so a count of
+ * the negative pivots of a symmetric factorisation K = L D L^T counts the
+ * eigenvalues below s. The factorisation is frontal in blocks [x0 th0 la0 x1],
+ * [th1 la1 x2], ..., [th_{n-1} la_{n-1} x_n], which couple only to their
+ * neighbours, with Bunch-Parlett 1x1 / 2x2 pivots inside each block. */
+#define PHOTOROD__EKW 12 /* stored diagonals of the symmetric matrix: kl + 1 */
+#define PHOTOROD__FRONT 22 /* largest front: 12 + 9 unknowns and the border */
+
+static int pr__var_kind(int k) { return (k % 9) / 3; } /* 0 position, 1 rotation, 2 multiplier */
+
+/* the symmetric matrix K0 = K(0), K0(i, j) for any i, j (0 outside the band) */
+static pr_real pr__ek(const pr_sim *s, int i, int j)
+{
+    if (i < j) { int t = i; i = j; j = t; }
+    return i - j >= PHOTOROD__EKW ? PHOTOROD_R(0) : s->ek[(size_t)j * PHOTOROD__EKW + (size_t)(i - j)];
+}
+/* K(shift)(i, j) */
+static pr_real pr__ek_shift(const pr_sim *s, int i, int j, pr_real shift)
+{
+    pr_real v = pr__ek(s, i, j);
+    if (i == j && pr__var_kind(i) == 1) v -= shift * s->h / s->sc.L;
+    return v;
+}
+static int pr__var_clamped(const pr_sim *s, int k) { return pr__var_kind(k) == 0 && pr__node_clamped(s, k / 9); }
+
+/* The static multipliers (see pr_stability): every segment carries the same
+ * force F (the node balances without drag or inertia), the one whose torques
+ * h e3 x (R_i^T F) best balance the elastic torques T_i in the metric's
+ * norm, sum_i |T_i + h e3 x R_i^T F|^2 -> min; the part of F the torques do
+ * not determine (the tension of a straight rod) is kept from the mean of
+ * the current internal forces. A free end carries no force: F = 0. Into lt;
+ * needs the trial state. */
+static void pr__eig_static_force(pr_sim *s)
+{
+    pr__coef c = pr__coef_static();
+    pr_real A[3][3], V[3][3], b[3], x[3], d[3], lmax = PHOTOROD_R(0), h = s->h, cut;
+    pr_vec3 Fm = pr_v3(0, 0, 0), r;
+    int i, j, k, sweep;
+    for (i = 0; i < s->n; i++) Fm = pr_v3_add(Fm, s->lt[i]);
+    Fm = pr_v3_scale(Fm, PHOTOROD_R(1) / (pr_real)s->n);
+    if (!(s->clamped[0] && s->clamped[1])) Fm = pr_v3(0, 0, 0);
+    for (i = 0; i < s->n; i++) s->lt[i] = Fm;
+    if (!(s->clamped[0] && s->clamped[1])) return;
+    /* the torque residuals at F = Fm: normal equations for the correction */
+    pr__assemble(s, &c, 0);
+    for (j = 0; j < 3; j++) { b[j] = PHOTOROD_R(0); for (k = 0; k < 3; k++) A[j][k] = PHOTOROD_R(0); }
+    for (i = 0; i < s->n; i++) {
+        pr__m3 R = pr__m3_rot(s->qt[i]);
+        pr_vec3 d3 = pr_v3(R.a[0][2], R.a[1][2], R.a[2][2]), ct;
+        pr_real dd[3];
+        r = pr_v3_scale(pr_v3(s->r[PHOTOROD__ITH(i)], s->r[PHOTOROD__ITH(i) + 1], s->r[PHOTOROD__ITH(i) + 2]),
+                        PHOTOROD_R(1) / s->sT);
+        /* C_i = h [e3]x R^T: C^T C = h^2 (I - d3 d3^T), C^T r = -h R (e3 x r) */
+        ct = pr_q_rotate(s->qt[i], pr_v3_cross(pr_v3(0, 0, 1), r));
+        b[0] += h * ct.x; b[1] += h * ct.y; b[2] += h * ct.z;
+        dd[0] = d3.x; dd[1] = d3.y; dd[2] = d3.z;
+        for (j = 0; j < 3; j++)
+            for (k = 0; k < 3; k++) A[j][k] += h * h * ((j == k ? PHOTOROD_R(1) : PHOTOROD_R(0)) - dd[j] * dd[k]);
+    }
+    /* pseudo-inverse by a 3x3 Jacobi eigen-decomposition A = V diag(d) V^T */
+    for (j = 0; j < 3; j++) for (k = 0; k < 3; k++) V[j][k] = j == k ? PHOTOROD_R(1) : PHOTOROD_R(0);
+    for (sweep = 0; sweep < 30; sweep++) {
+        pr_real off = PHOTOROD_FABS(A[0][1]) + PHOTOROD_FABS(A[0][2]) + PHOTOROD_FABS(A[1][2]);
+        int p, q;
+        if (!(off > PHOTOROD_EPS * PHOTOROD_EPS * (PHOTOROD_FABS(A[0][0]) + PHOTOROD_FABS(A[1][1]) + PHOTOROD_FABS(A[2][2]))))
+            break;
+        for (p = 0; p < 2; p++)
+            for (q = p + 1; q < 3; q++) {
+                pr_real th, tn, cs, sn, tau;
+                if (A[p][q] == PHOTOROD_R(0)) continue;
+                th = (A[q][q] - A[p][p]) / (PHOTOROD_R(2) * A[p][q]);
+                tn = (th >= PHOTOROD_R(0) ? PHOTOROD_R(1) : PHOTOROD_R(-1)) /
+                     (PHOTOROD_FABS(th) + PHOTOROD_SQRT(th * th + PHOTOROD_R(1)));
+                cs = PHOTOROD_R(1) / PHOTOROD_SQRT(tn * tn + PHOTOROD_R(1)); sn = tn * cs; tau = sn / (PHOTOROD_R(1) + cs);
+                for (k = 0; k < 3; k++) {
+                    pr_real akp, akq;
+                    if (k == p || k == q) continue;
+                    akp = A[k][p]; akq = A[k][q];
+                    A[k][p] = A[p][k] = akp - sn * (akq + tau * akp);
+                    A[k][q] = A[q][k] = akq + sn * (akp - tau * akq);
+                }
+                A[p][p] -= tn * A[p][q]; A[q][q] += tn * A[p][q]; A[p][q] = A[q][p] = PHOTOROD_R(0);
+                for (k = 0; k < 3; k++) {
+                    pr_real vkp = V[k][p], vkq = V[k][q];
+                    V[k][p] = vkp - sn * (vkq + tau * vkp);
+                    V[k][q] = vkq + sn * (vkp - tau * vkq);
+                }
+            }
+    }
+    for (j = 0; j < 3; j++) { d[j] = A[j][j]; if (d[j] > lmax) lmax = d[j]; }
+    cut = PHOTOROD_SQRT(PHOTOROD_EPS) * lmax;
+    for (j = 0; j < 3; j++) x[j] = PHOTOROD_R(0);
+    for (k = 0; k < 3; k++) {
+        pr_real vb = V[0][k] * b[0] + V[1][k] * b[1] + V[2][k] * b[2];
+        if (!(d[k] > cut)) continue;
+        for (j = 0; j < 3; j++) x[j] += V[j][k] * vb / d[k];
+    }
+    Fm = pr_v3_add(Fm, pr_v3(x[0], x[1], x[2]));
+    for (i = 0; i < s->n; i++) s->lt[i] = Fm;
+}
+
+/* Assemble the static Newton matrix at the current state without the
+ * regularisations and store K0; returns 1 if the rod is taut. The work
+ * arrays xt, qt, lt (and ab, r, Fnew, Tnew) are overwritten, the state is
+ * not touched. */
+static int pr__eig_build(pr_sim *s)
+{
+    pr__coef c = pr__coef_static();
+    int N = s->N, i, j, taut;
+    pr_vec3 a;
+    pr__trial_from_state(s);
+    s->k0 = s->kappa0;
+    s->xcu[0] = s->hd->xc[0]; s->xcu[1] = s->hd->xc[1];
+    s->qcu[0] = s->hd->qc[0]; s->qcu[1] = s->hd->qc[1];
+    s->no_reg = 1;
+    if (!s->eig_lambda) pr__eig_static_force(s);
+    pr__assemble(s, &c, 1);
+    s->no_reg = 0;
+    for (j = 0; j < N; j++)
+        for (i = j; i < N && i < j + PHOTOROD__EKW; i++) {
+            int ki = pr__var_kind(i), kj = pr__var_kind(j);
+            pr_real v;
+            if (pr__var_clamped(s, i) || pr__var_clamped(s, j)) v = i == j ? PHOTOROD_R(1) : PHOTOROD_R(0);
+            else if (ki == 2 && kj == 2) v = PHOTOROD_R(0);
+            else if (ki == 2) v = PHOTOROD__AB(s, i, j);
+            else if (kj == 2) v = PHOTOROD__AB(s, j, i);
+            else v = -PHOTOROD_R(0.5) * (PHOTOROD__AB(s, i, j) + PHOTOROD__AB(s, j, i));
+            s->ek[(size_t)j * PHOTOROD__EKW + (size_t)(i - j)] = v;
+        }
+    a = pr_v3_sub(s->hd->xc[1], s->hd->xc[0]);
+    taut = s->clamped[0] && s->clamped[1] && pr_v3_norm(a) > s->sc.L * (PHOTOROD_R(1) - PHOTOROD_R(1e-6));
+    if (taut) {
+        int k0 = PHOTOROD__ILA(s->n / 2), p, q;
+        pr_real ax[3];
+        a = pr_v3_scale(a, PHOTOROD_R(1) / pr_v3_norm(a));
+        ax[0] = a.x; ax[1] = a.y; ax[2] = a.z;
+        for (q = 0; q < 3; q++)
+            for (p = q; p < 3; p++) s->ek[(size_t)(k0 + q) * PHOTOROD__EKW + (size_t)(p - q)] -= ax[p] * ax[q];
+    }
+    return taut;
+}
+
+/* The null mode's rotations (into u, scaled unknowns) if it exists and is
+ * not trivial; returns 1 then. Needs pr__eig_build's trial state. */
+static int pr__eig_null_mode(pr_sim *s, pr_real *u)
+{
+    pr_real mu = PHOTOROD_R(0), mth = s->h / s->sc.L;
+    int i, k;
+    if (!pr__turn_mode(s, u, s->eig_turn != PR_EXCLUDE_TURN)) return 0;
+    for (i = 0; i < s->n; i++)
+        for (k = 0; k < 3; k++) mu += mth * u[PHOTOROD__ITH(i) + k] * u[PHOTOROD__ITH(i) + k];
+    /* a fiber straight along the axis is carried into itself: no mode */
+    return mu > PHOTOROD_R(1e4) * PHOTOROD_EPS;
+}
+
+/* symmetric elimination of the pivot slot p (1x1) or slots p, q (2x2) from
+ * the other live slots act[0..na); only the live part of F is updated */
+static void pr__front_eliminate(pr_real F[PHOTOROD__FRONT][PHOTOROD__FRONT], const int *act, int na, int p, int q)
+{
+    int a, b;
+    if (q < 0) {
+        pr_real d = PHOTOROD_R(1) / F[p][p];
+        for (a = 0; a < na; a++) {
+            int i = act[a];
+            pr_real li = F[i][p] * d;
+            if (li == PHOTOROD_R(0)) continue;
+            for (b = 0; b <= a; b++) {
+                int j = act[b];
+                F[i][j] -= li * F[p][j];
+                F[j][i] = F[i][j];
+            }
+        }
+    } else {
+        pr_real a11 = F[p][p], a12 = F[p][q], a22 = F[q][q], det = a11 * a22 - a12 * a12;
+        for (a = 0; a < na; a++) {
+            int i = act[a];
+            pr_real ap, aq; /* (F[i][p], F[i][q]) D^-1 */
+            if (F[i][p] == PHOTOROD_R(0) && F[i][q] == PHOTOROD_R(0)) continue;
+            ap = (F[i][p] * a22 - F[i][q] * a12) / det;
+            aq = (F[i][q] * a11 - F[i][p] * a12) / det;
+            for (b = 0; b <= a; b++) {
+                int j = act[b];
+                F[i][j] -= ap * F[p][j] + aq * F[q][j];
+                F[j][i] = F[i][j];
+            }
+        }
+    }
+}
+
+/* Negative eigenvalues of K(shift), bordered by b = M u if u: *neg. Returns
+ * 0, or 1 if a pivot was at rounding level (the count is not to be trusted:
+ * try a slightly different shift). The front holds the unknowns of the block
+ * being eliminated and of the next one (and the border) in reusable slots. */
+static int pr__eig_inertia(const pr_sim *s, pr_real shift, const pr_real *u, int *neg)
+{
+    static const pr_real alpha = PHOTOROD_R(0.6403882032022076); /* Bunch-Parlett: (1 + sqrt 17) / 8 */
+    pr_real F[PHOTOROD__FRONT][PHOTOROD__FRONT], mth = s->h / s->sc.L;
+    int g[PHOTOROD__FRONT], used[PHOTOROD__FRONT], act[PHOTOROD__FRONT], cl[PHOTOROD__FRONT];
+    int na = 0, blk, nb = s->n, i, j, count = 0;
+    for (i = 0; i < PHOTOROD__FRONT; i++) used[i] = 0;
+    if (u) { g[0] = -1; F[0][0] = PHOTOROD_R(0); used[0] = 1; act[na++] = 0; }
+    for (blk = 0; blk <= nb; blk++) {
+        /* load the unknowns of block blk (none after the last) */
+        int lo = blk == 0 ? 0 : 9 * blk + 3, hi = blk == 0 ? 12 : 9 * blk + 12, k, a, nc = 0;
+        pr_real fmax = PHOTOROD_R(0), thresh;
+        if (blk == nb) lo = hi = 0;
+        for (k = lo; k < hi; k++) {
+            int t = 0;
+            while (used[t]) t++;
+            used[t] = 1; g[t] = k;
+            for (a = 0; a < na; a++) {
+                int m = act[a];
+                pr_real v;
+                if (g[m] < 0) v = (u && pr__var_kind(k) == 1) ? mth * u[k] : PHOTOROD_R(0);
+                else v = k - g[m] < PHOTOROD__EKW ? pr__ek(s, k, g[m]) : PHOTOROD_R(0);
+                F[t][m] = F[m][t] = v;
+            }
+            F[t][t] = pr__ek_shift(s, k, k, shift);
+            act[na++] = t;
+        }
+        if (blk == 0) continue; /* block 0 goes once block 1 is in */
+        /* eliminate the unknowns below lo (after the last block: all, and the border) */
+        for (a = 0; a < na; a++) {
+            int m = act[a];
+            if (blk == nb || (g[m] >= 0 && g[m] < lo)) cl[nc++] = m;
+            for (i = 0; i <= a; i++)
+                if (PHOTOROD_FABS(F[m][act[i]]) > fmax) fmax = PHOTOROD_FABS(F[m][act[i]]);
+        }
+        /* only an exact zero (or a NaN) stops the count: the scaled system
+         * has legitimately tiny pivots (a multiplier behind a stiff block),
+         * and Sylvester's count survives rounding unless the matrix is
+         * itself within rounding of a singular one */
+        thresh = PHOTOROD_R(0) * fmax;
+        while (nc > 0) {
+            pr_real dmax = -PHOTOROD_R(1), omax = PHOTOROD_R(0);
+            int pd = 0, po = 0, qo = 1, p, q;
+            for (i = 0; i < nc; i++) {
+                if (PHOTOROD_FABS(F[cl[i]][cl[i]]) > dmax) { dmax = PHOTOROD_FABS(F[cl[i]][cl[i]]); pd = i; }
+                for (j = i + 1; j < nc; j++)
+                    if (PHOTOROD_FABS(F[cl[i]][cl[j]]) > omax) { omax = PHOTOROD_FABS(F[cl[i]][cl[j]]); po = i; qo = j; }
+            }
+            if (dmax >= alpha * omax) {
+                if (!(dmax > thresh)) return 1;
+                p = cl[pd]; q = -1;
+                if (F[p][p] < PHOTOROD_R(0)) count++;
+                cl[pd] = cl[--nc];
+            } else {
+                pr_real det;
+                if (!(omax > thresh)) return 1;
+                p = cl[po]; q = cl[qo];
+                det = F[p][p] * F[q][q] - F[p][q] * F[p][q];
+                if (det < PHOTOROD_R(0)) count++;
+                else if (F[p][p] + F[q][q] < PHOTOROD_R(0)) count += 2;
+                /* remove qo first (the larger index), then po */
+                cl[qo] = cl[--nc];
+                cl[po] = cl[--nc];
+            }
+            /* the live slots without the pivots */
+            for (a = 0, i = 0; a < na; a++)
+                if (act[a] != p && act[a] != q) act[i++] = act[a];
+            na = i;
+            used[p] = 0;
+            if (q >= 0) used[q] = 0;
+            pr__front_eliminate(F, act, na, p, q);
+        }
+    }
+    *neg = count;
+    return 0;
+}
+
+/* eigenvalues below shift: the count, trying slightly lower shifts when the
+ * factorisation is at rounding level; *used is the shift counted at */
+static int pr__eig_count(pr_sim *s, pr_real shift, const pr_real *u, int *count, pr_real *used, int *ncounts)
+{
+    int k, neg = 0;
+    pr_real sh = shift, d = PHOTOROD_R(1e-3) * (PHOTOROD_R(1) + PHOTOROD_FABS(shift));
+    for (k = 0; k < 8; k++) {
+        (*ncounts)++;
+        if (pr__eig_inertia(s, sh, u, &neg) == 0) {
+            *count = neg - 3 * s->n - (u ? 1 : 0);
+            if (used) *used = sh;
+            return *count < 0 ? PR_ERR_SINGULAR : PR_OK;
+        }
+        sh = shift - d;
+        d *= PHOTOROD_R(4);
+    }
+    return PR_ERR_SINGULAR;
+}
+
+/* band LU of K(shift) in ab */
+static int pr__eig_factor(pr_sim *s, pr_real shift)
+{
+    int N = s->N, i, j;
+    memset(s->ab, 0, (size_t)N * (size_t)s->ldab * sizeof(pr_real));
+    for (j = 0; j < N; j++)
+        for (i = j - s->ku < 0 ? 0 : j - s->ku; i <= j + s->kl && i < N; i++) PHOTOROD__AB(s, i, j) = pr__ek_shift(s, i, j, shift);
+    return pr_band_factor_tol(N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, PHOTOROD_R(0));
+}
+
+/* sum over the rotation unknowns of a_k b_k */
+static pr_real pr__eig_dot_th(const pr_sim *s, const pr_real *a, const pr_real *b)
+{
+    pr_real sum = PHOTOROD_R(0);
+    int i, k;
+    for (i = 0; i < s->n; i++)
+        for (k = 0; k < 3; k++) sum += a[PHOTOROD__ITH(i) + k] * b[PHOTOROD__ITH(i) + k];
+    return sum;
+}
+
+/* y = K^-1 [M w; 0] on the border b^T y = 0 (b = M u, z = K^-1 [b; 0], bz = b^T z) */
+static int pr__eig_solve(pr_sim *s, const pr_real *w, pr_real *y, const pr_real *u, const pr_real *z, pr_real bz)
+{
+    pr_real mth = s->h / s->sc.L;
+    int k, rc;
+    for (k = 0; k < s->N; k++) y[k] = pr__var_kind(k) == 1 ? mth * w[k] : PHOTOROD_R(0);
+    rc = pr_band_solve(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, y, s->N, 1);
+    if (rc != PR_OK) return rc;
+    if (u) {
+        pr_real beta = mth * pr__eig_dot_th(s, u, y) / bz;
+        for (k = 0; k < s->N; k++) y[k] -= beta * z[k];
+    }
+    return PR_OK;
+}
+
+/* the factorisation at a new shift, and the bordered solve z, bz */
+static int pr__eig_refactor(pr_sim *s, pr_real shift, const pr_real *u, pr_real *z, pr_real *bz, int *nfact)
+{
+    pr_real mth = s->h / s->sc.L;
+    int k, rc;
+    (*nfact)++;
+    rc = pr__eig_factor(s, shift);
+    if (rc != PR_OK) return rc;
+    if (!u) return PR_OK;
+    for (k = 0; k < s->N; k++) z[k] = pr__var_kind(k) == 1 ? mth * u[k] : PHOTOROD_R(0);
+    rc = pr_band_solve(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, z, s->N, 1);
+    if (rc != PR_OK) return rc;
+    *bz = mth * pr__eig_dot_th(s, u, z);
+    return pr__finite(*bz) && *bz != PHOTOROD_R(0) ? PR_OK : PR_ERR_SINGULAR;
+}
+
+/* u^T Hs u / u^T M u over the primal unknowns */
+static pr_real pr__eig_rayleigh(const pr_sim *s, const pr_real *u)
+{
+    pr_real num = PHOTOROD_R(0), den = s->h / s->sc.L * pr__eig_dot_th(s, u, u);
+    int i, j;
+    for (j = 0; j < s->N; j++) {
+        if (pr__var_kind(j) == 2 || pr__var_clamped(s, j)) continue;
+        for (i = j; i < s->N && i < j + PHOTOROD__EKW; i++) {
+            if (pr__var_kind(i) == 2 || pr__var_clamped(s, i)) continue;
+            num += (i == j ? PHOTOROD_R(1) : PHOTOROD_R(2)) * u[i] * pr__ek(s, i, j) * u[j];
+        }
+    }
+    return den > PHOTOROD_R(0) ? num / den : PHOTOROD_R(0);
+}
+
+/* the setup shared by the public functions: K0 and the null mode */
+static int pr__eig_setup(pr_sim *s, pr_real **u, pr_real *null_sigma)
+{
+    pr_real *eu = s->ew + 3 * (size_t)s->N;
+    if (s->sc.bc == PR_BC_FREE_FREE) return PR_ERR_BC;
+    pr__eig_build(s);
+    memset(eu, 0, (size_t)s->N * sizeof(pr_real));
+    *u = s->eig_turn != PR_EXCLUDE_NONE && pr__eig_null_mode(s, eu) ? eu : 0;
+    if (null_sigma) *null_sigma = *u ? pr__eig_rayleigh(s, eu) : PHOTOROD_R(0);
+    return PR_OK;
+}
+
+/* the clamp copies the assembly overwrote: restored, so that nothing but
+ * work arrays changes */
+typedef struct pr__eig_saved { pr_vec3 xcu[2]; pr_quat qcu[2]; } pr__eig_saved;
+static int pr__eig_opts(pr_sim *s, const pr_stability_opts *opts, pr__eig_saved *v)
+{
+    pr_stability_opts o;
+    if (opts) o = *opts;
+    else o.exclude = o.multipliers = 0;
+    if (o.exclude < 0 || o.exclude > 2 || o.multipliers < 0 || o.multipliers > 1) return PR_ERR_ARG;
+    s->eig_turn = o.exclude;
+    s->eig_lambda = o.multipliers;
+    v->xcu[0] = s->xcu[0]; v->xcu[1] = s->xcu[1]; v->qcu[0] = s->qcu[0]; v->qcu[1] = s->qcu[1];
+    return PR_OK;
+}
+static void pr__eig_restore(pr_sim *s, const pr__eig_saved *v)
+{
+    s->xcu[0] = v->xcu[0]; s->xcu[1] = v->xcu[1]; s->qcu[0] = v->qcu[0]; s->qcu[1] = v->qcu[1];
+    s->k0 = s->kappa0;
+    s->eig_turn = s->eig_lambda = 0;
+}
+
+/* Shifted inverse iteration from a certified lower bound. Each shift s is
+ * below the lowest eigenvalue sigma1 (an inertia count of 0 says so), so the
+ * iteration converges to sigma1's mode at the rate (sigma1 - s)/(sigma2 - s);
+ * the Rayleigh quotient rho >= sigma1 of every iterate is an upper bound, and
+ * while convergence is slow the shift moves up to s + 0.9 (rho - s) (or less,
+ * until a count certifies it). */
+static int pr__eig_iterate(pr_sim *s, pr_stability *st, pr_real *mode)
+{
+    const int maxit = 100, maxmoves = 12;
+    pr_real tol = PHOTOROD_EPS < PHOTOROD_R(1e-10) ? PHOTOROD_R(1e-12) : PHOTOROD_R(2e-5);
+    pr_real mth = s->h / s->sc.L, *v = s->ew, *y = s->ew + s->N, *z = s->ew + 2 * (size_t)s->N, *u = 0;
+    pr_real lo = PHOTOROD_R(-1), sft, rho = PHOTOROD_R(0), rho_prev = PHOTOROD_R(0), d = PHOTOROD_R(0),
+            d_prev = PHOTOROD_R(0), bz = PHOTOROD_R(1), noise, kmax = PHOTOROD_R(0), used, hi = PHOTOROD_R(0);
+    int c = 0, k, rc, it, moves = 0, converged = 0, have_hi = 0;
+    unsigned long seed = 12345u;
+    rc = pr__eig_setup(s, &u, &st->excluded_sigma);
+    if (rc != PR_OK) return rc;
+    st->excluded = u != 0;
+    /* rounding floor of a Rayleigh quotient: eps |Hs| / |M| */
+    for (k = 0; k < s->N; k++)
+        if (pr__var_kind(k) == 1 && PHOTOROD_FABS(pr__ek(s, k, k)) > kmax) kmax = PHOTOROD_FABS(pr__ek(s, k, k));
+    noise = PHOTOROD_R(64) * PHOTOROD_EPS * kmax / mth;
+    /* a certified lower bound: -1, -8, -64, ... until nothing lies below */
+    for (k = 0;; k++) {
+        rc = pr__eig_count(s, lo, u, &c, &used, &st->counts);
+        if (rc != PR_OK) return rc;
+        lo = used;
+        if (c == 0) break;
+        hi = lo; have_hi = 1; /* something lies below hi */
+        if (k > 24) return PR_ERR_EIGEN;
+        lo *= PHOTOROD_R(8);
+    }
+    sft = lo;
+    rc = pr__eig_refactor(s, sft, u, z, &bz, &st->factorizations);
+    if (rc != PR_OK) return rc;
+    /* a fixed pseudo-random start (deterministic runs) */
+    for (k = 0; k < s->N; k++) {
+        seed = (seed * 1103515245u + 12345u) & 0x7fffffffu;
+        v[k] = pr__var_kind(k) == 1 ? (pr_real)(long)(seed >> 8) / PHOTOROD_R(4194304) - PHOTOROD_R(1) : PHOTOROD_R(0);
+    }
+    for (it = 1; it <= maxit; it++) {
+        pr_real yMv, yMy, res = PHOTOROD_R(0), beta = PHOTOROD_R(0);
+        rc = pr__eig_solve(s, v, y, u, z, bz);
+        if (rc != PR_OK) return rc;
+        yMv = mth * pr__eig_dot_th(s, y, v);
+        yMy = mth * pr__eig_dot_th(s, y, y);
+        if (!(yMy > PHOTOROD_R(0)) || !pr__finite(yMy)) return PR_ERR_SINGULAR;
+        rho = sft + yMv / yMy;
+        /* residual of (rho, y): M v - beta b - (rho - s) M y, in the M^-1 norm over |y|_M */
+        if (u) beta = mth * pr__eig_dot_th(s, u, y) / bz; /* 0 after the correction; kept for clarity */
+        for (k = 0; k < s->N; k++) {
+            pr_real r;
+            if (pr__var_kind(k) != 1) continue;
+            r = mth * (v[k] - (u ? beta * u[k] : PHOTOROD_R(0)) - (rho - sft) * y[k]);
+            res += r * r / mth;
+        }
+        st->residual = PHOTOROD_SQRT(res / yMy);
+        {
+            pr_real nrm = PHOTOROD_R(1) / PHOTOROD_SQRT(yMy);
+            for (k = 0; k < s->N; k++) v[k] = y[k] * nrm;
+        }
+        d = PHOTOROD_FABS(rho - rho_prev);
+        if (it >= 2 && d <= tol * (PHOTOROD_R(1) + PHOTOROD_FABS(rho))) { converged = 1; break; }
+        /* stalled at the rounding floor (eps |Hs| / |M| bounds it; the
+         * Rayleigh quotient usually does much better) */
+        if (it >= 4 && d <= noise && d >= PHOTOROD_R(0.5) * d_prev) { converged = 1; break; }
+        /* slow convergence: move the shift up toward the upper bound
+         * min(rho, hi), keeping it certified (the first Rayleigh quotient of
+         * the random start is a poor bound: wait for the second, unless a
+         * count gave one) */
+        if (!have_hi || rho < hi) { hi = rho; have_hi = it >= 2 || have_hi; }
+        if (moves < maxmoves && have_hi && (it == 1 || d > PHOTOROD_R(0.02) * d_prev) && hi > sft) {
+            pr_real t = sft + PHOTOROD_R(0.9) * (hi - sft);
+            for (k = 0; k < 4; k++) {
+                rc = pr__eig_count(s, t, u, &c, &used, &st->counts);
+                if (rc != PR_OK) return rc;
+                if (c == 0) break;
+                if (used < hi) hi = used;
+                t = sft + PHOTOROD_R(0.25) * (t - sft);
+            }
+            if (c == 0 && used > sft) {
+                sft = used;
+                moves++;
+                rc = pr__eig_refactor(s, sft, u, z, &bz, &st->factorizations);
+                if (rc != PR_OK) return rc;
+            }
+        }
+        rho_prev = rho;
+        d_prev = d;
+    }
+    st->iterations = it > maxit ? maxit : it;
+    st->sigma = rho;
+    st->sigma_N = rho * (s->B[0] < s->B[1] ? s->B[0] : s->B[1]) / (s->sc.L * s->sc.L);
+    if (rho - st->residual > PHOTOROD_R(0)) st->unstable_modes = 0;
+    else if (sft >= PHOTOROD_R(0)) st->unstable_modes = 0;
+    else {
+        rc = pr__eig_count(s, PHOTOROD_R(0), u, &c, 0, &st->counts);
+        if (rc != PR_OK) return rc;
+        st->unstable_modes = c;
+    }
+    if (mode) {
+        int n = s->n, i, big = 0, nx = 3 * (n + 1);
+        pr_real sign;
+        for (i = 0; i <= n; i++)
+            for (k = 0; k < 3; k++) mode[3 * i + k] = v[PHOTOROD__IX(i) + k];
+        for (i = 0; i < n; i++)
+            for (k = 0; k < 3; k++) mode[nx + 3 * i + k] = v[PHOTOROD__ITH(i) + k];
+        for (i = 1; i < PR_MODE_SIZE(n); i++)
+            if (PHOTOROD_FABS(mode[i]) > PHOTOROD_FABS(mode[big]) * (PHOTOROD_R(1) + PHOTOROD_R(1e-3)) &&
+                (i < nx || PHOTOROD_FABS(mode[big]) == PHOTOROD_R(0) || big >= nx))
+                big = i;
+        sign = mode[big] < PHOTOROD_R(0) ? PHOTOROD_R(-1) : PHOTOROD_R(1);
+        for (i = 0; i < PR_MODE_SIZE(n); i++) mode[i] *= sign;
+    }
+    if (!converged && d > PHOTOROD_R(1e3) * (tol * (PHOTOROD_R(1) + PHOTOROD_FABS(rho)) + noise)) return PR_ERR_EIGEN;
+    return PR_OK;
+}
+
+PHOTOROD_DEF int pr_stability_analysis(pr_sim *s, const pr_stability_opts *opts, pr_stability *res, pr_real *mode)
+{
+    pr_stability local;
+    pr__eig_saved saved;
+    int rc;
+    if (!res) res = &local;
+    memset(res, 0, sizeof *res);
+    if (!s) return PR_ERR_ARG;
+    if (s->sc.bc == PR_BC_FREE_FREE)
+        return pr__fail(s, PR_ERR_BC, "pr_stability_analysis: a free-free rod has rigid translations");
+    if (pr__eig_opts(s, opts, &saved) != PR_OK) return pr__fail(s, PR_ERR_ARG, "pr_stability_analysis: opts");
+    rc = pr__eig_iterate(s, res, mode);
+    pr__eig_restore(s, &saved);
+    if (rc != PR_OK) return pr__fail(s, rc, "pr_stability_analysis: the eigenvalue iteration failed");
+    return PR_OK;
+}
+
+PHOTOROD_DEF int pr_lowest_eigenvalue(pr_sim *s, pr_real *sigma, pr_real *mode, int *iterations)
+{
+    pr_stability st;
+    int rc = pr_stability_analysis(s, 0, &st, mode);
+    if (sigma) *sigma = st.sigma;
+    if (iterations) *iterations = st.iterations;
+    return rc;
+}
+
+PHOTOROD_DEF int pr_eigenvalues_below(pr_sim *s, const pr_stability_opts *opts, pr_real sigma_below, int *count)
+{
+    pr__eig_saved saved;
+    pr_real *u = 0;
+    int rc, nc = 0, c = 0;
+    if (count) *count = 0;
+    if (!s || !count || !pr__finite(sigma_below)) return PR_ERR_ARG;
+    if (s->sc.bc == PR_BC_FREE_FREE)
+        return pr__fail(s, PR_ERR_BC, "pr_eigenvalues_below: a free-free rod has rigid translations");
+    if (pr__eig_opts(s, opts, &saved) != PR_OK) return pr__fail(s, PR_ERR_ARG, "pr_eigenvalues_below: opts");
+    rc = pr__eig_setup(s, &u, 0);
+    if (rc == PR_OK) rc = pr__eig_count(s, sigma_below, u, &c, 0, &nc);
+    pr__eig_restore(s, &saved);
+    if (rc != PR_OK) return pr__fail(s, rc, "pr_eigenvalues_below: inertia count failed");
+    *count = c;
     return PR_OK;
 }
 #endif /* PHOTOROD_IMPLEMENTATION_DONE */

@@ -49,8 +49,17 @@
  *   cycle.svg      the fiber over one flapping period in three projections
  *   radial.svg     radial distance against s over that period
  *   kappa0.svg     the lab components of kappa0 over s and t
- *   series.svg     the midpoint's y and z, its whirl angle, and the growth of |z|, against time */
+ *   series.svg     the midpoint's y and z, its whirl angle, and the growth of |z|, against time
+ *   eig.svg        the lowest eigenvalue against time (Fig. 5D; --eig_every 0: none)
+ *
+ * Stability (--eig_every K, 10 by default; PHYSICS.md section 7, pr_stability in photorod.h):
+ * every K steps the lowest eigenvalue of the constrained stiffness, sigma L^2 / (E I), as it is
+ * and with the turn about X excluded; series.csv gains both columns (empty where not evaluated),
+ * the summary their minima after t_transient (min_lowest_eigenvalue, min_lowest_eigenvalue_noturn).
+ * It is negative at every snap (about -27, two unstable modes), and already ~0.1 s before each
+ * one with one unstable mode out of the plane. */
 #include "common.h"
+#include "stability.h"
 
 #define MAX_SNAPSHOTS 64       /* --snapshots K: at most this many */
 #define MAX_SERIES_ROWS 20000  /* series.csv keeps every k-th step so it stays below this */
@@ -330,11 +339,13 @@ int main(int argc, char **argv)
     int K = 12;                          /* [-] snapshots over one period in cycle.svg and radial.svg */
     int planar_only = 1;                 /* 1: stop the tracker once the planarity is lost */
     const double planar_tol = 0.01;      /* [-] planar while largest |z| <= this times largest |y| */
+    int eig_every = 10;                  /* [steps] lowest eigenvalue every this many steps; 0 = off */
     ex_opt opts[] = {
         {"out", EX_OPT_STR, &out, "DIR  write CSV and SVG files into DIR", 0, 0},
         {"t_transient", EX_OPT_REAL, &t_transient, "SECONDS  measure the motion after this time (0.5)", 0, 1e6},
         {"snapshots", EX_OPT_INT, &K, "K  snapshots over one period in the plots (12)", 1, MAX_SNAPSHOTS},
         {"planar_only", EX_OPT_INT, &planar_only, "0|1  1: measure only while the motion is planar (1)", 0, 1},
+        {"eig_every", EX_OPT_INT, &eig_every, "K  lowest eigenvalue of the stiffness every K steps, 0 = off (10)", 0, 1e9},
         {NULL, 0, NULL, NULL, 0, 0}};
     ex_parse(argc, argv, &sc, opts,
              "Light a buckled, untwisted, clamped fiber along its axis and measure its flapping (the seed's Fig. 5B).");
@@ -373,7 +384,10 @@ int main(int argc, char **argv)
     for (c = 0; c < 3; c++) map[c] = ex_alloc((size_t)cols_max * (size_t)(n + 1), sizeof *map[c]);
     int rows = 0, cols = 0;
     FILE *csv = out ? ex_open(out, "series.csv",
-                              "t,mid_x,mid_y,mid_z,whirl_angle,elastic_J,kinetic_J,max_abs_y,max_abs_z") : NULL;
+                              "t,mid_x,mid_y,mid_z,whirl_angle,elastic_J,kinetic_J,max_abs_y,max_abs_z" EX_EIG_CSV_HEADER)
+                    : NULL;
+    ex_eig eig; /* the lowest eigenvalue every eig_every steps (stability.h) */
+    ex_eig_init(&eig, eig_every, t_transient, nsteps);
 
     /* the planarity: when it is lost, and a least-squares fit ln|z| = a + rate t before that */
     double planar_lost = -1;                              /* [s] */
@@ -400,6 +414,7 @@ int main(int argc, char **argv)
         if (planar_lost < 0) ex_check(sim, pr_motion_update(&planar, sim, NULL), "pr_motion_update");
         else ex_check(sim, pr_motion_update(&after, sim, NULL), "pr_motion_update");
         ex_check(sim, pr_motion_update(&whole, sim, NULL), "pr_motion_update");
+        ex_eig_step(&eig, sim, step);
         if (planar_lost < 0 && t >= t_transient && zmax > 0) {
             double l = log(zmax);
             fit_n += 1; fit_t += t; fit_tt += t * t; fit_l += l; fit_tl += t * l;
@@ -407,10 +422,13 @@ int main(int argc, char **argv)
         if (step % row_every == 0 || step == nsteps) { /* a row of the series */
             pr_real elastic, kin_t, kin_r;
             ex_check(sim, pr_energies(sim, &elastic, &kin_t, &kin_r), "pr_energies");
-            if (csv)
-                fprintf(csv, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", t, (double)xyz[3 * mid],
+            if (csv) {
+                fprintf(csv, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", t, (double)xyz[3 * mid],
                         (double)xyz[3 * mid + 1], (double)xyz[3 * mid + 2], (double)whole.angle, (double)elastic,
                         (double)kin_t + (double)kin_r, ymax, zmax);
+                ex_eig_csv(csv, &eig, step);
+                fputc('\n', csv);
+            }
             if (rows < rows_max) {
                 ser_t[rows] = (pr_real)t;
                 ser_y[rows] = xyz[3 * mid + 1] * PHOTOROD_R(1e3);
@@ -491,6 +509,7 @@ int main(int argc, char **argv)
     }
     ex_put_int("steps", nsteps);
     ex_put_int("newton_iters", st.total_newton);
+    ex_eig_put(&eig);
 
     /* ---- pictures ---- */
     if (out) {
@@ -551,12 +570,14 @@ int main(int argc, char **argv)
         plot_kappa0(out, map, cols, n, (double)pr_time(sim), 1e3 * L, line1);
         plot_series(out, rows, ser_t, ser_y, ser_z, ser_turns, ser_logy, ser_logz, t_transient, planar_lost,
                     rate, t_fit, log10_fit, line1);
+        ex_eig_plot(out, &eig, line1);
         free(s_mm); free(snap); free(snap_r);
         ex_put_str("out", out);
     }
 
     for (c = 0; c < 3; c++) free(map[c]);
     free(ser_t); free(ser_y); free(ser_z); free(ser_turns); free(ser_logy); free(ser_logz);
+    ex_eig_free(&eig);
     free(xyz); free(q); free(k0); free(k0lab);
     pr_sim_destroy(sim);
     ex_put_real("wall_s", ex_clock() - wall0);

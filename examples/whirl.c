@@ -18,6 +18,7 @@
  *   build/whirl                                  Fig. 2: Lb 0.9, phi 60, 300 W/m^2, psi1 30, psi2 20
  *   build/whirl --out out/wh                     also write CSV and SVG files into out/wh/
  *   build/whirl --psi1 90 --t_end 8              light across the axis: it comes to rest
+ *   build/whirl --eig_every 10 --out out/wh      the lowest eigenvalue every 10 steps (eig.svg)
  *   build/whirl --help                           every parameter
  *
  * Output: key=value lines on stdout. With --out DIR also
@@ -26,8 +27,17 @@
  *   cycle.svg      the fiber over one period after t_end in three projections (Fig. 2 B, D-F)
  *   radial.svg     radial distance against s over that period (Fig. 2C)
  *   kappa0.svg     the lab components of kappa0 over s and t (Fig. 2 G-I)
- *   series.svg     the midpoint's y and z, and its whirl angle, against time */
+ *   series.svg     the midpoint's y and z, and its whirl angle, against time
+ *   eig.svg        with --eig_every K > 0: the lowest eigenvalue against time (Fig. 5E)
+ *
+ * Stability (--eig_every K, PHYSICS.md section 7, pr_stability in photorod.h): every K steps the
+ * lowest eigenvalue of the constrained stiffness, sigma L^2 / (E I), twice: as it is, and with
+ * the turn about X excluded; series.csv gains both columns (empty where not evaluated) and the
+ * summary their minima after t_transient (min_lowest_eigenvalue, min_lowest_eigenvalue_noturn).
+ * A FINDING: whirling is positive only with the turn excluded; the full value dips to about -3
+ * once or twice per turn, along the turn itself, which the fiber is driven along. */
 #include "common.h"
+#include "stability.h"
 
 #define MAX_SNAPSHOTS 64       /* --snapshots K: at most this many */
 #define MAX_SERIES_ROWS 20000  /* series.csv keeps every k-th step so it stays below this */
@@ -264,10 +274,12 @@ int main(int argc, char **argv)
     const char *out = NULL;           /* --out DIR: where to write the files; none by default */
     double t_transient = -1;          /* [s] the tracker ignores what happens before; -1 = t_end / 3 */
     int K = 12;                       /* [-] snapshots over one period in cycle.svg and radial.svg */
+    int eig_every = 0;                /* [steps] lowest eigenvalue every this many steps; 0 = off */
     ex_opt opts[] = {
         {"out", EX_OPT_STR, &out, "DIR  write CSV and SVG files into DIR", 0, 0},
         {"t_transient", EX_OPT_REAL, &t_transient, "SECONDS  measure the motion after this time (t_end/3)", 0, 1e6},
         {"snapshots", EX_OPT_INT, &K, "K  snapshots over one period in the plots (12)", 1, MAX_SNAPSHOTS},
+        {"eig_every", EX_OPT_INT, &eig_every, "K  lowest eigenvalue of the stiffness every K steps, 0 = off (0)", 0, 1e9},
         {NULL, 0, NULL, NULL, 0, 0}};
     ex_parse(argc, argv, &sc, opts,
              "Light a buckled, twisted, clamped fiber and measure its whirling (the seed's Fig. 2).");
@@ -304,7 +316,10 @@ int main(int argc, char **argv)
     pr_real *map[3];                                                /* [1/m] map[c][j cols_max + i] */
     for (c = 0; c < 3; c++) map[c] = ex_alloc((size_t)cols_max * (size_t)(n + 1), sizeof *map[c]);
     int rows = 0, cols = 0;
-    FILE *csv = out ? ex_open(out, "series.csv", "t,mid_x,mid_y,mid_z,whirl_angle,elastic_J,kinetic_J") : NULL;
+    FILE *csv = out ? ex_open(out, "series.csv", "t,mid_x,mid_y,mid_z,whirl_angle,elastic_J,kinetic_J" EX_EIG_CSV_HEADER)
+                    : NULL;
+    ex_eig eig; /* the lowest eigenvalue every eig_every steps (stability.h) */
+    ex_eig_init(&eig, eig_every, t_transient, nsteps);
 
     /* ---- the time loop: steady light from t = 0, the tracker fed after every step ---- */
     pr_motion m;
@@ -313,14 +328,18 @@ int main(int argc, char **argv)
     for (step = 0; step <= nsteps; step++) {
         if (step > 0) ex_check(sim, pr_step(sim, sc.dt), "pr_step");
         ex_check(sim, pr_motion_update(&m, sim, NULL), "pr_motion_update");
+        ex_eig_step(&eig, sim, step);
         if (step % row_every == 0 || step == nsteps) { /* a row of the series */
             pr_real elastic, kin_t, kin_r;
             double t = (double)pr_time(sim);
             ex_check(sim, pr_nodes(sim, xyz), "pr_nodes");
             ex_check(sim, pr_energies(sim, &elastic, &kin_t, &kin_r), "pr_energies");
-            if (csv)
-                fprintf(csv, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", t, (double)xyz[3 * mid], (double)xyz[3 * mid + 1],
+            if (csv) {
+                fprintf(csv, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", t, (double)xyz[3 * mid], (double)xyz[3 * mid + 1],
                         (double)xyz[3 * mid + 2], (double)m.angle, (double)elastic, (double)kin_t + (double)kin_r);
+                ex_eig_csv(csv, &eig, step);
+                fputc('\n', csv);
+            }
             if (rows < rows_max) {
                 ser_t[rows] = (pr_real)t;
                 ser_y[rows] = xyz[3 * mid + 1] * PHOTOROD_R(1e3);
@@ -394,6 +413,7 @@ int main(int argc, char **argv)
     ex_put_real("speed_end_m_s", (double)res.speed_end);
     ex_put_int("steps", nsteps);
     ex_put_int("newton_iters", newton_iters);
+    ex_eig_put(&eig);
 
     /* ---- pictures ---- */
     if (out) {
@@ -420,12 +440,14 @@ int main(int argc, char **argv)
         plot_radial(out, s_mm, snap_r, nsnap, n, line1, first, last);
         plot_kappa0(out, map, cols, n, t_main, 1e3 * L, line1);
         plot_series(out, rows, ser_t, ser_y, ser_z, ser_turns, t_transient, line1);
+        ex_eig_plot(out, &eig, line1);
         free(s_mm);
         ex_put_str("out", out);
     }
 
     for (c = 0; c < 3; c++) free(map[c]);
     free(ser_t); free(ser_y); free(ser_z); free(ser_turns);
+    ex_eig_free(&eig);
     free(snap); free(snap_r); free(xyz); free(q); free(k0); free(k0lab);
     pr_sim_destroy(sim);
     ex_put_real("wall_s", ex_clock() - wall0);

@@ -2636,6 +2636,572 @@ static void test_prop_thrust_grows_with_intensity_and_frequency(void)
     CHECK(r2 > 0.95);
 }
 
+
+/* ======================================================================== */
+/* ---- stability: the lowest eigenvalue of the constrained Hessian --------- */
+
+/* The dense reference on the same constrained Hessian (pr_stability): the
+ * library's static Newton matrix at the state (its pr__eig_build: no
+ * regularisations, the chosen multipliers), symmetrised here; G its
+ * constraint rows; the clamped displacements removed; the turn (if the
+ * library excludes it) one more constraint; an orthonormal basis of null(G)
+ * by Gram-Schmidt; the pencil (Z^T H Z, Z^T M Z) by Cholesky and cyclic
+ * Jacobi, all in double. Returns the eigenvalues in ev (ascending), their
+ * number, and the dense H, M, G-basis for the mode checks. */
+typedef struct {
+    int np, d;            /* free primal unknowns, null-space dimension */
+    int *map;             /* band index of each free primal unknown */
+    double *H, *M, *Z;    /* np x np, np (diagonal), np x d */
+    double *ev;           /* d eigenvalues, ascending */
+    int excluded;
+} te_dense;
+
+static void te_jacobi(int n, double *A, double *ev)
+{
+    int sweep, p, q, k;
+    for (sweep = 0; sweep < 100; sweep++) {
+        double off = 0, diag = 0;
+        for (p = 0; p < n; p++) { diag += A[p * n + p] * A[p * n + p]; for (q = p + 1; q < n; q++) off += A[p * n + q] * A[p * n + q]; }
+        if (off <= 1e-32 * diag) break;
+        for (p = 0; p < n; p++)
+            for (q = p + 1; q < n; q++) {
+                double apq = A[p * n + q], th, t, c, s;
+                if (fabs(apq) < 1e-300) continue;
+                th = (A[q * n + q] - A[p * n + p]) / (2 * apq);
+                t = (th >= 0 ? 1.0 : -1.0) / (fabs(th) + sqrt(th * th + 1));
+                c = 1 / sqrt(t * t + 1); s = t * c;
+                for (k = 0; k < n; k++) { /* columns p, q */
+                    double akp = A[k * n + p], akq = A[k * n + q];
+                    A[k * n + p] = c * akp - s * akq; A[k * n + q] = s * akp + c * akq;
+                }
+                for (k = 0; k < n; k++) { /* rows p, q */
+                    double apk = A[p * n + k], aqk = A[q * n + k];
+                    A[p * n + k] = c * apk - s * aqk; A[q * n + k] = s * apk + c * aqk;
+                }
+            }
+    }
+    for (p = 0; p < n; p++) ev[p] = A[p * n + p];
+    for (p = 0; p < n; p++) /* sort */
+        for (q = p + 1; q < n; q++) if (ev[q] < ev[p]) { double t = ev[p]; ev[p] = ev[q]; ev[q] = t; }
+}
+
+static void te_dense_free(te_dense *D) { free(D->map); free(D->H); free(D->M); free(D->Z); free(D->ev); }
+
+static int te_dense_build(pr_sim *s, const pr_stability_opts *opts, te_dense *D)
+{
+    int N = s->N, i, j, k, m = 0, r, nrow, *pos;
+    double *G, *Q, *B, *C, *A, mth = (double)s->h / (double)s->sc.L;
+    pr__eig_saved saved;
+    pr_real *u = 0, dummy;
+    memset(D, 0, sizeof *D);
+    pr__eig_opts(s, opts, &saved);
+    pr__eig_setup(s, &u, &dummy); /* the library's matrix in ab, its turn mode in u */
+    pr__eig_restore(s, &saved);
+    D->excluded = u != 0;
+    D->map = (int *)malloc(sizeof(int) * (size_t)N);
+    pos = (int *)malloc(sizeof(int) * (size_t)N);
+    for (k = 0; k < N; k++) {
+        pos[k] = -1;
+        if (pr__var_kind(k) == 2 || pr__var_clamped(s, k)) continue;
+        pos[k] = D->np; D->map[D->np++] = k;
+    }
+    D->H = (double *)calloc((size_t)D->np * (size_t)D->np, sizeof(double));
+    D->M = (double *)calloc((size_t)D->np, sizeof(double));
+    nrow = 3 * s->n + (u ? 1 : 0);
+    G = (double *)calloc((size_t)nrow * (size_t)D->np, sizeof(double));
+    for (i = 0; i < D->np; i++) {
+        int bi = D->map[i];
+        D->M[i] = pr__var_kind(bi) == 1 ? mth : 0;
+        for (j = 0; j < D->np; j++) {
+            int bj = D->map[j];
+            if (abs(bi - bj) <= 11) D->H[i * D->np + j] = -0.5 * ((double)PHOTOROD__AB(s, bi, bj) + (double)PHOTOROD__AB(s, bj, bi));
+        }
+    }
+    for (k = 0; k < N; k++) {
+        if (pr__var_kind(k) != 2) continue;
+        for (j = k - 11 < 0 ? 0 : k - 11; j <= k + 11 && j < N; j++)
+            if (pos[j] >= 0) G[m * D->np + pos[j]] = (double)PHOTOROD__AB(s, k, j);
+        m++;
+    }
+    if (u) { for (j = 0; j < D->np; j++) G[m * D->np + j] = D->M[j] * (double)u[D->map[j]]; m++; }
+    /* orthonormal rows of G (modified Gram-Schmidt, twice), then the complement */
+    Q = (double *)calloc((size_t)nrow * (size_t)D->np, sizeof(double));
+    for (i = 0, r = 0; i < m; i++) {
+        double nrm0 = 0, nrm = 0;
+        int pass;
+        for (j = 0; j < D->np; j++) { Q[r * D->np + j] = G[i * D->np + j]; nrm0 += G[i * D->np + j] * G[i * D->np + j]; }
+        for (pass = 0; pass < 2; pass++)
+            for (k = 0; k < r; k++) {
+                double dp = 0;
+                for (j = 0; j < D->np; j++) dp += Q[k * D->np + j] * Q[r * D->np + j];
+                for (j = 0; j < D->np; j++) Q[r * D->np + j] -= dp * Q[k * D->np + j];
+            }
+        for (j = 0; j < D->np; j++) nrm += Q[r * D->np + j] * Q[r * D->np + j];
+        if (nrm <= 1e-12 * nrm0) continue; /* dependent (a taut rod) */
+        for (j = 0; j < D->np; j++) Q[r * D->np + j] /= sqrt(nrm);
+        r++;
+    }
+    D->d = D->np - r;
+    D->Z = (double *)calloc((size_t)D->np * (size_t)D->d, sizeof(double));
+    {
+        double *w = (double *)malloc(sizeof(double) * (size_t)D->np);
+        int got = 0, e;
+        for (e = 0; e < D->np && got < D->d; e++) {
+            double nrm = 0;
+            int pass;
+            for (j = 0; j < D->np; j++) w[j] = j == e ? 1 : 0;
+            for (pass = 0; pass < 2; pass++) {
+                for (k = 0; k < r; k++) {
+                    double dp = 0;
+                    for (j = 0; j < D->np; j++) dp += Q[k * D->np + j] * w[j];
+                    for (j = 0; j < D->np; j++) w[j] -= dp * Q[k * D->np + j];
+                }
+                for (k = 0; k < got; k++) {
+                    double dp = 0;
+                    for (j = 0; j < D->np; j++) dp += D->Z[j * D->d + k] * w[j];
+                    for (j = 0; j < D->np; j++) w[j] -= dp * D->Z[j * D->d + k];
+                }
+            }
+            for (j = 0; j < D->np; j++) nrm += w[j] * w[j];
+            if (nrm < 0.1) continue;
+            for (j = 0; j < D->np; j++) D->Z[j * D->d + got] = w[j] / sqrt(nrm);
+            got++;
+        }
+        free(w);
+        if (got != D->d) { free(G); free(Q); free(pos); return 0; }
+    }
+    /* Hr = Z^T H Z, Mr = Z^T M Z = C C^T, A = C^-1 Hr C^-T */
+    B = (double *)calloc((size_t)D->np * (size_t)D->d, sizeof(double)); /* H Z */
+    for (i = 0; i < D->np; i++)
+        for (k = 0; k < D->d; k++) {
+            double sum = 0;
+            for (j = 0; j < D->np; j++) sum += D->H[i * D->np + j] * D->Z[j * D->d + k];
+            B[i * D->d + k] = sum;
+        }
+    A = (double *)calloc((size_t)D->d * (size_t)D->d, sizeof(double));
+    C = (double *)calloc((size_t)D->d * (size_t)D->d, sizeof(double));
+    for (i = 0; i < D->d; i++)
+        for (k = 0; k < D->d; k++) {
+            double sh = 0, sm = 0;
+            for (j = 0; j < D->np; j++) { sh += D->Z[j * D->d + i] * B[j * D->d + k]; sm += D->Z[j * D->d + i] * D->M[j] * D->Z[j * D->d + k]; }
+            A[i * D->d + k] = sh; C[i * D->d + k] = sm;
+        }
+    for (j = 0; j < D->d; j++) { /* Cholesky, lower, in place */
+        double sum = C[j * D->d + j];
+        for (k = 0; k < j; k++) sum -= C[j * D->d + k] * C[j * D->d + k];
+        if (!(sum > 0)) { free(G); free(Q); free(pos); free(A); free(B); free(C); return 0; }
+        C[j * D->d + j] = sqrt(sum);
+        for (i = j + 1; i < D->d; i++) {
+            double t = C[i * D->d + j];
+            for (k = 0; k < j; k++) t -= C[i * D->d + k] * C[j * D->d + k];
+            C[i * D->d + j] = t / C[j * D->d + j];
+        }
+    }
+    for (k = 0; k < D->d; k++) /* A <- C^-1 A (columns), then A <- A C^-T (rows) */
+        for (i = 0; i < D->d; i++) {
+            double t = A[i * D->d + k];
+            for (j = 0; j < i; j++) t -= C[i * D->d + j] * A[j * D->d + k];
+            A[i * D->d + k] = t / C[i * D->d + i];
+        }
+    for (k = 0; k < D->d; k++)
+        for (i = 0; i < D->d; i++) {
+            double t = A[k * D->d + i];
+            for (j = 0; j < i; j++) t -= C[i * D->d + j] * A[k * D->d + j];
+            A[k * D->d + i] = t / C[i * D->d + i];
+        }
+    for (i = 0; i < D->d; i++) /* symmetrise the rounding */
+        for (k = i + 1; k < D->d; k++) A[i * D->d + k] = A[k * D->d + i] = 0.5 * (A[i * D->d + k] + A[k * D->d + i]);
+    D->ev = (double *)malloc(sizeof(double) * (size_t)D->d);
+    te_jacobi(D->d, A, D->ev);
+    free(G); free(Q); free(pos); free(A); free(B); free(C);
+    return 1;
+}
+
+/* v^T H v / v^T M v and |G v| of a library mode (PR_MODE_SIZE values) under the dense matrices */
+static double te_mode_rayleigh(const pr_sim *s, const te_dense *D, const pr_real *mode)
+{
+    double num = 0, den = 0, *v = (double *)calloc((size_t)D->np, sizeof(double));
+    int i, j, nx = 3 * (s->n + 1);
+    for (i = 0; i < D->np; i++) {
+        int b = D->map[i], kind = pr__var_kind(b), node = b / 9, c = b % 3;
+        v[i] = kind == 0 ? (double)mode[3 * node + c] : (double)mode[nx + 3 * node + c];
+    }
+    for (i = 0; i < D->np; i++) { den += D->M[i] * v[i] * v[i]; for (j = 0; j < D->np; j++) num += v[i] * D->H[i * D->np + j] * v[j]; }
+    free(v);
+    return num / den;
+}
+
+/* a pre-stressed sim in the dark (kappa0 is the test's); section
+ * PR_SECTION_RECT is the seed's Fig. 8 rectangle, 15 um wide (along d2) and
+ * 22 um thick (along d1), TE_RECT_FLAT the same turned, 22 wide, 15 thick */
+#define TE_RECT_FLAT 99
+static pr_sim *te_make(int n, double Lb, double phi_deg, int section, int bc)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    int err = 0;
+    sc.n = n; sc.Lb = (pr_real)Lb; sc.phi = (pr_real)(phi_deg * M_PI / 180); sc.light_model = PR_LIGHT_OFF;
+    sc.section = section == TE_RECT_FLAT ? PR_SECTION_RECT : section; sc.bc = bc;
+    if (section == PR_SECTION_RECT) { sc.width = PHOTOROD_R(15e-6); sc.thickness = PHOTOROD_R(22e-6); }
+    if (section == TE_RECT_FLAT) { sc.width = PHOTOROD_R(22e-6); sc.thickness = PHOTOROD_R(15e-6); }
+    s = pr_sim_create(&sc, &err);
+    CHECK(s != 0);
+    if (s && bc == PR_BC_CLAMPED_CLAMPED) CHECK(pr_prestress(s) == PR_OK);
+    return s;
+}
+
+/* a generic state: frames turned at random, kappa0 and the internal forces at random */
+static void te_scramble(pr_sim *s, unsigned long long seed)
+{
+    int i;
+    for (i = 0; i < s->n; i++)
+        s->q[i] = pr_q_update(s->q[i], pr_v3((pr_real)(0.2 * (tr_rnd(&seed) - 0.5)), (pr_real)(0.2 * (tr_rnd(&seed) - 0.5)),
+                                             (pr_real)(0.2 * (tr_rnd(&seed) - 0.5))));
+    for (i = 0; i <= s->n; i++)
+        s->kappa0[i] = pr_v3((pr_real)(200 * (tr_rnd(&seed) - 0.5)), (pr_real)(200 * (tr_rnd(&seed) - 0.5)), (pr_real)(50 * tr_rnd(&seed)));
+    for (i = 0; i < s->n; i++)
+        s->lam[i] = pr_v3((pr_real)(-2e-6 * tr_rnd(&seed)), (pr_real)(4e-7 * (tr_rnd(&seed) - 0.5)), (pr_real)(4e-7 * (tr_rnd(&seed) - 0.5)));
+}
+
+/* Issue 6: the banded eigensolver matches the dense one on the same
+ * constrained Hessian for n <= 24 to 1e-8 relative (double; float 1e-4):
+ * generic (non-equilibrium) states of a round and a rectangular fiber and of
+ * a cantilever, with both choices of multipliers; pre-stressed equilibria,
+ * the round one with its null mode excluded; the turn excluded under
+ * PR_EXCLUDE_TURN. The mode is an eigenvector (its Rayleigh quotient under the
+ * dense matrices) and pr_eigenvalues_below counts as the dense spectrum does. */
+static void test_eig_matches_dense(void)
+{
+    static const struct { int n, section, bc, scramble, exclude, mult; double Lb, phi; } cs[] = {
+        {12, PR_SECTION_CIRCLE, PR_BC_CLAMPED_CLAMPED, 1, PR_EXCLUDE_NULL, PR_MULTIPLIERS_STATIC, 0.9, 60},
+        {24, PR_SECTION_CIRCLE, PR_BC_CLAMPED_CLAMPED, 1, PR_EXCLUDE_NULL, PR_MULTIPLIERS_CURRENT, 0.9, 60},
+        {16, PR_SECTION_RECT, PR_BC_CLAMPED_CLAMPED, 1, PR_EXCLUDE_NULL, PR_MULTIPLIERS_STATIC, 0.9, 60},
+        {10, PR_SECTION_CIRCLE, PR_BC_CLAMPED_FREE, 1, PR_EXCLUDE_NULL, PR_MULTIPLIERS_STATIC, 1, 0},
+        {24, PR_SECTION_CIRCLE, PR_BC_CLAMPED_CLAMPED, 0, PR_EXCLUDE_NULL, PR_MULTIPLIERS_STATIC, 0.9, 60},
+        {20, PR_SECTION_RECT, PR_BC_CLAMPED_CLAMPED, 0, PR_EXCLUDE_NULL, PR_MULTIPLIERS_STATIC, 0.95, 120},
+        {16, PR_SECTION_CIRCLE, PR_BC_CLAMPED_CLAMPED, 1, PR_EXCLUDE_TURN, PR_MULTIPLIERS_STATIC, 0.95, 0},
+    };
+    int c;
+    for (c = 0; c < (int)(sizeof cs / sizeof cs[0]); c++) {
+        pr_stability_opts o;
+        pr_stability st;
+        te_dense D;
+        pr_sim *s = te_make(cs[c].n, cs[c].Lb, cs[c].phi, cs[c].section, cs[c].bc);
+        pr_real *mode;
+        double rq, lo, rel;
+        int k, below = 0, want;
+        if (!s) return;
+        o.exclude = cs[c].exclude; o.multipliers = cs[c].mult;
+        if (cs[c].scramble) te_scramble(s, 1000 + (unsigned long long)c);
+        mode = (pr_real *)malloc(sizeof(pr_real) * (size_t)PR_MODE_SIZE(cs[c].n));
+        k = pr_stability_analysis(s, &o, &st, mode);
+        if (k != PR_OK) printf("  case %d: %s\n", c, pr_error_string(k));
+        CHECK(k == PR_OK);
+        CHECK(te_dense_build(s, &o, &D));
+        if (!D.ev) { pr_sim_destroy(s); free(mode); continue; }
+        lo = D.ev[0];
+        rel = fabs((double)st.sigma - lo) / fabs(lo);
+        rq = te_mode_rayleigh(s, &D, mode);
+        printf("  n %2d %s %s %s%s: banded %.12g dense %.12g (rel %.1e, next %.5g), mode RQ rel %.1e, excluded %d, "
+               "%d iterations, %d factorizations, %d counts\n",
+               cs[c].n, cs[c].section == PR_SECTION_CIRCLE ? "circle" : "rect", cs[c].bc == PR_BC_CLAMPED_FREE ? "cantilever" : "clamped",
+               cs[c].scramble ? "generic" : "equilibrium", cs[c].exclude == PR_EXCLUDE_TURN ? " turn excluded" : "",
+               (double)st.sigma, lo, rel, D.ev[1], fabs(rq - lo) / fabs(lo), st.excluded, st.iterations, st.factorizations,
+               st.counts);
+        CHECK_NEAR(rel, 0, TOL(1e-8, 1e-4));
+        CHECK_NEAR(fabs(rq - lo) / fabs(lo), 0, TOL(1e-8, 1e-4));
+        CHECK(st.excluded == D.excluded);
+        CHECK(st.excluded == (cs[c].exclude == PR_EXCLUDE_TURN || (!cs[c].scramble && cs[c].section == PR_SECTION_CIRCLE)));
+        for (k = 0, want = 0; k < D.d; k++) want += D.ev[k] < 0;
+        CHECK(st.unstable_modes == want);
+        /* inertia counts between the dense eigenvalues */
+        for (k = 0; k < 4 && k + 1 < D.d; k++) {
+            double mid = 0.5 * (D.ev[k] + D.ev[k + 1]);
+            if (D.ev[k + 1] - D.ev[k] < TOL(1e-6, 1e-2) * (1 + fabs(mid))) continue;
+            CHECK(pr_eigenvalues_below(s, &o, (pr_real)mid, &below) == PR_OK);
+            CHECK(below == k + 1);
+        }
+        te_dense_free(&D);
+        free(mode);
+        pr_sim_destroy(s);
+    }
+}
+
+/* Issue 6: a straight clamped-clamped rod (Lb = 1) with the internal forces
+ * set to -P e_X (the geometric stiffness comes from them): the lowest
+ * eigenvalue crosses zero at the Euler load 4 pi^2 E I / L^2 within 0.5% at
+ * n = 64. With the metric int |dtheta|^2 ds the bending eigenvalue is
+ * sigma = P_E,discrete - P, linear in P, so two values bracket the crossing
+ * and linear interpolation finds it; below ~0.83 P_E the lowest is the
+ * twist mode pi^2 G J / (E I), which P does not change. */
+static void test_eig_euler_crossing(void)
+{
+    pr_sim *s = te_make(64, 1, 0, PR_SECTION_CIRCLE, PR_BC_CLAMPED_CLAMPED);
+    double PE, p[2] = {0.97, 1.03}, sg[2], pc, twist;
+    pr_stability st;
+    int i, k, below = -1;
+    if (!s) return;
+    PE = 4 * M_PI * M_PI * (double)s->B[0] / ((double)s->sc.L * (double)s->sc.L);
+    for (k = 0; k < 2; k++) {
+        for (i = 0; i < s->n; i++) s->lam[i] = pr_v3((pr_real)(-p[k] * PE), 0, 0);
+        CHECK(pr_stability_analysis(s, 0, &st, 0) == PR_OK);
+        sg[k] = (double)st.sigma;
+        CHECK(st.unstable_modes == (k == 0 ? 0 : 2)); /* bending about Y and Z: a double eigenvalue */
+    }
+    pc = p[0] + (p[1] - p[0]) * sg[0] / (sg[0] - sg[1]);
+    for (i = 0; i < s->n; i++) s->lam[i] = pr_v3(0, 0, 0);
+    CHECK(pr_stability_analysis(s, 0, &st, 0) == PR_OK);
+    twist = M_PI * M_PI * (double)s->B[2] / (double)s->B[0];
+    for (i = 0; i < s->n; i++) s->lam[i] = pr_v3((pr_real)(-1.01 * pc * PE), 0, 0);
+    CHECK(pr_eigenvalues_below(s, 0, 0, &below) == PR_OK);
+    printf("  sigma L^2/EI = %.6f at P = %.2f P_E, %.6f at %.2f P_E: crossing at P = %.6f P_E (%.2e off); "
+           "unloaded: %.6f (twist pi^2 GJ/EI = %.6f), below 0 at 1.01 P_cross: %d\n",
+           sg[0], p[0], sg[1], p[1], pc, pc - 1, (double)st.sigma, twist, below);
+    CHECK_NEAR(pc, 1, 0.005);
+    CHECK_NEAR((double)st.sigma, twist, 0.005 * twist);
+    CHECK(below == 2);
+    CHECK(st.excluded == 0); /* a straight fiber on the axis: the turn moves nothing */
+    pr_sim_destroy(s);
+}
+
+/* Issue 6: buckled equilibria from the pre-stress are stable: the lowest
+ * eigenvalue is positive, for the seed's twisted Lb 0.9 / phi 60 (round: the
+ * null mode is excluded, and it is a null mode: its Rayleigh quotient is 0
+ * to rounding) and for the untwisted Lb 0.95 of Fig. 5 at t = 0 (likewise),
+ * and for a flat rectangle buckled across its thin side (no null mode); with
+ * the null mode kept (PR_EXCLUDE_NONE) the lowest is that zero. FINDING: the
+ * seed's Fig. 8 rectangle (22 um thick along d1) is pre-stressed toward +Y,
+ * across its THICK side: that equilibrium is a saddle (two negative
+ * eigenvalues, the lowest about -42 at Lb 0.9 / phi 60): it would rather bend the other
+ * way. */
+static void test_eig_buckled_equilibrium_positive(void)
+{
+    static const struct { double Lb, phi; int section; } cs[] = {
+        {0.9, 60, PR_SECTION_CIRCLE}, {0.95, 0, PR_SECTION_CIRCLE}, {0.9, 60, TE_RECT_FLAT}, {0.9, 60, PR_SECTION_RECT}};
+    int c;
+    for (c = 0; c < 4; c++) {
+        pr_sim *s = te_make(32, cs[c].Lb, cs[c].phi, cs[c].section, PR_BC_CLAMPED_CLAMPED);
+        pr_stability st, all;
+        pr_stability_opts none;
+        int round = cs[c].section == PR_SECTION_CIRCLE;
+        if (!s) return;
+        none.exclude = PR_EXCLUDE_NONE; none.multipliers = PR_MULTIPLIERS_STATIC;
+        CHECK(pr_stability_analysis(s, 0, &st, 0) == PR_OK);
+        CHECK(pr_stability_analysis(s, &none, &all, 0) == PR_OK);
+        printf("  Lb %.2f phi %3.0f %s: lowest %.6f, %d unstable (null mode %s, its Rayleigh quotient %.1e); with it kept: %.2e\n",
+               cs[c].Lb, cs[c].phi, round ? "circle" : cs[c].section == TE_RECT_FLAT ? "rect 22 wide x 15 thick" : "rect 15 wide x 22 thick",
+               (double)st.sigma, st.unstable_modes, st.excluded ? "excluded" : "none", (double)st.excluded_sigma, (double)all.sigma);
+        if (cs[c].section == PR_SECTION_RECT) { /* the finding */
+            CHECK(st.sigma < -10);
+            CHECK(st.unstable_modes >= 1);
+            pr_sim_destroy(s);
+            continue;
+        }
+        CHECK(st.sigma > 1);
+        CHECK(st.unstable_modes == 0);
+        CHECK(st.excluded == round);
+        if (round) {
+            CHECK_NEAR((double)st.excluded_sigma, 0, TOL(1e-8, 1e-2));
+            CHECK_NEAR((double)all.sigma, 0, TOL(1e-7, 2e-2));
+        } else {
+            CHECK_REL(all.sigma, st.sigma, TOL(1e-9, 1e-4));
+        }
+        pr_sim_destroy(s);
+    }
+}
+
+/* the lowest eigenvalue along a run: every `every` steps from t = 0 to t_end;
+ * also with the turn about X excluded; and the midpoint's y */
+typedef struct { int count; double t[2000], sig[2000], sig_noturn[2000], y[2000], zrel[2000]; int unstable[2000]; } te_series;
+static void te_run_eig(pr_scene sc, double t_end, int every, te_series *out)
+{
+    pr_sim *s = tp_make(&sc, 1);
+    pr_stability_opts turn;
+    long k, steps = (long)(t_end / (double)sc.dt + 0.5);
+    out->count = 0;
+    if (!s) return;
+    turn.exclude = PR_EXCLUDE_TURN; turn.multipliers = PR_MULTIPLIERS_STATIC;
+    for (k = 0; k <= steps; k++) {
+        if (k % every == 0 && out->count < 2000) {
+            pr_stability a, b;
+            double zmax, ymax;
+            int n = out->count++;
+            CHECK(pr_stability_analysis(s, 0, &a, 0) == PR_OK);
+            CHECK(pr_stability_analysis(s, &turn, &b, 0) == PR_OK);
+            tp_planarity(s, &zmax, &ymax);
+            out->t[n] = (double)pr_time(s); out->sig[n] = (double)a.sigma; out->sig_noturn[n] = (double)b.sigma;
+            out->unstable[n] = a.unstable_modes; out->y[n] = (double)s->x[sc.n / 2].y; out->zrel[n] = zmax / ymax;
+        }
+        if (k < steps && pr_step(s, sc.dt) != PR_OK) { CHECK(0); break; }
+    }
+    pr_sim_destroy(s);
+}
+
+/* Issue 6, seed Figs. 5B, 5D: the planar flapping (Lb 0.95, phi 0, 500 W/m^2,
+ * psi1 0, psi2 90) goes negative during each snap-through while it is planar
+ * (the first 2 s; in float the planarity is lost within the first second, so
+ * only the planar part counts): at every crossing of the midpoint through the
+ * X axis the lowest eigenvalue is negative within 20 ms, and so it is with the
+ * turn about X excluded (the snap is in the plane). FINDING: it is negative
+ * for much longer than the snap, from about 0.1 s before each one, with one
+ * unstable mode (out of the plane) until the second (in the plane) joins near
+ * the snap. */
+static void test_eig_flapping_negative_at_each_snap(void)
+{
+    static te_series S;
+    pr_scene sc = pr_scene_default();
+    int k, snaps = 0, ok = 0, ok_nt = 0, neg = 0, j;
+    double smin = 1e9;
+    sc.Lb = PHOTOROD_R(0.95); sc.phi = 0; sc.intensity = 500; sc.psi1 = 0; sc.psi2 = PHOTOROD_PI / 2;
+    te_run_eig(sc, 2.0, 5, &S);
+    for (k = 1; k < S.count; k++) {
+        if (S.zrel[k] > 0.01) break; /* planar only */
+        if (S.sig[k] < 0) neg++;
+        if (S.sig[k] < smin) smin = S.sig[k];
+        if ((S.y[k] > 0) != (S.y[k - 1] > 0)) {
+            int found = 0, found_nt = 0;
+            snaps++;
+            for (j = 0; j < S.count; j++)
+                if (fabs(S.t[j] - 0.5 * (S.t[k] + S.t[k - 1])) <= 0.02) {
+                    if (S.sig[j] < 0) found = 1;
+                    if (S.sig_noturn[j] < 0) found_nt = 1;
+                }
+            ok += found; ok_nt += found_nt;
+        }
+    }
+    printf("  Fig. 5B: %d snaps while planar (to t = %.2f s), negative at %d (turn excluded: %d); negative at %d of %d "
+           "samples, min %.3f\n", snaps, S.t[k - 1], ok, ok_nt, neg, k, smin);
+    CHECK(snaps >= TOL(7, 2));
+    CHECK(ok == snaps);
+    CHECK(ok_nt == snaps);
+    CHECK(smin < -10);
+}
+
+/* Issue 6, seed Figs. 5C, 5E and Fig. 2: whirling. FINDING (README): the
+ * seed's "positive all along" holds only with the turn about X excluded
+ * (PR_EXCLUDE_TURN): then the lowest eigenvalue stays positive after the
+ * transient (1 s). The full constrained Hessian goes NEGATIVE during part of
+ * every turn, down to about -3 (against -27 in a snap), with one unstable
+ * mode, the turn itself: a whirling fiber is driven along the turn (it is no
+ * equilibrium) and its geodesic Hessian is negative along it, while the
+ * energy along the turn stays convex. The test asserts both. */
+static void test_eig_whirling_positive_without_the_turn(void)
+{
+    static te_series S;
+    int scene, k;
+    for (scene = 0; scene < 2; scene++) {
+        pr_scene sc = pr_scene_default();
+        double mn = 1e9, mn_nt = 1e9;
+        int maxu = 0;
+        if (scene == 0) { sc.Lb = PHOTOROD_R(0.95); sc.phi = 0; sc.intensity = 500; sc.psi1 = PHOTOROD_R(15) * PHOTOROD__DEG; sc.psi2 = PHOTOROD_PI / 2; }
+        te_run_eig(sc, 3.0, 10, &S);
+        for (k = 0; k < S.count; k++) {
+            if (S.t[k] < 1.0) continue;
+            if (S.sig[k] < mn) mn = S.sig[k];
+            if (S.sig_noturn[k] < mn_nt) mn_nt = S.sig_noturn[k];
+            if (S.unstable[k] > maxu) maxu = S.unstable[k];
+        }
+        printf("  %s: after 1 s, lowest eigenvalue min %.3f (unstable modes at most %d); turn excluded: min %.3f\n",
+               scene == 0 ? "Fig. 5C" : "Fig. 2 ", mn, maxu, mn_nt);
+        CHECK(mn_nt > 1);
+        CHECK(mn < 0 && mn > -6);
+        CHECK(maxu == 1);
+    }
+}
+
+/* pr_stability_analysis leaves the simulation as it was: a run with an
+ * analysis every 3 steps retraces one without, bit for bit; errors. */
+static void test_eig_leaves_state_and_errors(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *a, *b, *f;
+    pr_stability st;
+    pr_stability_opts bad;
+    int k, count;
+    pr_real sigma;
+    sc.n = 16;
+    a = tp_make(&sc, 1); b = tp_make(&sc, 1);
+    if (!a || !b) return;
+    for (k = 0; k < 60; k++) {
+        if (k % 3 == 0) CHECK(pr_stability_analysis(b, 0, &st, 0) == PR_OK);
+        CHECK(pr_step(a, sc.dt) == PR_OK);
+        CHECK(pr_step(b, sc.dt) == PR_OK);
+    }
+    CHECK(memcmp(a->state, b->state, a->state_bytes) == 0);
+    CHECK(pr_lowest_eigenvalue(b, &sigma, 0, &k) == PR_OK);
+    CHECK(sigma == st.sigma || k > 0);
+    CHECK(pr_stability_analysis(0, 0, &st, 0) == PR_ERR_ARG);
+    bad.exclude = 3; bad.multipliers = 0;
+    CHECK(pr_stability_analysis(b, &bad, &st, 0) == PR_ERR_ARG);
+    CHECK(pr_eigenvalues_below(b, 0, 0, 0) == PR_ERR_ARG);
+    CHECK(pr_eigenvalues_below(b, 0, (pr_real)(1.0 / 0.0 * 0.0), &count) == PR_ERR_ARG);
+    sc.bc = PR_BC_FREE_FREE; sc.light_model = PR_LIGHT_OFF;
+    f = pr_sim_create(&sc, &k);
+    CHECK(f != 0);
+    if (f) CHECK(pr_stability_analysis(f, 0, &st, 0) == PR_ERR_BC);
+    CHECK(strcmp(pr_error_string(PR_ERR_EIGEN), pr_error_string(PR_ERR_NEWTON)) != 0);
+    pr_sim_destroy(f); pr_sim_destroy(a); pr_sim_destroy(b);
+}
+
+
+/* The Hessian is the second derivative along geodesics: for the returned
+ * mode v (at a generic state, the current multipliers), v^T H v = d^2/dt^2
+ * W(x + t dx, q exp(t dtheta)) with W = U + sum lambda_i . g_i, by central
+ * differences of the energy (double only: 1e-5). And the static multipliers
+ * of an equilibrium are its internal forces. */
+static void test_eig_hessian_is_geodesic_second_derivative(void)
+{
+    pr_sim *s = te_make(12, 0.9, 60, PR_SECTION_CIRCLE, PR_BC_CLAMPED_CLAMPED);
+    pr_stability_opts cur;
+    pr_stability st;
+    pr_real *mode;
+    pr_quat *q0;
+    double W[3], tt = 1e-4, d2, want, worst = 0;
+    int i, k, nx;
+    if (!s) return;
+    /* static multipliers at the equilibrium = its internal forces */
+    {
+        pr__eig_saved sv;
+        pr__eig_opts(s, 0, &sv);
+        pr__trial_from_state(s);
+        pr__eig_static_force(s);
+        pr__eig_restore(s, &sv);
+        for (i = 0; i < s->n; i++) {
+            double e = (double)pr_v3_norm(pr_v3_sub(s->lt[i], s->lam[i])) / (double)pr_v3_norm(s->lam[i]);
+            if (e > worst) worst = e;
+        }
+    }
+    te_scramble(s, 77);
+    cur.exclude = PR_EXCLUDE_NULL; cur.multipliers = PR_MULTIPLIERS_CURRENT;
+    mode = (pr_real *)malloc(sizeof(pr_real) * (size_t)PR_MODE_SIZE(12));
+    q0 = (pr_quat *)malloc(sizeof(pr_quat) * 12);
+    CHECK(pr_stability_analysis(s, &cur, &st, mode) == PR_OK);
+    memcpy(q0, s->q, sizeof(pr_quat) * 12);
+    nx = 3 * (s->n + 1);
+    for (k = -1; k <= 1; k++) {
+        pr_real U;
+        double c = 0;
+        for (i = 0; i < s->n; i++) {
+            pr_vec3 th = pr_v3(mode[nx + 3 * i], mode[nx + 3 * i + 1], mode[nx + 3 * i + 2]);
+            pr_vec3 d3;
+            s->q[i] = pr_q_mul(q0[i], pr_q_exp(pr_v3_scale(th, (pr_real)(0.5 * k * tt))));
+            d3 = pr_q_rotate(s->q[i], pr_v3(0, 0, 1));
+            c -= (double)s->h * (double)pr_v3_dot(s->lam[i], d3); /* the positions enter linearly */
+        }
+        pr_energies(s, &U, 0, 0);
+        W[k + 1] = (double)U + c;
+    }
+    memcpy(s->q, q0, sizeof(pr_quat) * 12);
+    d2 = (W[2] - 2 * W[1] + W[0]) / (tt * tt);
+    want = (double)st.sigma * (double)s->B[0] / (double)s->sc.L; /* (B/L) v^T Hs v, m(v)/L = 1 */
+    printf("  static multipliers at an equilibrium vs its internal forces: %.1e; geodesic d2W/dt2 %.10g, "
+           "(B/L) sigma %.10g (rel %.1e)\n", worst, d2, want, fabs(d2 - want) / fabs(want));
+    CHECK_NEAR(worst, 0, TOL(1e-8, 1e-3));
+    if (!TU_IS_FLOAT) CHECK_NEAR(fabs(d2 - want) / fabs(want), 0, 1e-5);
+    free(mode); free(q0);
+    pr_sim_destroy(s);
+}
+
 typedef struct { const char *name; void (*fn)(void); } tu_test;
 #define T(f) {#f, f}
 static const tu_test tu_tests[] = {
@@ -2661,6 +3227,9 @@ static const tu_test tu_tests[] = {
     T(test_prop_rigid_translation_drag), T(test_prop_whirling_fiber_pushes_along_x), T(test_prop_planar_spikes_one_sign),
     T(test_prop_thrust_grows_with_intensity_and_frequency),
     T(test_api_scene_set), T(test_api_sim_init_in_caller_memory), T(test_rod_moving_clamp_translates_rigidly),
+    T(test_eig_matches_dense), T(test_eig_euler_crossing), T(test_eig_buckled_equilibrium_positive),
+    T(test_eig_flapping_negative_at_each_snap), T(test_eig_whirling_positive_without_the_turn),
+    T(test_eig_hessian_is_geodesic_second_derivative), T(test_eig_leaves_state_and_errors),
 };
 
 int main(int argc, char **argv)
