@@ -86,13 +86,13 @@ EX_FN void ex_eig_put(const ex_eig *e)
 }
 
 /* eig.svg: both eigenvalues against t, the zero line and the end of the transient */
-EX_FN void ex_eig_plot(const char *dir, const ex_eig *e, const char *caption)
+EX_FN void ex_eig_plot_named(const char *dir, const char *name, const ex_eig *e, const char *caption)
 {
     FILE *svg;
     ex_plot p;
     pr_real zt[2], zy[2] = {0, 0}, mt[2], my[2];
     if (e->count < 2) return;
-    svg = ex_svg_open(dir, "eig.svg", 860, 400);
+    svg = ex_svg_open(dir, name, 860, 400);
     ex_plot_init(&p, "lowest eigenvalue of the constrained stiffness (seed Fig. 5D, 5E)", "t [s]",
                  "sigma L^2 / (E I)");
     ex_plot_range(&p, e->count, e->t, e->sig, 1);
@@ -109,6 +109,11 @@ EX_FN void ex_eig_plot(const char *dir, const ex_eig *e, const char *caption)
     ex_plot_end(&p);
     ex_svg_text(svg, 62, 385, caption);
     ex_svg_close(svg);
+}
+
+EX_FN void ex_eig_plot(const char *dir, const ex_eig *e, const char *caption)
+{
+    ex_eig_plot_named(dir, "eig.svg", e, caption);
 }
 
 EX_FN void ex_eig_free(ex_eig *e) { free(e->t); free(e->sig); free(e->sig_nt); }

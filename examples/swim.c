@@ -73,6 +73,7 @@
  *   force_NAME.svg   Fx, Fy, Fz against time (Fig. 6 A, C)
  *   trail_NAME.svg   the bead's trail in the XY, XZ and YZ projections (Fig. 6 B, D) */
 #include "common.h"
+#include "stability.h"
 
 #define MAX_SERIES_ROWS 20000 /* series kept (and written) every k-th step so they stay below this */
 #define MAX_SNAPS 4096        /* snap-throughs remembered in the planar part */
@@ -80,6 +81,7 @@
 /* ---- the keys of one swimmer: "planar_motion", or "motion" when it runs alone ---- */
 
 static const char *key_prefix = ""; /* "planar_", "spatial_" or "" */
+static int eig_every = 0;           /* [steps] --eig_every: lowest eigenvalue every this many steps */
 
 static const char *key(const char *name)
 {
@@ -287,7 +289,9 @@ static void swim(const pr_scene *scene, const char *name, double phi, double t_t
     s.planar_lost = -1;
     char file[64];
     snprintf(file, sizeof file, "series_%s.csv", name);
-    FILE *csv = out ? ex_open(out, file, "t,Fx,Fy,Fz,bead_x,bead_y,bead_z,mid_x,mid_y,mid_z") : NULL;
+    FILE *csv = out ? ex_open(out, file, "t,Fx,Fy,Fz,bead_x,bead_y,bead_z,mid_x,mid_y,mid_z" EX_EIG_CSV_HEADER) : NULL;
+    ex_eig eig; /* the lowest eigenvalue every eig_every steps (stability.h) */
+    ex_eig_init(&eig, eig_every, t_transient, nsteps);
 
     /* after the transient: the range of each F component, the integral of F (a fallback mean) */
     double Fmin[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, Fmax[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
@@ -309,6 +313,7 @@ static void swim(const pr_scene *scene, const char *name, double phi, double t_t
         double I_prev[3];
         F_prev = F; t_prev = t;
         if (step > 0) ex_check(sim, pr_step(sim, sc.dt), "pr_step");
+        ex_eig_step(&eig, sim, step);
         t = (double)pr_time(sim);
         ex_check(sim, pr_propulsive_force(sim, &F), "pr_propulsive_force");
         ex_check(sim, pr_bead(sim, &bead, NULL), "pr_bead");
@@ -350,10 +355,13 @@ static void swim(const pr_scene *scene, const char *name, double phi, double t_t
             mid_y_prev = y;
         }
         if (step % row_every == 0 || step == nsteps) { /* a row of the series */
-            if (csv)
-                fprintf(csv, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", t, (double)F.x, (double)F.y,
+            if (csv) {
+                fprintf(csv, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", t, (double)F.x, (double)F.y,
                         (double)F.z, (double)bead.x, (double)bead.y, (double)bead.z, (double)xyz[3 * mid],
                         (double)xyz[3 * mid + 1], (double)xyz[3 * mid + 2]);
+                ex_eig_csv(csv, &eig, step);
+                fputc('\n', csv);
+            }
             if (s.rows < rows_max) {
                 s.t[s.rows] = (pr_real)t;
                 for (c = 0; c < 3; c++) s.F[c][s.rows] = (pr_real)(1e9 * comp(F, c));
@@ -436,6 +444,18 @@ static void swim(const pr_scene *scene, const char *name, double phi, double t_t
         ex_put_int("planar_flap_spikes_sign", Fx_max >= Fx_min ? spikes_sign : 0);
         ex_put_real("planar_flap_opposite_fraction", Fx_max >= Fx_min ? opposite : 0);
     }
+    if (eig_every > 0) { /* sigma L^2 / (E I), minima after the transient */
+        put_int("eig_evaluations", eig.count);
+        put_real("min_lowest_eigenvalue", eig.min);
+        put_real("min_lowest_eigenvalue_noturn", eig.min_nt);
+        put_int("max_unstable_modes", eig.unstable_max);
+        if (out) {
+            char ename[64];
+            snprintf(ename, sizeof ename, "eig_%s.svg", name);
+            ex_eig_plot_named(out, ename, &eig, name);
+        }
+    }
+    ex_eig_free(&eig);
     put_int("steps", nsteps);
     put_int("newton_iters", st.total_newton);
 
@@ -491,6 +511,7 @@ int main(int argc, char **argv)
         {"out", EX_OPT_STR, &out, "DIR  write CSV and SVG files into DIR", 0, 0},
         {"swimmer", EX_OPT_STR, &which, "planar|spatial  run only this one (both; --phi overrides its twist)", 0, 0},
         {"t_transient", EX_OPT_REAL, &t_transient, "SECONDS  measure the motion after this time (2)", 0, 1e6},
+        {"eig_every", EX_OPT_INT, &eig_every, "K  lowest eigenvalue of the stiffness every K steps, 0 = off (0)", 0, 1e9},
         {NULL, 0, NULL, NULL, 0, 0}};
     int i, phi_given = 0;
     for (i = 1; i < argc; i++) if (strcmp(argv[i], "--phi") == 0) phi_given = 1;
