@@ -20,7 +20,7 @@ TESTS    := $(BUILD)/test_photorod $(BUILD)/test_photorod_float $(BUILD)/test_ph
 HDR      := photorod.h
 EXHDR    := $(wildcard examples/*.h)
 
-.PHONY: all test test-run check-header bench clean
+.PHONY: all test check-header bench bench-converge clean
 all: $(TESTS) $(EXAMPLES) $(BENCHES)
 
 $(BUILD):
@@ -57,8 +57,14 @@ test: check-header $(TESTS)
 	./$(BUILD)/test_photorod_float
 	./$(BUILD)/test_photorod_asan
 
+# the benchmarks behind bench/RESULTS.md (about 10 minutes on 2 cores; bench_converge,
+# the n x dt frequency table, takes 3 more: make bench-converge)
+BENCH_RUN := bench_band bench_band_float bench_step bench_step_float bench_eig bench_eig_float \
+             bench_switches bench_switches_float bench_workprec bench_workprec_float
 bench: $(BENCHES)
-	@for b in $(BENCHES); do echo "== $$b"; ./$$b || exit 1; done
+	@for b in $(BENCH_RUN); do echo "== $$b"; ./$(BUILD)/$$b || exit 1; done
+bench-converge: $(BUILD)/bench_converge
+	./$(BUILD)/bench_converge
 
 clean:
 	rm -rf $(BUILD)

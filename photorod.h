@@ -440,6 +440,9 @@ typedef struct pr_scene {
     int quad_skin;          /* 6 */
     int quad_core;          /* 6 */
     int quad_theta;         /* 16 */
+    /* memory for the stability analysis (pr_stability_analysis): 16 (9n + 3)
+     * reals more; a scene that does not ask for it does not pay for it */
+    int stability;          /* 0 (off) or 1 */
 } pr_scene;
 
 PHOTOROD_DEF pr_scene pr_scene_default(void);
@@ -1715,6 +1718,7 @@ PHOTOROD_DEF pr_scene pr_scene_default(void)
     s.quad_skin = 6;
     s.quad_core = 6;
     s.quad_theta = 16;
+    s.stability = 0;
     return s;
 }
 
@@ -1774,6 +1778,7 @@ static const pr__key pr__keys[] = {
     {"quad_skin", PR__K_INT, PHOTOROD__OFF(quad_skin), 1, 32, 0, 0},
     {"quad_core", PR__K_INT, PHOTOROD__OFF(quad_core), 1, 32, 0, 0},
     {"quad_theta", PR__K_INT, PHOTOROD__OFF(quad_theta), 4, 4096, 0, 0},
+    {"stability", PR__K_INT, PHOTOROD__OFF(stability), 0, 1, 0, 0},
 };
 #define PHOTOROD__NKEYS ((int)(sizeof pr__keys / sizeof pr__keys[0]))
 
@@ -1784,7 +1789,7 @@ PHOTOROD_DEF const char *const *pr_scene_keys(void)
         "intensity", "psi1", "psi2", "alpha", "tau", "lambda", "depth", "mu", "bead_drag", "bead_radius",
         "bc", "dt", "t_end", "stepper", "rho_inf", "inertia", "light_model", "kinetics",
         "newton_max", "newton_tol", "substep_max", "light_t_on", "light_duration", "light_ramp",
-        "pulse_period", "pulse_duty", "spot_center", "spot_width", "quad_skin", "quad_core", "quad_theta", 0};
+        "pulse_period", "pulse_duty", "spot_center", "spot_width", "quad_skin", "quad_core", "quad_theta", "stability", 0};
     return names;
 }
 
@@ -2005,7 +2010,7 @@ static size_t pr__take(size_t *at, size_t bytes)
 
 static int pr__band_width(void) { return 11; }
 
-static pr__layout pr__layout_for(int n, int npts)
+static pr__layout pr__layout_for(int n, int npts, int stability)
 {
     pr__layout L;
     size_t at = PHOTOROD__ALIGN(sizeof(pr_sim)), s0;
@@ -2048,8 +2053,8 @@ static pr__layout pr__layout_for(int n, int npts)
     L.r = pr__take(&at, N * sizeof(pr_real));
     L.ab = pr__take(&at, N * ldab * sizeof(pr_real));
     L.ipiv = pr__take(&at, N * sizeof(int));
-    L.ek = pr__take(&at, N * (size_t)(kl + 1) * sizeof(pr_real));
-    L.ew = pr__take(&at, 4 * N * sizeof(pr_real));
+    L.ek = pr__take(&at, stability ? N * (size_t)(kl + 1) * sizeof(pr_real) : 0);
+    L.ew = pr__take(&at, stability ? 4 * N * sizeof(pr_real) : 0);
     L.total = at;
     return L;
 }
@@ -2084,7 +2089,7 @@ static int pr__cis_count(const pr_scene *sc)
 PHOTOROD_DEF size_t pr_sim_size(const pr_scene *sc)
 {
     if (!sc || pr_scene_check(sc, 0) != PR_OK) return 0;
-    return pr__layout_for(sc->n, pr__cis_count(sc)).total + 16; /* + 16: room to align the block */
+    return pr__layout_for(sc->n, pr__cis_count(sc), sc->stability).total + 16; /* + 16: room to align the block */
 }
 
 /* section properties and the derived constants of PHYSICS.md sections 3, 6 */
@@ -2166,7 +2171,7 @@ PHOTOROD_DEF pr_sim *pr_sim_init(void *mem, size_t bytes, const pr_scene *sc, in
     if (bytes < pr_sim_size(sc)) { *err = PR_ERR_MEMORY; return 0; }
     base = (unsigned char *)mem;
     base += (16u - ((size_t)base & 15u)) & 15u;
-    L = pr__layout_for(sc->n, pr__cis_count(sc));
+    L = pr__layout_for(sc->n, pr__cis_count(sc), sc->stability);
     memset(base, 0, L.total);
     s = (pr_sim *)(void *)base;
     s->sc = *sc;
@@ -2883,15 +2888,21 @@ static void pr__project_out_null_mode(pr_sim *s)
         for (k = 0; k < s->N; k++) s->r[k] -= ur / uu * u[k];
 }
 
+/* Newton's iteration. In dynamic steps, once a step has shrunk below 1e-2
+ * (scaled), the next iterations keep the factorised Jacobian and only
+ * re-evaluate the residual (a chord iteration): linear convergence, but at
+ * the cost of an assembly and a solve; a chord step that does not at least
+ * halve the last one refactorises. Static solves always refactorise. */
 static int pr__newton(pr_sim *s, const pr__coef *c, int *iters)
 {
-    int it, rc;
-    pr_real step, last = PHOTOROD_R(0);
+    int it, rc, have_lu = 0, chord;
+    pr_real step = PHOTOROD_R(1), last = PHOTOROD_R(0), last_step = PHOTOROD_R(1);
     *iters = 0;
     for (it = 0; it < s->sc.newton_max; it++) {
         pr_real rmax[3], worst = PHOTOROD_R(0);
         int k, noise;
-        pr__assemble(s, c, 1);
+        chord = c->dynamic && have_lu && last_step < PHOTOROD_R(1e-2);
+        pr__assemble(s, c, !chord);
         rmax[0] = rmax[1] = rmax[2] = PHOTOROD_R(0);
         for (k = 0; k < s->N; k++) {
             pr_real a = PHOTOROD_FABS(s->r[k]);
@@ -2915,9 +2926,12 @@ static int pr__newton(pr_sim *s, const pr__coef *c, int *iters)
         /* threshold 0: the scaled system has legitimately tiny pivots (the
          * tension behind a large inertia block); a truly singular one shows
          * up as a step Newton cannot use */
-        rc = pr_band_factor_tol(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, PHOTOROD_R(0));
         *iters = it + 1;
-        if (rc != PR_OK) return rc;
+        if (!chord) {
+            rc = pr_band_factor_tol(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, PHOTOROD_R(0));
+            if (rc != PR_OK) return rc;
+            have_lu = 1;
+        }
         rc = pr_band_solve(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, s->r, s->N, 1);
         if (rc != PR_OK) return rc;
         if (!c->dynamic && s->F_imp == PHOTOROD_R(0)) pr__project_out_null_mode(s);
@@ -2925,6 +2939,9 @@ static int pr__newton(pr_sim *s, const pr__coef *c, int *iters)
         PHOTOROD_TRACE_NEWTON(-1, step, PHOTOROD_R(0), s->tol);
         if (rc < 0) return rc;
         if (rc == PR_OK && step < s->tol) return PR_OK;
+        /* a chord step that did not halve the last: refactorise next time */
+        if (chord && step > PHOTOROD_R(0.5) * last_step) have_lu = 0;
+        last_step = rc == PR_OK ? step : PHOTOROD_R(1);
     }
     return PR_ERR_NEWTON;
 }
@@ -3004,6 +3021,20 @@ static int pr__state_finite(const pr_sim *s)
 }
 
 /* one step from the committed state, clamps at fraction f1 of the pr_step */
+/* Newton's starting point: the state carried on at its velocities,
+ * x + dt v and q exp(dt w / 2) (clamped nodes at their clamps). It is one
+ * Newton iteration closer than the old state when the motion is smooth, and
+ * harmless when it is not (Newton corrects the constraints it breaks). */
+static void pr__predict_motion(pr_sim *s, pr_real dt)
+{
+    int i;
+    if (!s->hd->have_prev) return;
+    for (i = 0; i <= s->n; i++) s->xt[i] = pr_v3_add(s->x[i], pr_v3_scale(s->v[i], dt));
+    if (s->clamped[0]) s->xt[0] = s->xcu[0];
+    if (s->clamped[1]) s->xt[s->n] = s->xcu[1];
+    for (i = 0; i < s->n; i++) s->qt[i] = pr_q_update(s->q[i], pr_v3_scale(s->w[i], dt));
+}
+
 static int pr__try_step(pr_sim *s, pr_real dt, pr_real f1)
 {
     pr__coef c = pr__coef_dynamic(s, dt);
@@ -3012,6 +3043,7 @@ static int pr__try_step(pr_sim *s, pr_real dt, pr_real f1)
     pr__photo_predict(s, dt);
     s->k0 = s->kt;
     pr__trial_from_state(s);
+    pr__predict_motion(s, dt);
     rc = pr__newton(s, &c, &it);
     s->st.newton_iters += it;
     s->st.total_newton += it;
@@ -4106,6 +4138,8 @@ PHOTOROD_DEF int pr_stability_analysis(pr_sim *s, const pr_stability_opts *opts,
     if (!res) res = &local;
     memset(res, 0, sizeof *res);
     if (!s) return PR_ERR_ARG;
+    if (!s->sc.stability)
+        return pr__fail(s, PR_ERR_SCENE, "pr_stability_analysis: the scene was made with stability = 0");
     if (s->sc.bc == PR_BC_FREE_FREE)
         return pr__fail(s, PR_ERR_BC, "pr_stability_analysis: a free-free rod has rigid translations");
     if (pr__eig_opts(s, opts, &saved) != PR_OK) return pr__fail(s, PR_ERR_ARG, "pr_stability_analysis: opts");
@@ -4131,6 +4165,8 @@ PHOTOROD_DEF int pr_eigenvalues_below(pr_sim *s, const pr_stability_opts *opts, 
     int rc, nc = 0, c = 0;
     if (count) *count = 0;
     if (!s || !count || !pr__finite(sigma_below)) return PR_ERR_ARG;
+    if (!s->sc.stability)
+        return pr__fail(s, PR_ERR_SCENE, "pr_eigenvalues_below: the scene was made with stability = 0");
     if (s->sc.bc == PR_BC_FREE_FREE)
         return pr__fail(s, PR_ERR_BC, "pr_eigenvalues_below: a free-free rod has rigid translations");
     if (pr__eig_opts(s, opts, &saved) != PR_OK) return pr__fail(s, PR_ERR_ARG, "pr_eigenvalues_below: opts");

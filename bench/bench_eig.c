@@ -50,7 +50,7 @@ int main(void)
         pr_sim *s;
         pr_stability st;
         int err, j, state;
-        sc.n = ns[k];
+        sc.n = ns[k]; sc.stability = 1;
         s = pr_sim_create(&sc, &err);
         if (!s || pr_prestress(s) != PR_OK) { printf("n %d: setup failed\n", ns[k]); return 3; }
         for (state = 0; state < 2; state++) {

@@ -7,7 +7,7 @@
  *   err_mid largest distance of the midpoint from the reference's over the
  *           first 0.6 s (the first cycle), relative to the reference radius
  *   err_Fx  relative error of the mean propulsive force Fx (whole periods)
- * Writes build/workprec_<precision>.csv and build/workprec_<precision>.svg
+ * Writes bench/workprec_<precision>.csv and bench/workprec_<precision>.svg
  * (log-log error against time, one line per stepper x n x model, points along
  * dt), and prints a table plus the cheapest setting for 10%, 1%, 0.1%. */
 #define _POSIX_C_SOURCE 200809L
@@ -163,7 +163,7 @@ int main(void)
         }
     }
     /* CSV */
-    sprintf(path, "build/workprec_%s.csv", prec);
+    sprintf(path, "bench/workprec_%s.csv", prec);
     csv = fopen(path, "w");
     if (csv) {
         fprintf(csv, "precision,stepper,model,n,dt,wall_s,newton_per_step,err_f,err_mid,err_Fx,whirling\n");
@@ -173,7 +173,7 @@ int main(void)
         fclose(csv);
     }
     /* SVG: log10(max error) against log10(wall), a polyline per stepper x model x n */
-    sprintf(path, "build/workprec_%s.svg", prec);
+    sprintf(path, "bench/workprec_%s.svg", prec);
     svg = fopen(path, "w");
     if (svg) {
         static const char *colors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",

@@ -268,6 +268,7 @@ static void swim(const pr_scene *scene, const char *name, double phi, double t_t
 
     /* ---- pre-stress: buckle to Lb, twist by phi, clamp ---- */
     int err, c;
+    if (eig_every > 0) sc.stability = 1; /* the analysis' memory, only when asked for */
     pr_sim *sim = pr_sim_create(&sc, &err);
     ex_check(sim, err, "pr_sim_create");
     ex_check(sim, pr_prestress(sim), "pr_prestress");

@@ -2841,6 +2841,7 @@ static pr_sim *te_make(int n, double Lb, double phi_deg, int section, int bc)
     pr_sim *s;
     int err = 0;
     sc.n = n; sc.Lb = (pr_real)Lb; sc.phi = (pr_real)(phi_deg * M_PI / 180); sc.light_model = PR_LIGHT_OFF;
+    sc.stability = 1;
     sc.section = section == TE_RECT_FLAT ? PR_SECTION_RECT : section; sc.bc = bc;
     if (section == PR_SECTION_RECT) { sc.width = PHOTOROD_R(15e-6); sc.thickness = PHOTOROD_R(22e-6); }
     if (section == TE_RECT_FLAT) { sc.width = PHOTOROD_R(22e-6); sc.thickness = PHOTOROD_R(15e-6); }
@@ -3015,9 +3016,11 @@ static void test_eig_buckled_equilibrium_positive(void)
 typedef struct { int count; double t[2000], sig[2000], sig_noturn[2000], y[2000], zrel[2000]; int unstable[2000]; } te_series;
 static void te_run_eig(pr_scene sc, double t_end, int every, te_series *out)
 {
-    pr_sim *s = tp_make(&sc, 1);
+    pr_sim *s;
     pr_stability_opts turn;
     long k, steps = (long)(t_end / (double)sc.dt + 0.5);
+    sc.stability = 1; /* the scene asks for the analysis' memory */
+    s = tp_make(&sc, 1);
     out->count = 0;
     if (!s) return;
     turn.exclude = PR_EXCLUDE_TURN; turn.multipliers = PR_MULTIPLIERS_STATIC;
@@ -3119,7 +3122,7 @@ static void test_eig_leaves_state_and_errors(void)
     pr_stability_opts bad;
     int k, count;
     pr_real sigma;
-    sc.n = 16;
+    sc.n = 16; sc.stability = 1;
     a = tp_make(&sc, 1); b = tp_make(&sc, 1);
     if (!a || !b) return;
     for (k = 0; k < 60; k++) {
@@ -3202,6 +3205,200 @@ static void test_eig_hessian_is_geodesic_second_derivative(void)
     pr_sim_destroy(s);
 }
 
+/* ---- stability at the extremes and bad input (issue 8) --------------------- */
+
+/* every value of the state finite, constraints held to a precision-scaled
+ * bound relative to h */
+static int tx_state_ok(const pr_sim *s, double ctol)
+{
+    int i;
+    if (!pr__state_finite(s)) return 0;
+    for (i = 0; i < s->n; i++) {
+        pr_vec3 g = pr_v3_sub(pr_v3_sub(s->x[i + 1], s->x[i]), pr_v3_scale(pr_q_rotate(s->q[i], pr_v3(0, 0, 1)), s->h));
+        if (!((double)pr_v3_norm(g) <= ctol * (double)s->h)) return 0;
+    }
+    return 1;
+}
+
+/* One extreme scene: create, pre-stress (when clamped-clamped), take `steps`
+ * steps of dt. Every call either succeeds with a finite state whose
+ * constraints hold, or fails with a documented code and the state exactly
+ * as before the call. Returns the number of calls that failed cleanly. */
+static int tx_extreme(const char *what, pr_scene sc, int steps, pr_real dt)
+{
+    pr_sim *s;
+    int err = 0, k, rc, clean_fail = 0;
+    unsigned char *copy;
+    double ctol = TOL(1e-8, 1e-3);
+    s = pr_sim_create(&sc, &err);
+    if (!s) {
+        printf("  extreme %-28s create: %s\n", what, pr_error_string(err));
+        CHECK(err == PR_ERR_SCENE || err == PR_ERR_MEMORY);
+        return 1;
+    }
+    copy = (unsigned char *)malloc(s->state_bytes);
+    if (sc.bc == PR_BC_CLAMPED_CLAMPED) {
+        rc = pr_prestress(s);
+        if (rc != PR_OK) {
+            /* documented: PR_ERR_NEWTON / PR_ERR_SINGULAR / PR_ERR_NONFINITE, sim left straight */
+            CHECK(rc == PR_ERR_NEWTON || rc == PR_ERR_SINGULAR || rc == PR_ERR_NONFINITE);
+            clean_fail++;
+        }
+        CHECK(tx_state_ok(s, ctol));
+    }
+    for (k = 0; k < steps; k++) {
+        memcpy(copy, s->state, s->state_bytes);
+        rc = pr_step(s, dt);
+        if (rc != PR_OK) {
+            CHECK(rc == PR_ERR_NEWTON || rc == PR_ERR_SINGULAR || rc == PR_ERR_NONFINITE);
+            CHECK(memcmp(copy, s->state, s->state_bytes) == 0);
+            clean_fail++;
+            break;
+        }
+        if (!tx_state_ok(s, ctol)) { CHECK(tx_state_ok(s, ctol)); break; }
+    }
+    printf("  extreme %-28s %s (t = %.3g s)\n", what, clean_fail ? "failed cleanly with an error code" : "ran", (double)pr_time(s));
+    free(copy);
+    pr_sim_destroy(s);
+    return clean_fail;
+}
+
+/* The ranges of the issue, one at a time from the Fig. 2 scene: dt 1e-6 s to
+ * tau; n 2 to 2000; intensity 0 to 1e5 W/m^2; mu 0 to 10 Pa s; Lb 0.5 to
+ * 0.9999; phi 0 to 1440 deg; E 1e5 to 1e11 Pa; D/L 1e-4 to 0.1. */
+static void test_extremes_finite_or_clean_error(void)
+{
+    pr_scene base = pr_scene_default(), sc;
+    int fails = 0;
+    sc = base; fails += tx_extreme("dt = 1e-6 s", sc, 20, PHOTOROD_R(1e-6));
+    sc = base; fails += tx_extreme("dt = tau", sc, 10, sc.tau);
+    sc = base; sc.n = 2; fails += tx_extreme("n = 2", sc, 20, sc.dt);
+    sc = base; sc.n = 2000; fails += tx_extreme("n = 2000", sc, 2, sc.dt);
+    sc = base; sc.intensity = 0; fails += tx_extreme("intensity 0", sc, 20, sc.dt);
+    sc = base; sc.intensity = PHOTOROD_R(1e5); fails += tx_extreme("intensity 1e5", sc, 50, sc.dt);
+    sc = base; sc.mu = 0; fails += tx_extreme("mu 0 (vacuum)", sc, 50, sc.dt);
+    sc = base; sc.mu = 10; fails += tx_extreme("mu 10 Pa s", sc, 50, sc.dt);
+    sc = base; sc.Lb = PHOTOROD_R(0.5); fails += tx_extreme("Lb 0.5", sc, 20, sc.dt);
+    sc = base; sc.Lb = PHOTOROD_R(0.9999); fails += tx_extreme("Lb 0.9999", sc, 20, sc.dt);
+    sc = base; sc.phi = 0; fails += tx_extreme("phi 0", sc, 20, sc.dt);
+    sc = base; sc.phi = PHOTOROD_R(1440) * PHOTOROD__DEG; fails += tx_extreme("phi 1440 deg", sc, 20, sc.dt);
+    sc = base; sc.E = PHOTOROD_R(1e5); fails += tx_extreme("E 1e5 Pa", sc, 20, sc.dt);
+    sc = base; sc.E = PHOTOROD_R(1e11); fails += tx_extreme("E 1e11 Pa", sc, 20, sc.dt);
+    sc = base; sc.D = sc.L * PHOTOROD_R(1e-4); fails += tx_extreme("D/L 1e-4", sc, 20, sc.dt);
+    sc = base; sc.D = sc.L * PHOTOROD_R(0.1); fails += tx_extreme("D/L 0.1", sc, 20, sc.dt);
+    sc = base; sc.bc = PR_BC_FREE_FREE; sc.mu = 0; sc.inertia = PR_INERTIA_NONE;
+    fails += tx_extreme("free-free, no drag, no inertia", sc, 5, sc.dt);
+    printf("  %d of 17 extreme runs ended in a clean error\n", fails);
+}
+
+/* A fuzz-style test: random keys and values into pr_scene_set, random dt
+ * into pr_step. Nothing may crash (the sanitizer build watches), every call
+ * returns a code, and a failed call changes nothing. */
+static void test_extremes_fuzz_scene_and_dt(void)
+{
+    static const char *vals[] = {"", "-", "1e", "nan", "inf", "-inf", "0", "-1", "1e-300", "1e300", "2", "0.5", "180",
+                                 "1e5", "abc", "12abc", " 3 ", "+4", "0x10", "1.5e-3", "clamped-clamped", "square", "full",
+                                 "9999999999", "-0", "1e-7", "0.9999", "32", "1440"};
+    const char *const *keys = pr_scene_keys();
+    unsigned long long seed = 12345;
+    int nk = 0, k, bad = 0;
+    pr_scene sc = pr_scene_default();
+    while (keys[nk]) nk++;
+    for (k = 0; k < 4000; k++) {
+        pr_scene before = sc;
+        int rc;
+        const char *key, *val;
+        seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+        key = (seed >> 33) % 10 == 0 ? "bogus_key" : keys[(seed >> 20) % (unsigned)nk];
+        val = vals[(seed >> 40) % (sizeof vals / sizeof vals[0])];
+        rc = pr_scene_set(&sc, key, val);
+        CHECK(rc == PR_OK || rc == PR_ERR_KEY || rc == PR_ERR_VALUE);
+        if (rc != PR_OK) { CHECK(memcmp(&before, &sc, sizeof sc) == 0); bad++; }
+        CHECK(pr_scene_check(&sc, 0) == PR_OK || pr_scene_check(&sc, 0) == PR_ERR_SCENE);
+    }
+    printf("  fuzz: 4000 pr_scene_set calls, %d refused\n", bad);
+    {   /* random dt into a small sim */
+        pr_scene s2 = pr_scene_default();
+        pr_sim *s;
+        int err;
+        unsigned char *copy;
+        s2.n = 8;
+        s = pr_sim_create(&s2, &err);
+        if (!s) { CHECK(0); return; }
+        CHECK(pr_prestress(s) == PR_OK);
+        copy = (unsigned char *)malloc(s->state_bytes);
+        for (k = 0; k < 60; k++) {
+            double e;
+            pr_real dt;
+            int rc;
+            seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+            e = -9 + 10 * (double)(seed >> 11) / 9007199254740992.0; /* 1e-9 .. 10 s */
+            dt = (pr_real)pow(10.0, e);
+            if (k % 7 == 3) dt = -dt;
+            if (k % 11 == 5) dt = (pr_real)(0.0 * (1.0 / 0.0)); /* NaN */
+            memcpy(copy, s->state, s->state_bytes);
+            rc = pr_step(s, dt);
+            CHECK(rc == PR_OK || rc == PR_ERR_DT || rc == PR_ERR_NEWTON || rc == PR_ERR_SINGULAR || rc == PR_ERR_NONFINITE);
+            if (rc != PR_OK) CHECK(memcmp(copy, s->state, s->state_bytes) == 0);
+            else CHECK(pr__state_finite(s));
+        }
+        free(copy);
+        pr_sim_destroy(s);
+    }
+}
+
+/* Bad values set directly in the struct (not through text): each named by
+ * pr_scene_check, refused by pr_sim_size / pr_sim_init / pr_sim_create. */
+static void test_extremes_bad_struct_fields(void)
+{
+    struct { const char *field; int which; } cases[] = {{"L", 0}, {"D", 1}, {"Lb", 2}, {"Lb", 3}, {"n", 4}, {"E", 5},
+                                                        {"tau", 6}, {"dt", 7}, {"mu", 8}, {"phi", 9}};
+    int k;
+    for (k = 0; k < (int)(sizeof cases / sizeof cases[0]); k++) {
+        pr_scene sc = pr_scene_default();
+        const char *field = 0;
+        int err = 0;
+        pr_real nan_ = (pr_real)(0.0 * (1.0 / 0.0));
+        switch (cases[k].which) {
+        case 0: sc.L = -1; break;
+        case 1: sc.D = 0; break;
+        case 2: sc.Lb = PHOTOROD_R(1.5); break;
+        case 3: sc.Lb = nan_; break;
+        case 4: sc.n = 1; break;
+        case 5: sc.E = (pr_real)(1.0 / 0.0); break;
+        case 6: sc.tau = 0; break;
+        case 7: sc.dt = -1; break;
+        case 8: sc.mu = -1; break;
+        case 9: sc.phi = nan_; break;
+        }
+        CHECK(pr_scene_check(&sc, &field) == PR_ERR_SCENE);
+        CHECK(field && strcmp(field, cases[k].field) == 0);
+        CHECK(pr_sim_size(&sc) == 0);
+        CHECK(pr_sim_create(&sc, &err) == 0 && err == PR_ERR_SCENE);
+    }
+}
+
+/* Model only what the scene requires: in water the Fig. 2 fiber is
+ * overdamped (drag relaxes the first mode in ~17 ms, inertia in ~0.1 ms; the
+ * whirl period is 0.57 s), so leaving out rotational inertia, or all inertia,
+ * must not change the whirl (the costs are in bench/RESULTS.md). */
+static void test_model_switches_agree_in_their_regime(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_motion_result full, trans, none;
+    sc.t_end = 6;
+    full = tp_run(sc, 2.0);
+    sc.inertia = PR_INERTIA_TRANSLATIONAL;
+    trans = tp_run(sc, 2.0);
+    sc.inertia = PR_INERTIA_NONE;
+    none = tp_run(sc, 2.0);
+    printf("  Fig. 2 whirl: f = %.6f Hz (full inertia), %.6f (no rotational inertia), %.6f (overdamped)\n",
+           (double)full.frequency, (double)trans.frequency, (double)none.frequency);
+    CHECK(full.motion == PR_MOTION_WHIRLING && trans.motion == PR_MOTION_WHIRLING && none.motion == PR_MOTION_WHIRLING);
+    CHECK_REL(trans.frequency, full.frequency, 1e-4);
+    CHECK_REL(none.frequency, full.frequency, 1e-3);
+}
+
 typedef struct { const char *name; void (*fn)(void); } tu_test;
 #define T(f) {#f, f}
 static const tu_test tu_tests[] = {
@@ -3226,6 +3423,8 @@ static const tu_test tu_tests[] = {
     T(test_photo_splitting_order),
     T(test_prop_rigid_translation_drag), T(test_prop_whirling_fiber_pushes_along_x), T(test_prop_planar_spikes_one_sign),
     T(test_prop_thrust_grows_with_intensity_and_frequency),
+    T(test_extremes_finite_or_clean_error), T(test_extremes_fuzz_scene_and_dt), T(test_extremes_bad_struct_fields),
+    T(test_model_switches_agree_in_their_regime),
     T(test_api_scene_set), T(test_api_sim_init_in_caller_memory), T(test_rod_moving_clamp_translates_rigidly),
     T(test_eig_matches_dense), T(test_eig_euler_crossing), T(test_eig_buckled_equilibrium_positive),
     T(test_eig_flapping_negative_at_each_snap), T(test_eig_whirling_positive_without_the_turn),
