@@ -3378,6 +3378,55 @@ static void test_extremes_bad_struct_fields(void)
     }
 }
 
+/* The other switches in their regime: drag off is the limit mu -> 0 (a
+ * cantilever ringing in vacuum against one in a fluid 1e-9 as viscous as
+ * water: the same frequency), and light off is intensity 0 (the same state,
+ * bit for bit). */
+static void test_model_drag_off_and_light_off_in_their_regime(void)
+{
+    pr_scene a = pr_scene_default(), b;
+    pr_sim *s1, *s2;
+    double f0, f1;
+    int k;
+    f0 = tr_cantilever_frequency(1, 0.01, 16, PR_STEPPER_BDF2);
+    {   /* the same with a whisper of drag: tr_cantilever_frequency uses mu = 0, so do it by hand */
+        pr_scene sc = pr_scene_default();
+        pr_sim *s;
+        double EI, rA, L, fm, dt, prev, tc[16];
+        int nc = 0;
+        sc.n = 16; sc.bc = PR_BC_CLAMPED_FREE; sc.mu = PHOTOROD_R(1e-12);
+        s = tr_make(&sc);
+        if (!s) return;
+        EI = (double)s->B[0]; rA = (double)sc.rho * (double)s->area; L = (double)sc.L;
+        fm = 1.87510407 * 1.87510407 * sqrt(EI / (rA * L * L * L * L)) / (2 * M_PI);
+        dt = 0.01 / fm;
+        tr_set_mode_shape(s, 1, 1e-3);
+        prev = (double)s->x[sc.n].y;
+        for (k = 0; k < 2000 && nc < 12; k++) {
+            double t0 = (double)pr_time(s), y;
+            if (pr_step(s, (pr_real)dt) != PR_OK) break;
+            y = (double)s->x[sc.n].y;
+            if ((prev > 0) != (y > 0)) tc[nc++] = t0 + dt * prev / (prev - y);
+            prev = y;
+        }
+        pr_sim_destroy(s);
+        CHECK(nc >= 6);
+        f1 = nc >= 6 ? (nc - 1) / (2 * (tc[nc - 1] - tc[0])) / fm : 0;
+    }
+    printf("  cantilever f/f1: vacuum %.8f, mu = 1e-12 Pa s %.8f\n", f0, f1);
+    CHECK_REL(f1, f0, TOL(1e-6, 1e-4));
+    /* light off against intensity 0 */
+    a.n = 16;
+    b = a;
+    a.light_model = PR_LIGHT_OFF;
+    b.intensity = 0;
+    s1 = tp_make(&a, 1); s2 = tp_make(&b, 1);
+    if (!s1 || !s2) return;
+    for (k = 0; k < 50; k++) { CHECK(pr_step(s1, a.dt) == PR_OK); CHECK(pr_step(s2, b.dt) == PR_OK); }
+    CHECK(memcmp(s1->x, s2->x, sizeof(pr_vec3) * (size_t)(a.n + 1)) == 0);
+    pr_sim_destroy(s1); pr_sim_destroy(s2);
+}
+
 /* Model only what the scene requires: in water the Fig. 2 fiber is
  * overdamped (drag relaxes the first mode in ~17 ms, inertia in ~0.1 ms; the
  * whirl period is 0.57 s), so leaving out rotational inertia, or all inertia,
@@ -3424,7 +3473,7 @@ static const tu_test tu_tests[] = {
     T(test_prop_rigid_translation_drag), T(test_prop_whirling_fiber_pushes_along_x), T(test_prop_planar_spikes_one_sign),
     T(test_prop_thrust_grows_with_intensity_and_frequency),
     T(test_extremes_finite_or_clean_error), T(test_extremes_fuzz_scene_and_dt), T(test_extremes_bad_struct_fields),
-    T(test_model_switches_agree_in_their_regime),
+    T(test_model_switches_agree_in_their_regime), T(test_model_drag_off_and_light_off_in_their_regime),
     T(test_api_scene_set), T(test_api_sim_init_in_caller_memory), T(test_rod_moving_clamp_translates_rigidly),
     T(test_eig_matches_dense), T(test_eig_euler_crossing), T(test_eig_buckled_equilibrium_positive),
     T(test_eig_flapping_negative_at_each_snap), T(test_eig_whirling_positive_without_the_turn),
