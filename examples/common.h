@@ -488,4 +488,9 @@ EX_FN void ex_plot_end(ex_plot *p)
     }
 }
 
+/* the pixel position of data x, y in a begun plot */
+/* Pixel position of data point (x, y) in a panel after ex_plot_begin. */
+EX_FN double pixel_x(const ex_plot *p, double x) { return p->bx + (x - p->xr[0]) / (p->xr[1] - p->xr[0]) * p->bw; }
+EX_FN double pixel_y(const ex_plot *p, double y) { return p->by + p->bh - (y - p->yr[0]) / (p->yr[1] - p->yr[0]) * p->bh; }
+
 #endif /* PHOTOROD_EXAMPLES_COMMON_H */

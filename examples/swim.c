@@ -111,9 +111,6 @@ static double comp(pr_vec3 v, int c) { return c == 0 ? (double)v.x : c == 1 ? (d
 
 /* ---- plots ---------------------------------------------------------------- */
 
-/* Pixel position of data point (x, y) in a panel after ex_plot_begin. */
-static double pixel_x(const ex_plot *p, double x) { return p->bx + (x - p->xr[0]) / (p->xr[1] - p->xr[0]) * p->bw; }
-static double pixel_y(const ex_plot *p, double y) { return p->by + p->bh - (y - p->yr[0]) / (p->yr[1] - p->yr[0]) * p->bh; }
 
 /* A dashed vertical line at x across the panel, labelled near its top in text row 0, 1, ... */
 static void vertical_marker(ex_plot *p, double x, const char *label, int row)

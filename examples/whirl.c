@@ -38,6 +38,7 @@
  * once or twice per turn, along the turn itself, which the fiber is driven along. */
 #include "common.h"
 #include "stability.h"
+#include "snapshots.h"
 
 #define MAX_SNAPSHOTS 64       /* --snapshots K: at most this many */
 #define MAX_SERIES_ROWS 20000  /* series.csv keeps every k-th step so it stays below this */
@@ -45,20 +46,7 @@
 
 /* ---- small helpers -------------------------------------------------------- */
 
-/* Radial distance [m] of node i from the X axis, from node positions x0 y0 z0 x1 ... */
-static double node_radius(const pr_real *xyz, int i)
-{
-    return sqrt((double)xyz[3 * i + 1] * xyz[3 * i + 1] + (double)xyz[3 * i + 2] * xyz[3 * i + 2]);
-}
 
-/* Index of the node farthest from the X axis. */
-static int farthest_node(const pr_real *xyz, int n)
-{
-    int i, best = 0;
-    for (i = 1; i <= n; i++)
-        if (node_radius(xyz, i) > node_radius(xyz, best)) best = i;
-    return best;
-}
 
 /* Write DIR/name: the centerline as s,x,y,z [m], one line per node. */
 static void write_centerline(const char *dir, const char *name, const pr_real *xyz, int n, double L)
@@ -83,36 +71,9 @@ static void kappa0_lab(const pr_sim *sim, pr_quat *q, pr_vec3 *k0, pr_vec3 *lab)
 
 /* ---- plots: lines and dots in a colour of our own choosing --------------- */
 
-/* Snapshot k of K: dark blue (the first) to light blue (the last), as "#rrggbb". */
-static void snapshot_colour(int k, int K, char out[8])
-{
-    static const int dark[3] = {8, 38, 96}, light[3] = {150, 200, 235};
-    double u = K > 1 ? (double)k / (K - 1) : 0;
-    int c[3], j;
-    for (j = 0; j < 3; j++) c[j] = (int)(dark[j] + u * (light[j] - dark[j]) + 0.5);
-    snprintf(out, 8, "#%02x%02x%02x", c[0], c[1], c[2]);
-}
 
-/* Pixel position of data point (x, y) in a panel after ex_plot_begin. */
-static double pixel_x(const ex_plot *p, double x) { return p->bx + (x - p->xr[0]) / (p->xr[1] - p->xr[0]) * p->bw; }
-static double pixel_y(const ex_plot *p, double y) { return p->by + p->bh - (y - p->yr[0]) / (p->yr[1] - p->yr[0]) * p->bh; }
 
-/* A polyline through n points (x[i*stride], y[i*stride]) in the given colour (no legend entry). */
-static void line_in(ex_plot *p, int n, const pr_real *x, const pr_real *y, int stride, const char *colour)
-{
-    int i;
-    fprintf(p->f, "<polyline clip-path=\"url(#c%d)\" fill=\"none\" stroke-width=\"1.5\" stroke=\"%s\" points=\"", p->clip, colour);
-    for (i = 0; i < n; i++)
-        fprintf(p->f, "%s%.2f,%.2f", i ? " " : "", pixel_x(p, (double)x[i * stride]), pixel_y(p, (double)y[i * stride]));
-    fputs("\"/>\n", p->f);
-}
 
-/* A dot of radius r [px] at (x, y) in the given colour. */
-static void dot_in(ex_plot *p, double x, double y, double r, const char *colour)
-{
-    fprintf(p->f, "<circle clip-path=\"url(#c%d)\" cx=\"%.2f\" cy=\"%.2f\" r=\"%.1f\" fill=\"%s\"/>\n",
-            p->clip, pixel_x(p, x), pixel_y(p, y), r, colour);
-}
 
 /* A dashed vertical line at x across the panel, labelled at its top. */
 static void vertical_marker(ex_plot *p, double x, const char *label)
@@ -123,118 +84,10 @@ static void vertical_marker(ex_plot *p, double x, const char *label)
     ex_svg_text(p->f, px + 4, p->by + 14, label);
 }
 
-/* The key under a snapshot plot: the colour ramp from the first to the last snapshot,
- * and what the red and black dots mean. */
-static void snapshot_key(FILE *svg, double x, double y, int K, const char *first, const char *last)
-{
-    char col[8];
-    int k;
-    ex_svg_text(svg, x, y + 4, first);
-    for (k = 0; k < K; k++) {
-        snapshot_colour(k, K, col);
-        fprintf(svg, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"8\" fill=\"%s\"/>\n",
-                x + 70 + 150.0 * k / K, y - 4, 150.0 / K + 0.3, col);
-    }
-    ex_svg_text(svg, x + 228, y + 4, last);
-    fprintf(svg, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"4.5\" fill=\"#d62728\"/>\n", x + 4, y + 20);
-    ex_svg_text(svg, x + 14, y + 24, "farthest point from the X axis");
-    fprintf(svg, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"2.5\" fill=\"black\"/>\n", x + 4, y + 38);
-    ex_svg_text(svg, x + 14, y + 42, "midpoint s = L/2");
-}
 
-/* One projection (lab axes a, b: 0 = X, 1 = Y, 2 = Z) of K snapshots of the centerline,
- * node positions in mm (snapshot k at mm + k 3(n+1)), equal axes. */
-static void projection(FILE *svg, double left, double top, double width, double height, const char *title,
-                       const pr_real *mm, int K, int n, int a, int b)
-{
-    static const char *const axis_label[3] = {"x [mm]", "y [mm]", "z [mm]"};
-    int k, stride = 3 * (n + 1);
-    char col[8];
-    ex_plot p;
-    ex_plot_init(&p, title, axis_label[a], axis_label[b]);
-    p.equal = 1;
-    for (k = 0; k < K; k++) ex_plot_range(&p, n + 1, mm + k * stride + a, mm + k * stride + b, 3);
-    ex_plot_begin(&p, svg, left, top, width, height);
-    for (k = 0; k < K; k++) {
-        snapshot_colour(k, K, col);
-        line_in(&p, n + 1, mm + k * stride + a, mm + k * stride + b, 3, col);
-    }
-    for (k = 0; k < K; k++) {
-        const pr_real *x = mm + k * stride;
-        int far = farthest_node(x, n);
-        dot_in(&p, (double)x[3 * far + a], (double)x[3 * far + b], 4.5, "#d62728");
-        dot_in(&p, (double)x[3 * (n / 2) + a], (double)x[3 * (n / 2) + b], 2.5, "black");
-    }
-    ex_plot_end(&p);
-}
 
-/* cycle.svg: K snapshots in the three projections (top, side, end view), with a caption. */
-static void plot_cycle(const char *dir, const pr_real *mm, int K, int n, const char *const caption[4],
-                       const char *first, const char *last)
-{
-    FILE *svg = ex_svg_open(dir, "cycle.svg", 980, 620);
-    int k;
-    projection(svg, 0, 0, 640, 310, "top view (XY)", mm, K, n, 0, 1);
-    projection(svg, 0, 310, 640, 310, "side view (XZ)", mm, K, n, 0, 2);
-    projection(svg, 640, 0, 340, 310, "end view (YZ, looking along X)", mm, K, n, 1, 2);
-    for (k = 0; k < 4; k++) ex_svg_text(svg, 665, 350 + 20 * k, caption[k]);
-    snapshot_key(svg, 665, 450, K, first, last);
-    ex_svg_close(svg);
-}
 
-/* radial.svg: radial distance against s for each snapshot (radius[k (n+1) + i], mm). */
-static void plot_radial(const char *dir, const pr_real *s_mm, const pr_real *radius, int K, int n,
-                        const char *caption, const char *first, const char *last)
-{
-    FILE *svg = ex_svg_open(dir, "radial.svg", 760, 510);
-    ex_plot p;
-    char col[8];
-    int k;
-    ex_plot_init(&p, "distance from the X axis along the fiber", "s [mm]", "radial distance sqrt(y^2 + z^2) [mm]");
-    for (k = 0; k < K; k++) ex_plot_range(&p, n + 1, s_mm, radius + k * (n + 1), 1);
-    p.yr[0] = 0; /* the clamps sit on the axis */
-    ex_plot_begin(&p, svg, 0, 0, 760, 410);
-    for (k = 0; k < K; k++) {
-        snapshot_colour(k, K, col);
-        line_in(&p, n + 1, s_mm, radius + k * (n + 1), 1, col);
-    }
-    for (k = 0; k < K; k++) {
-        const pr_real *r = radius + k * (n + 1);
-        int i, far = 0;
-        for (i = 1; i <= n; i++) if (r[i] > r[far]) far = i;
-        dot_in(&p, (double)s_mm[far], (double)r[far], 4.5, "#d62728");
-        dot_in(&p, (double)s_mm[n / 2], (double)r[n / 2], 2.5, "black");
-    }
-    ex_plot_end(&p);
-    ex_svg_text(svg, 62, 440, caption);
-    snapshot_key(svg, 62, 462, K, first, last);
-    ex_svg_close(svg);
-}
 
-/* kappa0.svg: three heat maps (lab X, Y, Z components) of kappa0 over t (across) and s (up);
- * map[c][j ncol + i] is component c at joint slot j and time sample i. */
-static void plot_kappa0(const char *dir, pr_real *const map[3], int ncol, int n, double t_last, double L_mm,
-                        const char *caption)
-{
-    static const char *const title[3] = {"kappa0 . e_X  (lab frame)", "kappa0 . e_Y  (lab frame)",
-                                         "kappa0 . e_Z  (lab frame)"};
-    FILE *svg = ex_svg_open(dir, "kappa0.svg", 880, 3 * 230 + 30);
-    int c, i;
-    for (c = 0; c < 3; c++) {
-        double big = 0; /* a colour scale symmetric about 0, so white is kappa0 = 0 */
-        ex_plot p;
-        for (i = 0; i < ncol * (n + 1); i++) if (fabs((double)map[c][i]) > big) big = fabs((double)map[c][i]);
-        if (big == 0) big = 1;
-        ex_plot_init(&p, title[c], "t [s]", "s [mm]");
-        p.xr[0] = 0; p.xr[1] = t_last;
-        p.yr[0] = 0; p.yr[1] = L_mm;
-        ex_plot_begin(&p, svg, 0, 230 * c, 780, 230);
-        ex_plot_grid(&p, ncol, n + 1, map[c], -big, big, "[1/m]");
-        ex_plot_end(&p);
-    }
-    ex_svg_text(svg, 62, 3 * 230 + 18, caption);
-    ex_svg_close(svg);
-}
 
 /* series.svg: the midpoint's y and z [mm] against t, and its whirl angle [turns] against t;
  * a dashed line marks the end of the transient. */
