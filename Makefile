@@ -35,9 +35,9 @@ $(BUILD)/test_photorod_asan: tests/test_photorod.c tests/test_util.h $(HDR) | $(
 
 $(BUILD)/%: examples/%.c $(HDR) $(EXHDR) | $(BUILD)
 	$(CC) $(WARN) $(CFLAGS) $(OMPFLAGS) -o $@ $< $(LDLIBS)
-$(BUILD)/%_float: bench/%.c $(HDR) | $(BUILD)
+$(BUILD)/%_float: bench/%.c bench/bench.h $(HDR) | $(BUILD)
 	$(CC) $(WARN) $(CFLAGS) $(OMPFLAGS) -DPHOTOROD_REAL=float -o $@ $< $(LDLIBS)
-$(BUILD)/%: bench/%.c $(HDR) | $(BUILD)
+$(BUILD)/%: bench/%.c bench/bench.h $(HDR) | $(BUILD)
 	$(CC) $(WARN) $(CFLAGS) $(OMPFLAGS) -o $@ $< $(LDLIBS)
 
 # the header alone, as a user compiles it: C99 (gcc, clang if present), the

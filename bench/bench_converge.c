@@ -2,19 +2,8 @@
  * psi2 20, water) against n and dt: a table of f, its spread, the wall time
  * and the steps. 6 simulated seconds each, frequency over the whole periods
  * after t = 2 s. The last column is the deviation from the finest run. */
-#define _POSIX_C_SOURCE 200809L
-#define PHOTOROD_IMPLEMENTATION
-#include "../photorod.h"
-#include <stdio.h>
-#include <time.h>
-#include <math.h>
+#include "bench.h"
 
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 /* one run: frequency, spread, wall seconds, Newton iterations per step */
 static int run(int n, double dt, double *f, double *spread, double *wall, double *newton)

@@ -8,20 +8,8 @@
  * of one evaluation, its ratio to one pr_step at the same state, and the
  * least-squares exponent of time against n. Build in float with
  * -DPHOTOROD_REAL=float (the Makefile builds both). */
-#define _POSIX_C_SOURCE 200809L
-#define PHOTOROD_IMPLEMENTATION
-#include "../photorod.h"
-#include <stdio.h>
-#include <stdlib.h>
-#include <time.h>
-#include <math.h>
+#include "bench.h"
 
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 /* microseconds per analysis at the sim's state; one result in *st */
 static double time_analysis(pr_sim *s, pr_stability *st)

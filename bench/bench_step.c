@@ -6,20 +6,8 @@
  * table (n, microseconds per step, Newton iterations per step) and the
  * least-squares exponent of time against n. Build in float with
  * -DPHOTOROD_REAL=float (the Makefile builds both). */
-#define _POSIX_C_SOURCE 200809L
-#define PHOTOROD_IMPLEMENTATION
-#include "../photorod.h"
-#include <stdio.h>
-#include <stdlib.h>
-#include <time.h>
-#include <math.h>
+#include "bench.h"
 
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 /* set the turning kappa0, then one step of 1 ms */
 static int drive_step(pr_sim *s, pr_vec3 *k0)

@@ -1,18 +1,8 @@
 /* Model only what the scene requires: the cost and the result of each
  * switch on the Fig. 2 scene (n = 32, dt = 1 ms, 6 s, BDF2): frequency of the
  * whirl (whole periods after 2 s), wall time, and memory (pr_sim_size). */
-#define _POSIX_C_SOURCE 200809L
-#define PHOTOROD_IMPLEMENTATION
-#include "../photorod.h"
-#include <stdio.h>
-#include <time.h>
+#include "bench.h"
 
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 static void run(const char *what, pr_scene sc, int eig_every)
 {

@@ -10,26 +10,13 @@
  * Writes bench/workprec_<precision>.csv and bench/workprec_<precision>.svg
  * (log-log error against time, one line per stepper x n x model, points along
  * dt), and prints a table plus the cheapest setting for 10%, 1%, 0.1%. */
-#define _POSIX_C_SOURCE 200809L
-#define PHOTOROD_IMPLEMENTATION
-#include "../photorod.h"
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
-#include <time.h>
-#include <math.h>
+#include "bench.h"
 
 #define T_END 6.0
 #define T_TRANSIENT 2.0
 #define T_CYCLE 0.6
 #define TAU 0.1
 
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 typedef struct run_out {
     int ok;
