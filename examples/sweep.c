@@ -1,0 +1,389 @@
+/* SPDX-License-Identifier: MIT OR Unlicense */
+/* sweep.c - one scene over a grid of one or two parameters: a summary row per point.
+ *
+ *   ./build/sweep --sweep intensity=100:300:3 --t_end 4                 CSV on stdout
+ *   ./build/sweep --sweep intensity=25:500:20 --sweep psi1=0:180:13 \
+ *                 --out f.csv --svg f.svg --plot frequency_hz
+ *
+ * The base scene is the seed's Fig. 3A (Lb 0.95, phi 120 deg, psi1 30 deg,
+ * psi2 0 deg, 200 W/m^2, t_end 6 s), changed by any --KEY VALUE scene flag.
+ * Each --sweep KEY=START:STOP:COUNT (at most two) gives COUNT values evenly
+ * spaced from START to STOP inclusive, in the units pr_scene_set takes (SI,
+ * angles in degrees). With two keys the points are the grid, the first key
+ * varying slowest; point p = i1 * COUNT2 + i2.
+ *
+ * Per point: a copy of the base scene with the point's values set by
+ * pr_scene_set, pr_sim_create, pr_prestress, steps of dt to t_end with the
+ * motion tracker fed the propulsive force (transient --t_transient, default
+ * t_end / 3 of that point's scene). A value the scene rejects, or a failure
+ * during the run, makes that point's row report the error in `status` (its
+ * measured columns empty) and the sweep goes on.
+ *
+ * CSV columns: point, the swept keys, motion, frequency_hz,
+ * frequency_spread_hz, periods, whirl_turns, mean_Fx_N, mean_Fy_N, mean_Fz_N
+ * (the propulsive force averaged over the whole periods measured),
+ * max_radius_m (largest node distance from X at t_end), steps, newton_iters
+ * (pre-stress and run), status.
+ *
+ * Parallel and sharded runs give the same bytes as a serial one:
+ *   - built with OpenMP (make OPENMP=1) the points run in parallel; results
+ *     are kept per point and written in point order afterwards;
+ *   - --shard I/N runs the contiguous block of points [I*P/N, (I+1)*P/N) and
+ *     writes the header line only for I = 0, so the outputs of shards
+ *     0 .. N-1 concatenated in that order ARE the serial CSV:
+ *         for i in 0 1 2 3; do ./build/sweep ... --shard $i/4 --out part$i.csv; done
+ *         cat part0.csv part1.csv part2.csv part3.csv > all.csv
+ *     (e.g. a Slurm array: --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT).
+ *
+ * stdout carries the CSV only (unless --out FILE); progress goes to stderr.
+ * Exit status: 0 done (even if some points failed), 2 bad input, 3 an output
+ * file could not be written. */
+#include "common.h"
+#include <unistd.h> /* isatty */
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#define MAX_SWEEP_KEYS 2
+#define MAX_POINTS 10000000L
+
+typedef struct sweep_key {
+    const char *name;   /* a pr_scene_set key */
+    double start, stop; /* in pr_scene_set units */
+    int count;          /* >= 1 */
+} sweep_key;
+
+typedef struct point_result {
+    double value[MAX_SWEEP_KEYS]; /* the swept keys' values */
+    int rc;                       /* PR_OK or the error */
+    int motion, periods;
+    double frequency, spread, turns, F[3], max_radius;
+    long steps, newton_iters;
+} point_result;
+
+/* the summary columns --plot may name */
+static const char *const plot_columns[] = {"frequency_hz", "frequency_spread_hz", "periods", "whirl_turns",
+                                           "mean_Fx_N", "mean_Fy_N", "mean_Fz_N", "max_radius_m",
+                                           "steps", "newton_iters", NULL};
+
+static double column_value(const point_result *r, int col)
+{
+    if (r->rc != PR_OK) return NAN;
+    switch (col) {
+    case 0: return r->frequency;
+    case 1: return r->spread;
+    case 2: return (double)r->periods;
+    case 3: return r->turns;
+    case 4: return r->F[0];
+    case 5: return r->F[1];
+    case 6: return r->F[2];
+    case 7: return r->max_radius;
+    case 8: return (double)r->steps;
+    default: return (double)r->newton_iters;
+    }
+}
+
+/* The value of point i of key k: START + (STOP - START) i / (COUNT - 1), STOP exactly at the end. */
+static double key_value(const sweep_key *k, int i)
+{
+    if (k->count <= 1) return k->start;
+    if (i == k->count - 1) return k->stop;
+    return k->start + (k->stop - k->start) * (double)i / (double)(k->count - 1);
+}
+
+/* Parse a finite real number filling all of text; 0 if malformed. */
+static int parse_real(const char *text, double *v)
+{
+    char *end;
+    errno = 0;
+    *v = strtod(text, &end);
+    return end != text && *end == '\0' && errno != ERANGE && *v - *v == 0;
+}
+
+/* Parse a non-negative decimal integer filling all of text; 0 if malformed. */
+static int parse_count(const char *text, long *v)
+{
+    char *end;
+    if (*text < '0' || *text > '9') return 0;
+    errno = 0;
+    *v = strtol(text, &end, 10);
+    return end != text && *end == '\0' && errno != ERANGE;
+}
+
+/* --sweep KEY=START:STOP:COUNT into *k (text is kept: it points into argv, which we modify in place). */
+static void parse_sweep(char *text, sweep_key *k, const pr_scene *base)
+{
+    char *eq = strchr(text, '='), *c1, *c2;
+    long count;
+    pr_scene probe = *base;
+    if (!eq || eq == text) ex_die(2, "--sweep %s: expected KEY=START:STOP:COUNT", text);
+    *eq = '\0';
+    c1 = strchr(eq + 1, ':');
+    c2 = c1 ? strchr(c1 + 1, ':') : NULL;
+    if (!c1 || !c2 || strchr(c2 + 1, ':')) ex_die(2, "--sweep %s=%s: expected KEY=START:STOP:COUNT", text, eq + 1);
+    *c1 = '\0'; *c2 = '\0';
+    k->name = text;
+    if (!parse_real(eq + 1, &k->start) || !parse_real(c1 + 1, &k->stop))
+        ex_die(2, "--sweep %s: START and STOP must be numbers ('%s', '%s')", text, eq + 1, c1 + 1);
+    if (!parse_count(c2 + 1, &count) || count < 1 || count > MAX_POINTS)
+        ex_die(2, "--sweep %s: COUNT must be an integer from 1 to %ld ('%s')", text, MAX_POINTS, c2 + 1);
+    if (count == 1 && k->start != k->stop) ex_die(2, "--sweep %s: COUNT 1 needs START = STOP", text);
+    k->count = (int)count;
+    if (pr_scene_set(&probe, text, eq + 1) == PR_ERR_KEY)
+        ex_die(2, "--sweep %s: %s (try --help)", text, pr_error_string(PR_ERR_KEY));
+}
+
+/* --shard I/N with 0 <= I < N. */
+static void parse_shard(const char *text, long *I, long *N)
+{
+    char buf[64], *slash;
+    if (strlen(text) >= sizeof buf) ex_die(2, "--shard %s: expected I/N", text);
+    strcpy(buf, text);
+    slash = strchr(buf, '/');
+    if (!slash) ex_die(2, "--shard %s: expected I/N (0 <= I < N)", text);
+    *slash = '\0';
+    if (!parse_count(buf, I) || !parse_count(slash + 1, N) || *N < 1 || *I >= *N || *N > MAX_POINTS)
+        ex_die(2, "--shard %s: expected I/N with 0 <= I < N", text);
+}
+
+/* Run one point: set its values on a copy of base, pre-stress, step to t_end with the tracker. */
+static void run_point(const pr_scene *base, const sweep_key *keys, int nkeys, long p, double t_transient,
+                      point_result *r)
+{
+    pr_scene sc = *base;
+    pr_sim *sim;
+    pr_motion m;
+    pr_motion_result res;
+    pr_stats st;
+    pr_vec3 F;
+    pr_real *rad = NULL;
+    long idx[MAX_SWEEP_KEYS], rest = p, step, nsteps;
+    int k, i, rc, n;
+    const char *bad;
+    char text[64];
+
+    for (k = nkeys - 1; k >= 0; k--) { idx[k] = rest % keys[k].count; rest /= keys[k].count; }
+    memset(r, 0, sizeof *r);
+    for (k = 0; k < nkeys; k++) r->value[k] = key_value(&keys[k], (int)idx[k]);
+    for (k = 0; k < nkeys; k++) {
+        snprintf(text, sizeof text, "%.17g", r->value[k]);
+        if ((rc = pr_scene_set(&sc, keys[k].name, text)) != PR_OK) { r->rc = rc; return; }
+    }
+    if ((rc = pr_scene_check(&sc, &bad)) != PR_OK) { r->rc = rc; return; }
+    nsteps = (long)((double)sc.t_end / (double)sc.dt + 0.5);
+    if (nsteps < 1) nsteps = 1;
+    r->steps = nsteps;
+    if (t_transient < 0) t_transient = (double)sc.t_end / 3;
+
+    sim = pr_sim_create(&sc, &rc);
+    if (!sim || rc != PR_OK) { r->rc = rc != PR_OK ? rc : PR_ERR_MEMORY; pr_sim_destroy(sim); return; }
+    n = pr_segments(sim);
+    rad = malloc(((size_t)n + 1) * sizeof *rad);
+    if (!rad) rc = PR_ERR_MEMORY;
+    if (rc == PR_OK) rc = pr_prestress(sim);
+    if (rc == PR_OK) rc = pr_motion_init(&m, sim, -1, (pr_real)t_transient);
+    for (step = 0; rc == PR_OK && step <= nsteps; step++) {
+        if (step > 0) rc = pr_step(sim, sc.dt);
+        if (rc == PR_OK) rc = pr_propulsive_force(sim, &F);
+        if (rc == PR_OK) rc = pr_motion_update(&m, sim, &F);
+    }
+    if (rc == PR_OK) rc = pr_motion_get(&m, &res);
+    if (rc == PR_OK) rc = pr_get_stats(sim, &st);
+    if (rc == PR_OK) rc = pr_radial_distance(sim, rad);
+    if (rc == PR_OK) {
+        r->motion = res.motion;
+        r->frequency = (double)res.frequency;
+        r->spread = (double)res.frequency_spread;
+        r->periods = res.periods;
+        r->turns = (double)res.whirl_turns;
+        r->F[0] = (double)res.mean_quantity.x;
+        r->F[1] = (double)res.mean_quantity.y;
+        r->F[2] = (double)res.mean_quantity.z;
+        r->max_radius = 0;
+        for (i = 0; i <= n; i++)
+            if ((double)rad[i] > r->max_radius) r->max_radius = (double)rad[i];
+        r->newton_iters = st.total_newton;
+    }
+    r->rc = rc;
+    free(rad);
+    pr_sim_destroy(sim);
+}
+
+/* One CSV row. */
+static void write_row(FILE *f, long p, const point_result *r, int nkeys)
+{
+    int k;
+    fprintf(f, "%ld", p);
+    for (k = 0; k < nkeys; k++) fprintf(f, ",%.10g", r->value[k]);
+    if (r->rc == PR_OK)
+        fprintf(f, ",%s,%.10g,%.10g,%d,%.10g,%.10g,%.10g,%.10g,%.10g,%ld,%ld,ok\n", pr_motion_name(r->motion),
+                r->frequency, r->spread, r->periods, r->turns, r->F[0], r->F[1], r->F[2], r->max_radius, r->steps,
+                r->newton_iters);
+    else
+        fprintf(f, ",,,,,,,,,,,,%s\n", pr_error_string(r->rc));
+}
+
+/* The SVG: column col against the first key, one line per value of the second. */
+static void write_svg(const char *path, const sweep_key *keys, int nkeys, long p0, long p1,
+                      const point_result *res, int col, const pr_scene *base)
+{
+    char dir[4096], xlabel[96], title[160], caption[200], label[64];
+    const char *slash = strrchr(path, '/'), *name = slash ? slash + 1 : path;
+    long n2 = nkeys > 1 ? keys[1].count : 1, n1 = keys[0].count, i1, i2, np;
+    pr_real *x = ex_alloc((size_t)n1, sizeof *x), *y = ex_alloc((size_t)n1, sizeof *y);
+    FILE *svg;
+    ex_plot p;
+    int pass;
+
+    if (!slash) strcpy(dir, ".");
+    else if (slash == path) strcpy(dir, "/");
+    else {
+        size_t len = (size_t)(slash - path);
+        if (len >= sizeof dir) ex_die(3, "%s: path too long", path);
+        memcpy(dir, path, len); dir[len] = '\0';
+    }
+    if (!*name) ex_die(2, "--svg %s: not a file name", path);
+    snprintf(xlabel, sizeof xlabel, "%s", keys[0].name);
+    snprintf(title, sizeof title, "%s against %s", plot_columns[col], keys[0].name);
+    snprintf(caption, sizeof caption, "base scene: Lb %g, phi %g deg, %g W/m^2, psi1 %g deg, psi2 %g deg, t_end %g s",
+             (double)base->Lb, (double)base->phi / EX_DEG, (double)base->intensity, (double)base->psi1 / EX_DEG,
+             (double)base->psi2 / EX_DEG, (double)base->t_end);
+    svg = ex_svg_open(dir, name, 860, 520);
+    ex_plot_init(&p, title, xlabel, plot_columns[col]);
+    for (pass = 0; pass < 2; pass++) { /* 0: the ranges, 1: the lines */
+        if (pass == 1) {
+            if (nkeys > 1) p.yr[1] += 0.25 * (p.yr[1] - p.yr[0]); /* head room for the legend */
+            ex_plot_begin(&p, svg, 0, 0, 860, 490);
+        }
+        for (i2 = 0; i2 < n2; i2++) {
+            np = 0;
+            for (i1 = 0; i1 < n1; i1++) {
+                long q = i1 * n2 + i2;
+                if (q < p0 || q >= p1) continue; /* not in this shard */
+                x[np] = (pr_real)res[q - p0].value[0];
+                y[np] = (pr_real)column_value(&res[q - p0], col);
+                np++;
+            }
+            if (np == 0) continue;
+            if (pass == 0) { ex_plot_range(&p, (int)np, x, y, 1); continue; }
+            if (nkeys > 1) snprintf(label, sizeof label, "%s = %g", keys[1].name, key_value(&keys[1], (int)i2));
+            else label[0] = '\0';
+            ex_plot_line(&p, (int)np, x, y, 1, NULL);
+            p.nseries--; /* the dots in the same colour as their line */
+            ex_plot_dots(&p, (int)np, x, y, 1, label);
+        }
+    }
+    ex_plot_end(&p);
+    ex_svg_text(svg, 62, 512, caption);
+    ex_svg_close(svg);
+    free(x); free(y);
+}
+
+int main(int argc, char **argv)
+{
+    pr_scene sc = pr_scene_default();
+    sweep_key keys[MAX_SWEEP_KEYS];
+    int nkeys = 0, k, col, tty;
+    const char *sweep_dummy = NULL; /* --sweep is taken out of argv before ex_parse; listed for --help */
+    const char *out = NULL, *svg_path = NULL, *plot = "frequency_hz", *shard = NULL;
+    double t_transient = -1;
+    long total = 1, shard_i = 0, shard_n = 1, p0, p1, p, done = 0;
+    char **rest = ex_alloc((size_t)argc + 1, sizeof *rest);
+    char *sweep_text[MAX_SWEEP_KEYS];
+    int nrest = 0, i;
+    point_result *res;
+    FILE *csv;
+    ex_opt opts[] = {
+        {"sweep", EX_OPT_STR, &sweep_dummy, "KEY=START:STOP:COUNT  sweep a scene key (repeatable, at most 2)", 0, 0},
+        {"shard", EX_OPT_STR, &shard, "I/N  run only the I-th of N contiguous blocks of points (0-based)", 0, 0},
+        {"out", EX_OPT_STR, &out, "FILE  write the CSV to FILE (default: stdout)", 0, 0},
+        {"svg", EX_OPT_STR, &svg_path, "FILE  plot --plot against the first swept key into FILE", 0, 0},
+        {"plot", EX_OPT_STR, &plot, "COLUMN  the summary column to plot (frequency_hz)", 0, 0},
+        {"t_transient", EX_OPT_REAL, &t_transient, "SECONDS  measure the motion after this time (t_end/3)", 0, 1e6},
+        {NULL, 0, NULL, NULL, 0, 0}};
+    static const char about[] =
+        "Run one scene (the seed's Fig. 3A by default) over a grid of one or two keys and write a summary\n"
+        "row per point as CSV. Values in pr_scene_set units (angles in degrees). Shards concatenated in\n"
+        "order reproduce the whole sweep's CSV.";
+
+    /* the base scene: the seed's Fig. 3A */
+    pr_scene_set(&sc, "Lb", "0.95");
+    pr_scene_set(&sc, "phi", "120");
+    pr_scene_set(&sc, "psi1", "30");
+    pr_scene_set(&sc, "psi2", "0");
+    pr_scene_set(&sc, "intensity", "200");
+    pr_scene_set(&sc, "t_end", "6");
+
+    /* --sweep is repeatable: take it out of argv before ex_parse sees the rest */
+    if (argc > 0 && argv[0]) {
+        const char *slash = strrchr(argv[0], '/');
+        ex__prog = slash ? slash + 1 : argv[0];
+    }
+    rest[nrest++] = argc > 0 ? argv[0] : (char *)"sweep";
+    for (i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--sweep") == 0) {
+            if (i + 1 >= argc || strncmp(argv[i + 1], "--", 2) == 0) ex_die(2, "--sweep: missing value");
+            if (nkeys >= MAX_SWEEP_KEYS) ex_die(2, "--sweep: at most %d keys", MAX_SWEEP_KEYS);
+            sweep_text[nkeys++] = argv[++i];
+        } else {
+            rest[nrest++] = argv[i];
+        }
+    }
+    ex_parse(nrest, rest, &sc, opts, about);
+    if (nkeys == 0) ex_die(2, "no --sweep KEY=START:STOP:COUNT given (try --help)");
+    for (k = 0; k < nkeys; k++) {
+        parse_sweep(sweep_text[k], &keys[k], &sc);
+        if (k == 1 && strcmp(keys[0].name, keys[1].name) == 0) ex_die(2, "--sweep %s: given twice", keys[1].name);
+        total *= keys[k].count;
+        if (total > MAX_POINTS) ex_die(2, "--sweep: more than %ld points", MAX_POINTS);
+    }
+    if (shard) parse_shard(shard, &shard_i, &shard_n);
+    for (col = 0; plot_columns[col] && strcmp(plot_columns[col], plot) != 0; col++) {}
+    if (!plot_columns[col]) ex_die(2, "--plot %s: not a numeric summary column (e.g. frequency_hz, mean_Fx_N)", plot);
+
+    /* this shard's contiguous block of points */
+    p0 = shard_i * total / shard_n;
+    p1 = (shard_i + 1) * total / shard_n;
+    res = ex_alloc((size_t)(p1 - p0), sizeof *res);
+    csv = stdout;
+    if (out) { /* open now, so that a bad path fails before the run */
+        csv = fopen(out, "w");
+        if (!csv) ex_die(3, "%s: cannot open for writing: %s", out, strerror(errno));
+    }
+
+    /* ---- the points, in parallel when built with OpenMP ---- */
+    tty = isatty(2);
+    fprintf(stderr, "%s: %ld points (%ld..%ld of %ld)\n", ex__prog, p1 - p0, p0, p1 > p0 ? p1 - 1 : p0, total);
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic)
+#endif
+    for (p = p0; p < p1; p++) {
+        long d;
+        run_point(&sc, keys, nkeys, p, t_transient, &res[p - p0]);
+#ifdef _OPENMP
+#pragma omp critical(sweep_progress)
+#endif
+        {
+            d = ++done;
+            if (tty) fprintf(stderr, "\r%s: %ld / %ld points done", ex__prog, d, p1 - p0);
+            else fprintf(stderr, "%s: %ld / %ld points done\n", ex__prog, d, p1 - p0);
+        }
+    }
+    if (tty && p1 > p0) fputc('\n', stderr);
+
+    /* ---- the CSV, in point order ---- */
+    if (shard_i == 0) {
+        fputs("point", csv);
+        for (k = 0; k < nkeys; k++) fprintf(csv, ",%s", keys[k].name);
+        fputs(",motion,frequency_hz,frequency_spread_hz,periods,whirl_turns,mean_Fx_N,mean_Fy_N,mean_Fz_N,"
+              "max_radius_m,steps,newton_iters,status\n", csv);
+    }
+    for (p = p0; p < p1; p++) write_row(csv, p, &res[p - p0], nkeys);
+    if (out) ex_close(csv);
+    else if (fflush(stdout) != 0 || ferror(stdout)) ex_die(3, "error writing the CSV to stdout");
+
+    if (svg_path) write_svg(svg_path, keys, nkeys, p0, p1, res, col, &sc);
+    free(res);
+    free(rest);
+    return 0;
+}
