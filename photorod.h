@@ -1962,7 +1962,7 @@ struct pr_sim {
     pr_real tol;         /* Newton tolerance on the scaled update */
     pr_real creg;        /* Jacobian-only compliance of the constraints, see pr__assemble */
     pr_real sreg;        /* Jacobian-only rotational stiffness of static solves */
-    int use_creg;        /* dynamic steps: creg on (only after a failed attempt) */
+    int use_creg;        /* creg on: set for the retry after a failed solve (see pr__assemble) */
     int no_reg;          /* stability analysis: the Jacobian without creg and sreg */
     int eig_lambda;      /* stability analysis: 0 least-squares static multipliers, 1 the current ones */
     int eig_turn;        /* stability analysis: exclude the turn about the clamp axis whenever it exists */
@@ -3068,8 +3068,6 @@ static int pr__try_step(pr_sim *s, pr_real dt, pr_real f1)
 static int pr__advance(pr_sim *s, pr_real T, pr_real f0, pr_real f1, int depth)
 {
     int rc;
-    unsigned char *save = 0;
-    (void)save;
     rc = pr__try_step(s, T * (f1 - f0), f1);
     if (rc == PR_OK) { s->st.substeps++; return PR_OK; }
     if (depth >= s->sc.substep_max) return rc;
