@@ -3,6 +3,7 @@
 #   make test       the test runner in double, float, and double under ASan+UBSan,
 #                   plus compile checks of the header (C++, clang, float promotion)
 #   make bench      build and run the benchmarks (prints tables for bench/RESULTS.md)
+#   make figures    the seed's parameter studies (Figs. 3, 4, 7, 8, S3) into examples/figures/
 #   make OPENMP=1   build with OpenMP (optional; everything works without it)
 CC      ?= cc
 CFLAGS  ?= -O2
@@ -12,6 +13,12 @@ BUILD   := build
 ifeq ($(OPENMP),1)
   OMPFLAGS := -fopenmp
 endif
+# does the compiler take -fopenmp? (the sweep tool's OpenMP build, for the
+# sweep identity test and make figures; everything else works without it)
+HAVE_OMP := $(shell printf 'int main(void){return 0;}' | $(CC) -fopenmp -x c - -o /dev/null 2>/dev/null && echo 1)
+ifeq ($(HAVE_OMP),1)
+  SWEEP_OMP := $(BUILD)/omp/sweep
+endif
 
 EXAMPLES := $(patsubst examples/%.c,$(BUILD)/%,$(wildcard examples/*.c))
 BENCHES  := $(patsubst bench/%.c,$(BUILD)/%,$(wildcard bench/*.c)) \
@@ -20,7 +27,7 @@ TESTS    := $(BUILD)/test_photorod $(BUILD)/test_photorod_float $(BUILD)/test_ph
 HDR      := photorod.h
 EXHDR    := $(wildcard examples/*.h)
 
-.PHONY: all test check-header bench bench-converge clean
+.PHONY: all test test-sweep check-header bench bench-converge figures clean
 all: $(TESTS) $(EXAMPLES) $(BENCHES)
 
 $(BUILD):
@@ -33,6 +40,9 @@ $(BUILD)/test_photorod_float: tests/test_photorod.c tests/test_util.h $(HDR) | $
 $(BUILD)/test_photorod_asan: tests/test_photorod.c tests/test_util.h $(HDR) | $(BUILD)
 	$(CC) $(WARN) -O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -o $@ $< $(LDLIBS)
 
+$(BUILD)/omp/%: examples/%.c $(HDR) $(EXHDR) | $(BUILD)
+	mkdir -p $(BUILD)/omp
+	$(CC) $(WARN) $(CFLAGS) -fopenmp -o $@ $< $(LDLIBS)
 $(BUILD)/%: examples/%.c $(HDR) $(EXHDR) | $(BUILD)
 	$(CC) $(WARN) $(CFLAGS) $(OMPFLAGS) -o $@ $< $(LDLIBS)
 $(BUILD)/%_float: bench/%.c bench/bench.h $(HDR) | $(BUILD)
@@ -52,19 +62,56 @@ check-header: | $(BUILD)
 	if command -v g++ >/dev/null 2>&1; then g++ -std=c++11 -Wall -Wextra -Werror -c -o /dev/null $(BUILD)/hdr.cpp; fi
 	@echo "header checks passed"
 
-test: check-header $(TESTS)
+test: check-header $(TESTS) test-sweep
 	./$(BUILD)/test_photorod
 	./$(BUILD)/test_photorod_float
 	./$(BUILD)/test_photorod_asan
 
-# the benchmarks behind bench/RESULTS.md (about 10 minutes on 2 cores; bench_converge,
+# the sweep tool: serial = OpenMP = concatenated shards, byte for byte
+test-sweep: $(BUILD)/sweep $(SWEEP_OMP)
+	sh tests/test_sweep.sh ./$(BUILD)/sweep $(SWEEP_OMP)
+
+# the benchmarks behind bench/RESULTS.md (about 6 minutes on 2 cores; bench_converge,
 # the n x dt frequency table, takes 3 more: make bench-converge)
 BENCH_RUN := bench_band bench_band_float bench_step bench_step_float bench_eig bench_eig_float \
              bench_switches bench_switches_float bench_workprec bench_workprec_float
-bench: $(BENCHES)
+bench: $(BENCHES) $(SWEEP_OMP)
 	@for b in $(BENCH_RUN); do echo "== $$b"; ./$(BUILD)/$$b || exit 1; done
+	@echo "== bench_sweep (OpenMP speed-up of the sweep tool)"
+	@if [ -n "$(SWEEP_OMP)" ]; then sh bench/bench_sweep.sh ./$(SWEEP_OMP); else echo "skipped: no OpenMP"; fi
 bench-converge: $(BUILD)/bench_converge
 	./$(BUILD)/bench_converge
+
+# The seed's parameter studies as CSV + SVG in examples/figures/ (about 4 minutes
+# on 2 cores with OpenMP; see examples/figures/README.md for what each shows).
+# Each sweep row is one run of the scene from the pre-stress, n 32, dt 1 ms.
+FIG   := examples/figures
+SWEEP := $(or $(SWEEP_OMP),$(BUILD)/sweep)
+figures: $(SWEEP) $(BUILD)/whirl
+	mkdir -p $(FIG)
+	@echo "== Fig. 3A, 7A, 7D: intensity (Lb 0.95, phi 120, psi1 30, psi2 0)"
+	$(SWEEP) --sweep intensity=25:500:20 --t_end 20 --out $(FIG)/fig3a_intensity.csv \
+	  --plot frequency_hz,mean_Fx_N,mean_Fx_N~frequency_hz,radius_swing \
+	  --svg $(FIG)/fig3a_frequency.svg,$(FIG)/fig7a_thrust.svg,$(FIG)/fig7d_thrust_vs_frequency.svg,$(FIG)/fig3a_swing.svg \
+	  --title "Fig. 3A|Fig. 7A|Fig. 7D|Fig. 3A (shape)"
+	@echo "== Fig. 3B, 7B: light direction psi1 for psi2 0, 45, 90 (Lb 0.95, phi 120, 200 W/m^2)"
+	$(SWEEP) --sweep psi1=0:180:19 --sweep psi2=0,45,90 --t_end 10 --out $(FIG)/fig3b_direction.csv \
+	  --plot frequency_hz,mean_Fx_N --svg $(FIG)/fig3b_frequency.svg,$(FIG)/fig7b_thrust.svg \
+	  --title "Fig. 3B|Fig. 7B"
+	@echo "== Fig. S3: psi1 in 5 degree steps, psi2 0: symmetry about psi1 = 90"
+	$(SWEEP) --sweep psi1=0:180:37 --t_end 10 --out $(FIG)/figS3_symmetry.csv \
+	  --plot frequency_hz,mean_Fx_N,whirl_turns --svg $(FIG)/figS3_frequency.svg,$(FIG)/figS3_thrust.svg,$(FIG)/figS3_turns.svg \
+	  --title "Fig. S3A|Fig. S3B|Fig. S3 (sense)"
+	@echo "== Fig. 4A, 7C: twist phi for the four Lb (500 W/m^2, psi1 30, psi2 0)"
+	$(SWEEP) --intensity 500 --sweep phi=0,15,30,45,60,120,180 --sweep Lb=0.9,0.925,0.95,0.975 --out $(FIG)/fig4_twist.csv \
+	  --plot frequency_hz,mean_Fx_N --svg $(FIG)/fig4a_frequency.svg,$(FIG)/fig7c_thrust.svg --title "Fig. 4A|Fig. 7C"
+	@echo "== Fig. 8: square 15 x 15 um and rectangle 15 wide x 22 um thick (Lb 0.95, phi 120, 500 W/m^2, light along X)"
+	mkdir -p $(FIG)/fig8_square $(FIG)/fig8_rect
+	./$(BUILD)/whirl --Lb 0.95 --phi 120 --intensity 500 --psi1 0 --psi2 0 --section square --width 15e-6 \
+	  --thickness 15e-6 --t_end 6 --out $(FIG)/fig8_square > $(FIG)/fig8_square/summary.txt
+	./$(BUILD)/whirl --Lb 0.95 --phi 120 --intensity 500 --psi1 0 --psi2 0 --section rect --width 15e-6 \
+	  --thickness 22e-6 --t_end 6 --out $(FIG)/fig8_rect > $(FIG)/fig8_rect/summary.txt
+	@echo "figures written to $(FIG)/"
 
 clean:
 	rm -rf $(BUILD)

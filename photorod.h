@@ -556,7 +556,8 @@ PHOTOROD_DEF int pr_last_error(const pr_sim *sim, const char **detail);
  * A tracker the caller feeds after every step. It follows one node (the
  * midpoint by default): its whirl angle about X, atan2(z, y), unwrapped; its
  * radial distance sqrt(y^2 + z^2); upward crossings of y through its running
- * mean; full turns of the angle; the largest node speed. After t_transient
+ * mean; full turns of the angle; the largest node speed; the bulge (the node
+ * farthest from X: its radius and its position along X). After t_transient
  * it keeps the times of those events (the last PR_MOTION_EVENTS of each) and,
  * if given, the running integral of a vector quantity (the propulsive force,
  * say) at each event, so averages over whole periods need no storage of the
@@ -565,8 +566,8 @@ enum {
     PR_MOTION_UNKNOWN = 0,     /* too short a run to tell */
     PR_MOTION_STATIONARY = 1,  /* photo-stationary: the motion has died out */
     PR_MOTION_FLAPPING = 2,    /* planar oscillation through the axis, no net turn */
-    PR_MOTION_WHIRLING = 3,    /* monotonic turning about X at a nearly fixed radius */
-    PR_MOTION_COUPLED = 4,     /* turning while the radius swings by more than 10% */
+    PR_MOTION_WHIRLING = 3,    /* monotonic turning about X, bulge radius within 10% */
+    PR_MOTION_COUPLED = 4,     /* turning while the bulge radius swings by more than 10% */
     PR_MOTION_IRREGULAR = 5    /* moving, but neither periodic turning nor flapping */
 };
 #define PR_MOTION_EVENTS 64
@@ -580,9 +581,10 @@ typedef struct pr_motion {
     pr_real t_transient;      /* [s] events before this time are ignored */
     pr_real speed_tol;        /* [m/s] below this largest node speed it is at rest */
     /* running state */
-    int started;
+    int started, measuring;   /* fed once / past t_transient */
     pr_real t, angle, y_prev, y_mean_sum, y_mean_t, turns_at_transient, angle_last_turn;
     pr_real r_min, r_max, speed_last;
+    pr_real rb_min, rb_max, xb_min, xb_max; /* the bulge after t_transient */
     pr_vec3 p_prev, integral, q_prev;
     pr_motion_events turns;   /* full turns of the whirl angle (either sense) */
     pr_motion_events flaps;   /* upward crossings of y through its mean */
@@ -597,6 +599,9 @@ typedef struct pr_motion_result {
     pr_real whirl_turns;      /* net turns of the tracked node about X after t_transient
                                  (sign: right-handed about +X) */
     pr_real radius_min, radius_max; /* [m] of the tracked node after t_transient */
+    pr_real bulge_radius_min, bulge_radius_max; /* [m] extremes after t_transient of the
+                                 largest node radius (the fiber's radius: seed's red dots) */
+    pr_real bulge_x_min, bulge_x_max; /* [m] range of X of the farthest node after t_transient */
     pr_real speed_end;        /* [m/s] largest node speed at the last update */
 } pr_motion_result;
 /* start tracking node (-1: the midpoint) of sim; events count after t_transient */
@@ -3473,14 +3478,16 @@ static void pr__motion_event(pr_motion_events *e, pr_real t, pr_vec3 integral)
 PHOTOROD_DEF int pr_motion_update(pr_motion *m, const pr_sim *s, const pr_vec3 *quantity)
 {
     pr_vec3 p;
-    pr_real t, r, a_prev, da, speed = PHOTOROD_R(0), ymean;
+    pr_real t, r, a_prev, da, speed = PHOTOROD_R(0), ymean, rb = PHOTOROD_R(-1), xb = PHOTOROD_R(0);
     int i;
     if (!m || !s || m->node > s->n) return PR_ERR_ARG;
     p = s->x[m->node];
     t = s->hd->t;
     for (i = 0; i <= s->n; i++) {
         pr_real v = pr_v3_norm(s->v[i]);
+        pr_real ri = PHOTOROD_SQRT(s->x[i].y * s->x[i].y + s->x[i].z * s->x[i].z);
         if (v > speed) speed = v;
+        if (ri > rb) { rb = ri; xb = s->x[i].x; } /* the bulge: the node farthest from X */
     }
     m->speed_last = speed;
     r = PHOTOROD_SQRT(p.y * p.y + p.z * p.z);
@@ -3489,6 +3496,8 @@ PHOTOROD_DEF int pr_motion_update(pr_motion *m, const pr_sim *s, const pr_vec3 *
         m->t = t; m->p_prev = p; m->y_prev = p.y;
         if (quantity) m->q_prev = *quantity;
         m->r_min = m->r_max = r;
+        m->rb_min = m->rb_max = rb;
+        m->xb_min = m->xb_max = xb;
         return PR_OK;
     }
     /* the turn between the two radial vectors, in (-pi, pi]; when they are
@@ -3514,13 +3523,20 @@ PHOTOROD_DEF int pr_motion_update(pr_motion *m, const pr_sim *s, const pr_vec3 *
     ymean = m->y_mean_t > PHOTOROD_R(0) ? m->y_mean_sum / m->y_mean_t : PHOTOROD_R(0);
     if (t >= m->t_transient) {
         pr_real turn = PHOTOROD_R(2) * PHOTOROD_PI;
-        if (m->turns.count == 0 && m->flaps.count == 0 && m->r_min == m->r_max) {
+        if (!m->measuring) { /* the first update past the transient */
+            m->measuring = 1;
             m->turns_at_transient = m->angle;
             m->angle_last_turn = m->angle;
             m->r_min = m->r_max = r;
+            m->rb_min = m->rb_max = rb;
+            m->xb_min = m->xb_max = xb;
         }
         if (r < m->r_min) m->r_min = r;
         if (r > m->r_max) m->r_max = r;
+        if (rb < m->rb_min) m->rb_min = rb;
+        if (rb > m->rb_max) m->rb_max = rb;
+        if (xb < m->xb_min) m->xb_min = xb;
+        if (xb > m->xb_max) m->xb_max = xb;
         /* a full turn in either sense since the last one */
         if (PHOTOROD_FABS(m->angle - m->angle_last_turn) >= turn) {
             pr_real sgn = m->angle > m->angle_last_turn ? PHOTOROD_R(1) : PHOTOROD_R(-1);
@@ -3538,6 +3554,8 @@ PHOTOROD_DEF int pr_motion_update(pr_motion *m, const pr_sim *s, const pr_vec3 *
         m->turns_at_transient = m->angle;
         m->angle_last_turn = m->angle;
         m->r_min = m->r_max = r;
+        m->rb_min = m->rb_max = rb;
+        m->xb_min = m->xb_max = xb;
     }
     m->y_prev = p.y;
     m->p_prev = p;
@@ -3570,7 +3588,9 @@ static int pr__motion_periods(const pr_motion_events *e, pr_motion_result *res)
 
 /* Classification: at rest if the fastest node is slower than speed_tol;
  * turning if at least two full turns after the transient, then whirling when
- * the radius holds within 10% (coupled flapping-whirling otherwise); flapping
+ * the bulge radius (the largest node radius: the fiber's radius about X, not
+ * the midpoint's, which moves along the fiber as the shape turns) holds
+ * within 10% of its largest value (coupled flapping-whirling otherwise); flapping
  * if y crosses its mean periodically with less than 3/4 turn net (a motion
  * through the axis may end half a turn off);
  * irregular if moving otherwise, or if the periods spread by more than 10%. */
@@ -3583,12 +3603,16 @@ PHOTOROD_DEF int pr_motion_get(const pr_motion *m, pr_motion_result *res)
     res->whirl_turns = turns;
     res->radius_min = m->r_min;
     res->radius_max = m->r_max;
+    res->bulge_radius_min = m->rb_min;
+    res->bulge_radius_max = m->rb_max;
+    res->bulge_x_min = m->xb_min;
+    res->bulge_x_max = m->xb_max;
     res->speed_end = m->speed_last;
     res->motion = PR_MOTION_UNKNOWN;
     if (!m->started || m->t < m->t_transient) return PR_OK;
     if (m->speed_last < m->speed_tol) { res->motion = PR_MOTION_STATIONARY; return PR_OK; }
     if (PHOTOROD_FABS(turns) >= PHOTOROD_R(2) && pr__motion_periods(&m->turns, res)) {
-        res->motion = (m->r_max - m->r_min) <= PHOTOROD_R(0.1) * m->r_max ? PR_MOTION_WHIRLING : PR_MOTION_COUPLED;
+        res->motion = (m->rb_max - m->rb_min) <= PHOTOROD_R(0.1) * m->rb_max ? PR_MOTION_WHIRLING : PR_MOTION_COUPLED;
     } else if (PHOTOROD_FABS(turns) < PHOTOROD_R(0.75) && m->flaps.count >= 3 && pr__motion_periods(&m->flaps, res)) {
         res->motion = PR_MOTION_FLAPPING;
     } else {

@@ -351,15 +351,23 @@ int main(int argc, char **argv)
     ex_put_real("whirl_turns", (double)res.whirl_turns);    /* + : right-handed about +X */
     ex_put_real("whirl_turns_raw", (double)raw.whirl_turns);/* as the tracker counted them */
     ex_put_real("max_radius_m", max_radius);                /* largest node distance from X at t_end */
-    ex_put_real("min_radius_m", (double)res.radius_min);    /* the midpoint's, while measured */
-    ex_put_real("mid_max_radius_m", (double)res.radius_max);/* the midpoint's, while measured */
+    ex_put_real("mid_radius_min_m", (double)res.radius_min); /* the midpoint's, while measured */
+    ex_put_real("mid_radius_max_m", (double)res.radius_max);
+    ex_put_real("bulge_radius_min_m", (double)res.bulge_radius_min); /* the farthest node's, while measured */
+    ex_put_real("bulge_radius_max_m", (double)res.bulge_radius_max);
+    ex_put_real("radius_swing", res.bulge_radius_max > 0 ? (double)((res.bulge_radius_max - res.bulge_radius_min)
+                                                                    / res.bulge_radius_max) : 0);
+    ex_put_real("bulge_x_min_m", (double)res.bulge_x_min); /* where along X the farthest node goes */
+    ex_put_real("bulge_x_max_m", (double)res.bulge_x_max);
     if (planar_lost >= 0) { /* what it does once out of the plane (unknown if too little time is left) */
         ex_put_str("after_motion", pr_motion_name(res_after.motion));
         ex_put_real("after_frequency_hz", (double)res_after.frequency);
         ex_put_int("after_periods", res_after.periods);
         ex_put_real("after_whirl_turns", (double)res_after.whirl_turns);
-        ex_put_real("after_min_radius_m", (double)res_after.radius_min);
-        ex_put_real("after_mid_max_radius_m", (double)res_after.radius_max);
+        ex_put_real("after_mid_radius_min_m", (double)res_after.radius_min);
+        ex_put_real("after_mid_radius_max_m", (double)res_after.radius_max);
+        ex_put_real("after_bulge_radius_min_m", (double)res_after.bulge_radius_min);
+        ex_put_real("after_bulge_radius_max_m", (double)res_after.bulge_radius_max);
     }
     ex_put_int("steps", nsteps);
     ex_put_int("newton_iters", st.total_newton);

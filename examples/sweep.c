@@ -9,7 +9,8 @@
  * psi2 0 deg, 200 W/m^2, t_end 6 s), changed by any --KEY VALUE scene flag.
  * Each --sweep KEY=START:STOP:COUNT (at most two) gives COUNT values evenly
  * spaced from START to STOP inclusive, in the units pr_scene_set takes (SI,
- * angles in degrees). With two keys the points are the grid, the first key
+ * angles in degrees); --sweep KEY=V1,V2,... gives the listed values (the
+ * seed's twists 0,15,30,45,60,120,180, say). With two keys the points are the grid, the first key
  * varying slowest; point p = i1 * COUNT2 + i2.
  *
  * Per point: a copy of the base scene with the point's values set by
@@ -22,8 +23,11 @@
  * CSV columns: point, the swept keys, motion, frequency_hz,
  * frequency_spread_hz, periods, whirl_turns, mean_Fx_N, mean_Fy_N, mean_Fz_N
  * (the propulsive force averaged over the whole periods measured),
- * max_radius_m (largest node distance from X at t_end), steps, newton_iters
- * (pre-stress and run), status.
+ * bulge_radius_min_m, bulge_radius_max_m (the extremes after the transient of
+ * the largest node distance from X, the fiber's radius), radius_swing
+ * ((max - min) / max of it: above 0.1 the tracker calls a turning motion
+ * coupled flapping-whirling), bulge_x_min_m, bulge_x_max_m (where along X
+ * the farthest node travels), steps, newton_iters (pre-stress and run), status.
  *
  * Parallel and sharded runs give the same bytes as a serial one:
  *   - built with OpenMP (make OPENMP=1) the points run in parallel; results
@@ -47,24 +51,31 @@
 #define MAX_SWEEP_KEYS 2
 #define MAX_POINTS 10000000L
 
+#define MAX_LIST 256
+
 typedef struct sweep_key {
-    const char *name;   /* a pr_scene_set key */
-    double start, stop; /* in pr_scene_set units */
-    int count;          /* >= 1 */
+    const char *name;        /* a pr_scene_set key */
+    double start, stop;      /* in pr_scene_set units */
+    int count;               /* >= 1 */
+    int listed;              /* values from a list V1,V2,... rather than a range */
+    const char *text[MAX_LIST]; /* the listed values as given (numbers or words: section=square,rect) */
+    double list[MAX_LIST];   /* their numbers (the list index for a word) */
 } sweep_key;
 
 typedef struct point_result {
-    double value[MAX_SWEEP_KEYS]; /* the swept keys' values */
+    double value[MAX_SWEEP_KEYS]; /* the swept keys' values (a listed word: its index) */
+    int index[MAX_SWEEP_KEYS];    /* their indices along each key */
     int rc;                       /* PR_OK or the error */
     int motion, periods;
-    double frequency, spread, turns, F[3], max_radius;
+    double frequency, spread, turns, F[3], rb_min, rb_max, xb_min, xb_max;
     long steps, newton_iters;
 } point_result;
 
 /* the summary columns --plot may name */
 static const char *const plot_columns[] = {"frequency_hz", "frequency_spread_hz", "periods", "whirl_turns",
-                                           "mean_Fx_N", "mean_Fy_N", "mean_Fz_N", "max_radius_m",
-                                           "steps", "newton_iters", NULL};
+                                           "mean_Fx_N", "mean_Fy_N", "mean_Fz_N", "bulge_radius_min_m",
+                                           "bulge_radius_max_m", "radius_swing", "bulge_x_min_m",
+                                           "bulge_x_max_m", "steps", "newton_iters", NULL};
 
 static double column_value(const point_result *r, int col)
 {
@@ -77,8 +88,12 @@ static double column_value(const point_result *r, int col)
     case 4: return r->F[0];
     case 5: return r->F[1];
     case 6: return r->F[2];
-    case 7: return r->max_radius;
-    case 8: return (double)r->steps;
+    case 7: return r->rb_min;
+    case 8: return r->rb_max;
+    case 9: return r->rb_max > 0 ? (r->rb_max - r->rb_min) / r->rb_max : NAN;
+    case 10: return r->xb_min;
+    case 11: return r->xb_max;
+    case 12: return (double)r->steps;
     default: return (double)r->newton_iters;
     }
 }
@@ -86,6 +101,7 @@ static double column_value(const point_result *r, int col)
 /* The value of point i of key k: START + (STOP - START) i / (COUNT - 1), STOP exactly at the end. */
 static double key_value(const sweep_key *k, int i)
 {
+    if (k->listed) return k->list[i];
     if (k->count <= 1) return k->start;
     if (i == k->count - 1) return k->stop;
     return k->start + (k->stop - k->start) * (double)i / (double)(k->count - 1);
@@ -110,27 +126,46 @@ static int parse_count(const char *text, long *v)
     return end != text && *end == '\0' && errno != ERANGE;
 }
 
-/* --sweep KEY=START:STOP:COUNT into *k (text is kept: it points into argv, which we modify in place). */
+/* --sweep KEY=START:STOP:COUNT or KEY=V1,V2,... into *k (text is kept: it points into argv, which we modify in place). */
 static void parse_sweep(char *text, sweep_key *k, const pr_scene *base)
 {
     char *eq = strchr(text, '='), *c1, *c2;
     long count;
     pr_scene probe = *base;
-    if (!eq || eq == text) ex_die(2, "--sweep %s: expected KEY=START:STOP:COUNT", text);
+    if (!eq || eq == text) ex_die(2, "--sweep %s: expected KEY=START:STOP:COUNT or KEY=V1,V2,...", text);
     *eq = '\0';
+    k->name = text;
+    if (pr_scene_set(&probe, text, eq + 1) == PR_ERR_KEY) /* the key, before its values */
+        ex_die(2, "--sweep %s: %s (try --help)", text, pr_error_string(PR_ERR_KEY));
+    if (!strchr(eq + 1, ':')) { /* a list (one value is a list of one) */
+        char *v = eq + 1, *comma;
+        k->listed = 1;
+        k->count = 0;
+        for (;;) {
+            comma = strchr(v, ',');
+            if (comma) *comma = '\0';
+            if (k->count >= MAX_LIST) ex_die(2, "--sweep %s: at most %d listed values", text, MAX_LIST);
+            probe = *base;
+            if (!*v || strchr(v, '"') || pr_scene_set(&probe, text, v) != PR_OK)
+                ex_die(2, "--sweep %s: '%s' is not a value of %s", text, v, text);
+            k->text[k->count] = v;
+            if (!parse_real(v, &k->list[k->count])) k->list[k->count] = k->count;
+            k->count++;
+            if (!comma) break;
+            v = comma + 1;
+        }
+        return;
+    }
     c1 = strchr(eq + 1, ':');
     c2 = c1 ? strchr(c1 + 1, ':') : NULL;
     if (!c1 || !c2 || strchr(c2 + 1, ':')) ex_die(2, "--sweep %s=%s: expected KEY=START:STOP:COUNT", text, eq + 1);
     *c1 = '\0'; *c2 = '\0';
-    k->name = text;
     if (!parse_real(eq + 1, &k->start) || !parse_real(c1 + 1, &k->stop))
         ex_die(2, "--sweep %s: START and STOP must be numbers ('%s', '%s')", text, eq + 1, c1 + 1);
     if (!parse_count(c2 + 1, &count) || count < 1 || count > MAX_POINTS)
         ex_die(2, "--sweep %s: COUNT must be an integer from 1 to %ld ('%s')", text, MAX_POINTS, c2 + 1);
     if (count == 1 && k->start != k->stop) ex_die(2, "--sweep %s: COUNT 1 needs START = STOP", text);
     k->count = (int)count;
-    if (pr_scene_set(&probe, text, eq + 1) == PR_ERR_KEY)
-        ex_die(2, "--sweep %s: %s (try --help)", text, pr_error_string(PR_ERR_KEY));
 }
 
 /* --shard I/N with 0 <= I < N. */
@@ -156,18 +191,24 @@ static void run_point(const pr_scene *base, const sweep_key *keys, int nkeys, lo
     pr_motion_result res;
     pr_stats st;
     pr_vec3 F;
-    pr_real *rad = NULL;
     long idx[MAX_SWEEP_KEYS], rest = p, step, nsteps;
-    int k, i, rc, n;
+    int k, rc;
     const char *bad;
     char text[64];
 
     for (k = nkeys - 1; k >= 0; k--) { idx[k] = rest % keys[k].count; rest /= keys[k].count; }
     memset(r, 0, sizeof *r);
-    for (k = 0; k < nkeys; k++) r->value[k] = key_value(&keys[k], (int)idx[k]);
     for (k = 0; k < nkeys; k++) {
-        snprintf(text, sizeof text, "%.17g", r->value[k]);
-        if ((rc = pr_scene_set(&sc, keys[k].name, text)) != PR_OK) { r->rc = rc; return; }
+        r->index[k] = (int)idx[k];
+        r->value[k] = key_value(&keys[k], (int)idx[k]);
+    }
+    for (k = 0; k < nkeys; k++) {
+        if (keys[k].listed) rc = pr_scene_set(&sc, keys[k].name, keys[k].text[idx[k]]);
+        else {
+            snprintf(text, sizeof text, "%.17g", r->value[k]);
+            rc = pr_scene_set(&sc, keys[k].name, text);
+        }
+        if (rc != PR_OK) { r->rc = rc; return; }
     }
     if ((rc = pr_scene_check(&sc, &bad)) != PR_OK) { r->rc = rc; return; }
     nsteps = (long)((double)sc.t_end / (double)sc.dt + 0.5);
@@ -177,9 +218,6 @@ static void run_point(const pr_scene *base, const sweep_key *keys, int nkeys, lo
 
     sim = pr_sim_create(&sc, &rc);
     if (!sim || rc != PR_OK) { r->rc = rc != PR_OK ? rc : PR_ERR_MEMORY; pr_sim_destroy(sim); return; }
-    n = pr_segments(sim);
-    rad = malloc(((size_t)n + 1) * sizeof *rad);
-    if (!rad) rc = PR_ERR_MEMORY;
     if (rc == PR_OK) rc = pr_prestress(sim);
     if (rc == PR_OK) rc = pr_motion_init(&m, sim, -1, (pr_real)t_transient);
     for (step = 0; rc == PR_OK && step <= nsteps; step++) {
@@ -189,7 +227,6 @@ static void run_point(const pr_scene *base, const sweep_key *keys, int nkeys, lo
     }
     if (rc == PR_OK) rc = pr_motion_get(&m, &res);
     if (rc == PR_OK) rc = pr_get_stats(sim, &st);
-    if (rc == PR_OK) rc = pr_radial_distance(sim, rad);
     if (rc == PR_OK) {
         r->motion = res.motion;
         r->frequency = (double)res.frequency;
@@ -199,41 +236,109 @@ static void run_point(const pr_scene *base, const sweep_key *keys, int nkeys, lo
         r->F[0] = (double)res.mean_quantity.x;
         r->F[1] = (double)res.mean_quantity.y;
         r->F[2] = (double)res.mean_quantity.z;
-        r->max_radius = 0;
-        for (i = 0; i <= n; i++)
-            if ((double)rad[i] > r->max_radius) r->max_radius = (double)rad[i];
+        r->rb_min = (double)res.bulge_radius_min;
+        r->rb_max = (double)res.bulge_radius_max;
+        r->xb_min = (double)res.bulge_x_min;
+        r->xb_max = (double)res.bulge_x_max;
         r->newton_iters = st.total_newton;
     }
     r->rc = rc;
-    free(rad);
     pr_sim_destroy(sim);
 }
 
 /* One CSV row. */
-static void write_row(FILE *f, long p, const point_result *r, int nkeys)
+static void write_row(FILE *f, long p, const point_result *r, const sweep_key *keys, int nkeys)
 {
     int k;
     fprintf(f, "%ld", p);
-    for (k = 0; k < nkeys; k++) fprintf(f, ",%.10g", r->value[k]);
+    for (k = 0; k < nkeys; k++) {
+        if (keys[k].listed) fprintf(f, ",%s", keys[k].text[r->index[k]]); /* as given */
+        else fprintf(f, ",%.10g", r->value[k]);
+    }
     if (r->rc == PR_OK)
-        fprintf(f, ",%s,%.10g,%.10g,%d,%.10g,%.10g,%.10g,%.10g,%.10g,%ld,%ld,ok\n", pr_motion_name(r->motion),
-                r->frequency, r->spread, r->periods, r->turns, r->F[0], r->F[1], r->F[2], r->max_radius, r->steps,
-                r->newton_iters);
+        fprintf(f, ",%s,%.10g,%.10g,%d,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%ld,%ld,ok\n",
+                pr_motion_name(r->motion), r->frequency, r->spread, r->periods, r->turns, r->F[0], r->F[1], r->F[2],
+                r->rb_min, r->rb_max, column_value(r, 9), r->xb_min, r->xb_max, r->steps, r->newton_iters);
     else
-        fprintf(f, ",,,,,,,,,,,,%s\n", pr_error_string(r->rc));
+        fprintf(f, ",,,,,,,,,,,,,,,,%s\n", pr_error_string(r->rc));
 }
 
-/* The SVG: column col against the first key, one line per value of the second. */
-static void write_svg(const char *path, const sweep_key *keys, int nkeys, long p0, long p1,
-                      const point_result *res, int col, const pr_scene *base)
+#define MAX_PLOTS 8
+
+/* The column named by text[0..len), or -1. */
+static int find_column(const char *text, size_t len)
 {
-    char dir[4096], xlabel[96], title[160], caption[200], label[64];
+    int col;
+    for (col = 0; plot_columns[col]; col++)
+        if (strlen(plot_columns[col]) == len && strncmp(plot_columns[col], text, len) == 0) return col;
+    return -1;
+}
+
+/* Split text at sep into at most max pieces (in place); the count. */
+static int split_list(char *text, char sep, char **piece, int max, const char *what)
+{
+    int n = 0;
+    for (;;) {
+        char *c = strchr(text, sep);
+        if (n >= max) ex_die(2, "%s: at most %d entries", what, max);
+        if (c) *c = '\0';
+        piece[n++] = text;
+        if (!c) return n;
+        text = c + 1;
+    }
+}
+
+/* The unit of a scene key as pr_scene_set takes it, for an axis label ("" if none known). */
+static const char *key_unit(const char *key)
+{
+    static const char *const deg[] = {"phi", "psi1", "psi2", NULL};
+    static const char *const si[][2] = {{"intensity", "W/m^2"}, {"L", "m"}, {"D", "m"}, {"width", "m"},
+                                        {"thickness", "m"}, {"E", "Pa"}, {"rho", "kg/m^3"}, {"tau", "s"},
+                                        {"depth", "m"}, {"mu", "Pa s"}, {"dt", "s"}, {"t_end", "s"},
+                                        {"alpha", "m^2/W"}, {"Lb", "L"}, {NULL, NULL}};
+    int i;
+    for (i = 0; deg[i]; i++) if (strcmp(key, deg[i]) == 0) return "deg";
+    for (i = 0; si[i][0]; i++) if (strcmp(key, si[i][0]) == 0) return si[i][1];
+    return "";
+}
+
+/* Is key one of the swept ones? */
+static int is_swept(const sweep_key *keys, int nkeys, const char *key)
+{
+    int k;
+    for (k = 0; k < nkeys; k++) if (strcmp(keys[k].name, key) == 0) return 1;
+    return 0;
+}
+
+/* "name value unit, " for the caption, or nothing when the key is swept. */
+static void caption_item(char *buf, size_t size, const sweep_key *keys, int nkeys, const char *key, double v,
+                         const char *unit)
+{
+    size_t len = strlen(buf);
+    if (is_swept(keys, nkeys, key) || len >= size) return;
+    snprintf(buf + len, size - len, ", %s %g%s%s", key, v, *unit ? " " : "", unit);
+}
+
+/* No steady periodic motion to measure (photo-stationary, irregular, too short)? */
+static int not_periodic(const point_result *r)
+{
+    return r->rc == PR_OK && r->motion != PR_MOTION_WHIRLING && r->motion != PR_MOTION_COUPLED &&
+           r->motion != PR_MOTION_FLAPPING;
+}
+
+/* The SVG: column ycol against the first key (xcol < 0) or against column
+ * xcol, one line per value of the second key, in the first key's order. */
+static void write_svg(const char *path, const sweep_key *keys, int nkeys, long p0, long p1,
+                      const point_result *res, int ycol, int xcol, const char *heading, const pr_scene *base)
+{
+    char dir[4096], xlabel[96], title[240], caption[240], label[64];
     const char *slash = strrchr(path, '/'), *name = slash ? slash + 1 : path;
     long n2 = nkeys > 1 ? keys[1].count : 1, n1 = keys[0].count, i1, i2, np;
     pr_real *x = ex_alloc((size_t)n1, sizeof *x), *y = ex_alloc((size_t)n1, sizeof *y);
     FILE *svg;
     ex_plot p;
     int pass;
+    long rings = 0;
 
     if (!slash) strcpy(dir, ".");
     else if (slash == path) strcpy(dir, "/");
@@ -243,13 +348,24 @@ static void write_svg(const char *path, const sweep_key *keys, int nkeys, long p
         memcpy(dir, path, len); dir[len] = '\0';
     }
     if (!*name) ex_die(2, "--svg %s: not a file name", path);
-    snprintf(xlabel, sizeof xlabel, "%s", keys[0].name);
-    snprintf(title, sizeof title, "%s against %s", plot_columns[col], keys[0].name);
-    snprintf(caption, sizeof caption, "base scene: Lb %g, phi %g deg, %g W/m^2, psi1 %g deg, psi2 %g deg, t_end %g s",
-             (double)base->Lb, (double)base->phi / EX_DEG, (double)base->intensity, (double)base->psi1 / EX_DEG,
-             (double)base->psi2 / EX_DEG, (double)base->t_end);
+    if (xcol < 0 && *key_unit(keys[0].name)) snprintf(xlabel, sizeof xlabel, "%s [%s]", keys[0].name, key_unit(keys[0].name));
+    else snprintf(xlabel, sizeof xlabel, "%s", xcol < 0 ? keys[0].name : plot_columns[xcol]);
+    snprintf(title, sizeof title, "%s%s%s against %s", heading ? heading : "", heading ? ": " : "",
+             plot_columns[ycol], xlabel);
+    if (base->section == PR_SECTION_CIRCLE) snprintf(label, sizeof label, "circle D %g um", (double)base->D * 1e6);
+    else snprintf(label, sizeof label, "rect %g wide x %g thick um", (double)base->width * 1e6,
+                  (double)base->thickness * 1e6);
+    snprintf(caption, sizeof caption, "%s", is_swept(keys, nkeys, "section") ? "section swept" : label);
+    caption_item(caption, sizeof caption, keys, nkeys, "Lb", (double)base->Lb, "");
+    caption_item(caption, sizeof caption, keys, nkeys, "phi", (double)base->phi / EX_DEG, "deg");
+    caption_item(caption, sizeof caption, keys, nkeys, "intensity", (double)base->intensity, "W/m^2");
+    caption_item(caption, sizeof caption, keys, nkeys, "psi1", (double)base->psi1 / EX_DEG, "deg");
+    caption_item(caption, sizeof caption, keys, nkeys, "psi2", (double)base->psi2 / EX_DEG, "deg");
+    caption_item(caption, sizeof caption, keys, nkeys, "n", (double)base->n, "");
+    caption_item(caption, sizeof caption, keys, nkeys, "dt", (double)base->dt, "s");
+    caption_item(caption, sizeof caption, keys, nkeys, "t_end", (double)base->t_end, "s");
     svg = ex_svg_open(dir, name, 860, 520);
-    ex_plot_init(&p, title, xlabel, plot_columns[col]);
+    ex_plot_init(&p, title, xlabel, plot_columns[ycol]);
     for (pass = 0; pass < 2; pass++) { /* 0: the ranges, 1: the lines */
         if (pass == 1) {
             if (nkeys > 1) p.yr[1] += 0.25 * (p.yr[1] - p.yr[0]); /* head room for the legend */
@@ -260,21 +376,40 @@ static void write_svg(const char *path, const sweep_key *keys, int nkeys, long p
             for (i1 = 0; i1 < n1; i1++) {
                 long q = i1 * n2 + i2;
                 if (q < p0 || q >= p1) continue; /* not in this shard */
-                x[np] = (pr_real)res[q - p0].value[0];
-                y[np] = (pr_real)column_value(&res[q - p0], col);
+                x[np] = (pr_real)(xcol < 0 ? res[q - p0].value[0] : column_value(&res[q - p0], xcol));
+                y[np] = (pr_real)column_value(&res[q - p0], ycol);
                 np++;
             }
             if (np == 0) continue;
             if (pass == 0) { ex_plot_range(&p, (int)np, x, y, 1); continue; }
-            if (nkeys > 1) snprintf(label, sizeof label, "%s = %g", keys[1].name, key_value(&keys[1], (int)i2));
+            if (nkeys > 1 && keys[1].listed)
+                snprintf(label, sizeof label, "%s = %s", keys[1].name, keys[1].text[i2]);
+            else if (nkeys > 1)
+                snprintf(label, sizeof label, "%s = %g", keys[1].name, key_value(&keys[1], (int)i2));
             else label[0] = '\0';
             ex_plot_line(&p, (int)np, x, y, 1, NULL);
             p.nseries--; /* the dots in the same colour as their line */
             ex_plot_dots(&p, (int)np, x, y, 1, label);
+            /* a ring round the points without a steady periodic motion */
+            np = 0;
+            for (i1 = 0; i1 < n1; i1++) {
+                long q = i1 * n2 + i2;
+                double a, b;
+                if (q < p0 || q >= p1 || !not_periodic(&res[q - p0])) continue;
+                a = xcol < 0 ? res[q - p0].value[0] : column_value(&res[q - p0], xcol);
+                b = column_value(&res[q - p0], ycol);
+                if (a - a != 0 || b - b != 0) continue;
+                fprintf(svg, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"7\" fill=\"none\" stroke=\"black\"/>\n",
+                        pixel_x(&p, a), pixel_y(&p, b));
+                np++;
+            }
+            rings += np;
         }
     }
     ex_plot_end(&p);
     ex_svg_text(svg, 62, 512, caption);
+    if (rings)
+        ex_svg_text(svg, 62, 496, "ringed: no steady periodic motion (photo-stationary or irregular; see the CSV's motion)");
     ex_svg_close(svg);
     free(x); free(y);
 }
@@ -283,9 +418,11 @@ int main(int argc, char **argv)
 {
     pr_scene sc = pr_scene_default();
     sweep_key keys[MAX_SWEEP_KEYS];
-    int nkeys = 0, k, col, tty;
+    int nkeys = 0, k, tty, nplots = 0, nsvg = 0, ntitles = 0, ycol[MAX_PLOTS], xcol[MAX_PLOTS];
     const char *sweep_dummy = NULL; /* --sweep is taken out of argv before ex_parse; listed for --help */
-    const char *out = NULL, *svg_path = NULL, *plot = "frequency_hz", *shard = NULL;
+    const char *out = NULL, *svg_arg = NULL, *plot_arg = "frequency_hz", *title_arg = NULL, *shard = NULL;
+    char *svg_path[MAX_PLOTS], *plot[MAX_PLOTS], *title[MAX_PLOTS], *plot_text = NULL, *svg_text = NULL,
+        *title_text = NULL;
     double t_transient = -1;
     long total = 1, shard_i = 0, shard_n = 1, p0, p1, p, done = 0;
     char **rest = ex_alloc((size_t)argc + 1, sizeof *rest);
@@ -294,11 +431,13 @@ int main(int argc, char **argv)
     point_result *res;
     FILE *csv;
     ex_opt opts[] = {
-        {"sweep", EX_OPT_STR, &sweep_dummy, "KEY=START:STOP:COUNT  sweep a scene key (repeatable, at most 2)", 0, 0},
+        {"sweep", EX_OPT_STR, &sweep_dummy, "KEY=START:STOP:COUNT or KEY=V1,V2,...  sweep a scene key (repeatable, at most 2)", 0, 0},
         {"shard", EX_OPT_STR, &shard, "I/N  run only the I-th of N contiguous blocks of points (0-based)", 0, 0},
         {"out", EX_OPT_STR, &out, "FILE  write the CSV to FILE (default: stdout)", 0, 0},
-        {"svg", EX_OPT_STR, &svg_path, "FILE  plot --plot against the first swept key into FILE", 0, 0},
-        {"plot", EX_OPT_STR, &plot, "COLUMN  the summary column to plot (frequency_hz)", 0, 0},
+        {"svg", EX_OPT_STR, &svg_arg, "FILE[,FILE...]  draw the --plot pictures into these files", 0, 0},
+        {"plot", EX_OPT_STR, &plot_arg,
+         "Y[~X][,...]  summary column Y against the first swept key, or against column X (frequency_hz)", 0, 0},
+        {"title", EX_OPT_STR, &title_arg, "TEXT[|TEXT...]  heading of each picture", 0, 0},
         {"t_transient", EX_OPT_REAL, &t_transient, "SECONDS  measure the motion after this time (t_end/3)", 0, 1e6},
         {NULL, 0, NULL, NULL, 0, 0}};
     static const char about[] =
@@ -338,8 +477,29 @@ int main(int argc, char **argv)
         if (total > MAX_POINTS) ex_die(2, "--sweep: more than %ld points", MAX_POINTS);
     }
     if (shard) parse_shard(shard, &shard_i, &shard_n);
-    for (col = 0; plot_columns[col] && strcmp(plot_columns[col], plot) != 0; col++) {}
-    if (!plot_columns[col]) ex_die(2, "--plot %s: not a numeric summary column (e.g. frequency_hz, mean_Fx_N)", plot);
+    /* the pictures: --plot Y[~X],... matched one for one by --svg FILE,... (and --title A|B|...) */
+    plot_text = ex_alloc(strlen(plot_arg) + 1, 1);
+    strcpy(plot_text, plot_arg);
+    nplots = split_list(plot_text, ',', plot, MAX_PLOTS, "--plot");
+    for (i = 0; i < nplots; i++) {
+        char *tilde = strchr(plot[i], '~');
+        ycol[i] = find_column(plot[i], tilde ? (size_t)(tilde - plot[i]) : strlen(plot[i]));
+        xcol[i] = tilde ? find_column(tilde + 1, strlen(tilde + 1)) : -1;
+        if (ycol[i] < 0 || (tilde && xcol[i] < 0))
+            ex_die(2, "--plot %s: expected Y or Y~X, numeric summary columns (e.g. frequency_hz, mean_Fx_N)", plot[i]);
+    }
+    if (svg_arg) {
+        svg_text = ex_alloc(strlen(svg_arg) + 1, 1);
+        strcpy(svg_text, svg_arg);
+        nsvg = split_list(svg_text, ',', svg_path, MAX_PLOTS, "--svg");
+        if (nsvg != nplots) ex_die(2, "--svg: %d files for %d --plot entries", nsvg, nplots);
+    }
+    if (title_arg) {
+        title_text = ex_alloc(strlen(title_arg) + 1, 1);
+        strcpy(title_text, title_arg);
+        ntitles = split_list(title_text, '|', title, MAX_PLOTS, "--title");
+        if (ntitles != nplots) ex_die(2, "--title: %d headings for %d --plot entries", ntitles, nplots);
+    }
 
     /* this shard's contiguous block of points */
     p0 = shard_i * total / shard_n;
@@ -376,14 +536,17 @@ int main(int argc, char **argv)
         fputs("point", csv);
         for (k = 0; k < nkeys; k++) fprintf(csv, ",%s", keys[k].name);
         fputs(",motion,frequency_hz,frequency_spread_hz,periods,whirl_turns,mean_Fx_N,mean_Fy_N,mean_Fz_N,"
-              "max_radius_m,steps,newton_iters,status\n", csv);
+              "bulge_radius_min_m,bulge_radius_max_m,radius_swing,bulge_x_min_m,bulge_x_max_m,steps,newton_iters,"
+              "status\n", csv);
     }
-    for (p = p0; p < p1; p++) write_row(csv, p, &res[p - p0], nkeys);
+    for (p = p0; p < p1; p++) write_row(csv, p, &res[p - p0], keys, nkeys);
     if (out) ex_close(csv);
     else if (fflush(stdout) != 0 || ferror(stdout)) ex_die(3, "error writing the CSV to stdout");
 
-    if (svg_path) write_svg(svg_path, keys, nkeys, p0, p1, res, col, &sc);
+    for (i = 0; i < nsvg; i++)
+        write_svg(svg_path[i], keys, nkeys, p0, p1, res, ycol[i], xcol[i], ntitles ? title[i] : NULL, &sc);
     free(res);
+    free(plot_text); free(svg_text); free(title_text);
     free(rest);
     return 0;
 }

@@ -262,8 +262,14 @@ int main(int argc, char **argv)
     ex_put_int("periods", res.periods);
     ex_put_real("whirl_turns", (double)res.whirl_turns);    /* + : right-handed about +X */
     ex_put_real("max_radius_m", max_radius);                /* largest node distance from X at t_end */
-    ex_put_real("min_radius_m", (double)res.radius_min);    /* the midpoint's, after the transient */
-    ex_put_real("mid_max_radius_m", (double)res.radius_max);/* the midpoint's, after the transient */
+    ex_put_real("mid_radius_min_m", (double)res.radius_min); /* the midpoint's, after the transient */
+    ex_put_real("mid_radius_max_m", (double)res.radius_max);
+    ex_put_real("bulge_radius_min_m", (double)res.bulge_radius_min); /* the farthest node's, after the transient */
+    ex_put_real("bulge_radius_max_m", (double)res.bulge_radius_max);
+    ex_put_real("radius_swing", res.bulge_radius_max > 0 ? (double)((res.bulge_radius_max - res.bulge_radius_min)
+                                                                    / res.bulge_radius_max) : 0);
+    ex_put_real("bulge_x_min_m", (double)res.bulge_x_min); /* where along X the farthest node goes */
+    ex_put_real("bulge_x_max_m", (double)res.bulge_x_max);
     ex_put_real("speed_end_m_s", (double)res.speed_end);
     ex_put_int("steps", nsteps);
     ex_put_int("newton_iters", newton_iters);

@@ -2319,6 +2319,113 @@ static void test_photo_frequency_rises_with_intensity(void)
     CHECK(icpt < 30); /* no threshold of the size of the intensities used */
 }
 
+/* Seed Fig. 3A at low intensity: a round fiber has no critical intensity in
+ * this model (README finding). A turn about X costs no elastic energy, so any
+ * light across the axis turns the buckle, at a rate that falls with Lambda:
+ * f / Lambda at 25 W/m^2 is within 20% of its value at 100 W/m^2 (the linear
+ * regime), and the fiber is not photo-stationary. dt = 4 ms (tau / 25):
+ * the slow whirl needs 24 s for three periods. */
+static void test_photo_low_intensity_still_whirls(void)
+{
+    static const double lam[2] = {25, 100};
+    double f[2];
+    int k, motion[2];
+    for (k = 0; k < 2; k++) {
+        pr_scene sc = pr_scene_default();
+        pr_motion_result r;
+        sc.Lb = PHOTOROD_R(0.95); sc.phi = PHOTOROD_R(120) * PHOTOROD__DEG; sc.psi1 = PHOTOROD_R(30) * PHOTOROD__DEG;
+        sc.psi2 = 0; sc.intensity = (pr_real)lam[k]; sc.dt = PHOTOROD_R(0.004);
+        sc.t_end = k == 0 ? 28 : 10;
+        r = tp_run(sc, k == 0 ? 8.0 : 3.0);
+        f[k] = (double)r.frequency;
+        motion[k] = r.motion;
+        printf("  Fig. 3A: %g W/m^2: %s, f = %.4f Hz over %d periods, f / Lambda = %.5f Hz m^2/W\n", lam[k],
+               pr_motion_name(r.motion), f[k], r.periods, f[k] / lam[k]);
+    }
+    CHECK(motion[0] == PR_MOTION_WHIRLING && motion[1] == PR_MOTION_WHIRLING);
+    CHECK(f[0] > 0 && fabs(f[0] / lam[0] - f[1] / lam[1]) < 0.2 * f[1] / lam[1]);
+}
+
+/* Seed Fig. 4 (Lambda 500, psi1 30, psi2 0): once twisted, f rises with the
+ * twist phi, and rises as Lb falls (more buckling). Five runs of 4 s; the
+ * differences (a few % in phi, under 1% in Lb) are far above the frequency
+ * spread (1e-5 Hz) of each. */
+static double tp_fig4_frequency(double Lb, double phi_deg)
+{
+    pr_scene sc = pr_scene_default();
+    pr_motion_result r;
+    sc.Lb = (pr_real)Lb; sc.phi = (pr_real)phi_deg * PHOTOROD__DEG; sc.intensity = 500;
+    sc.psi1 = PHOTOROD_R(30) * PHOTOROD__DEG; sc.psi2 = 0; sc.t_end = 4;
+    r = tp_run(sc, 1.5);
+    CHECK(r.periods >= 5 && r.frequency_spread < 1e-3 * r.frequency);
+    return (double)r.frequency;
+}
+static void test_photo_fig4_frequency_rises_with_twist_and_buckling(void)
+{
+    double f30 = tp_fig4_frequency(0.95, 30), f120 = tp_fig4_frequency(0.95, 120),
+           f180 = tp_fig4_frequency(0.95, 180), f90b = tp_fig4_frequency(0.90, 120),
+           f975 = tp_fig4_frequency(0.975, 120);
+    printf("  Fig. 4, Lb 0.95: f = %.4f, %.4f, %.4f Hz at phi 30, 120, 180 deg\n", f30, f120, f180);
+    printf("  Fig. 4, phi 120: f = %.4f, %.4f, %.4f Hz at Lb 0.9, 0.95, 0.975\n", f90b, f120, f975);
+    CHECK(f30 < f120 && f120 < f180);
+    CHECK(f90b > f120 && f120 > f975);
+}
+
+/* Seed Fig. 8 (Lb 0.95, phi 120, Lambda 500, light along +X): the run to
+ * t_end 6 s, measured after 2 s. */
+static pr_motion_result tp_fig8_run(int section, double width, double thickness)
+{
+    pr_scene sc = pr_scene_default();
+    sc.Lb = PHOTOROD_R(0.95); sc.phi = PHOTOROD_R(120) * PHOTOROD__DEG; sc.intensity = 500;
+    sc.psi1 = 0; sc.psi2 = 0; sc.t_end = 6;
+    sc.section = section;
+    if (section == PR_SECTION_RECT) { sc.width = (pr_real)width; sc.thickness = (pr_real)thickness; }
+    return tp_run(sc, 2.0);
+}
+
+/* Seed Fig. 8A-C: a square fiber whirls uniformly. Why exactly: a square has
+ * I1 = I2 and gamma1 = gamma2, so bending, inertia, drag and the reduced
+ * photo law are isotropic about the tangent, as for a circle; with the light
+ * along X the problem is then symmetric under turns about X, and the steady
+ * whirl is a rigid rotation: the bulge radius constant (to the decay of the
+ * transient) and the bulge fixed along X. The circle of the same scene for
+ * comparison. */
+static void test_section_square_whirls_uniformly(void)
+{
+    pr_motion_result sq = tp_fig8_run(PR_SECTION_RECT, 15e-6, 15e-6), ci = tp_fig8_run(PR_SECTION_CIRCLE, 0, 0);
+    double swing_sq = (double)((sq.bulge_radius_max - sq.bulge_radius_min) / sq.bulge_radius_max);
+    double swing_ci = (double)((ci.bulge_radius_max - ci.bulge_radius_min) / ci.bulge_radius_max);
+    printf("  Fig. 8 square 15 x 15 um: %s, f = %.4f Hz, %.2f turns, bulge radius %.4e..%.4e m (swing %.1e), "
+           "bulge x %.3e..%.3e m\n", pr_motion_name(sq.motion), (double)sq.frequency, (double)sq.whirl_turns,
+           (double)sq.bulge_radius_min, (double)sq.bulge_radius_max, swing_sq, (double)sq.bulge_x_min,
+           (double)sq.bulge_x_max);
+    printf("  Fig. 8 circle D 15 um  : %s, f = %.4f Hz, swing %.1e\n", pr_motion_name(ci.motion),
+           (double)ci.frequency, swing_ci);
+    CHECK(sq.motion == PR_MOTION_WHIRLING && ci.motion == PR_MOTION_WHIRLING);
+    CHECK(sq.periods >= 5);
+    CHECK(swing_sq < TOL(1e-5, 1e-3) && swing_ci < TOL(1e-5, 1e-3));
+    CHECK((double)(sq.bulge_x_max - sq.bulge_x_min) < TOL(1e-4, 1e-2) * 15e-3);
+}
+
+/* Seed Fig. 8D-F: the 15 wide x 22 um thick rectangle (I2 = 2.15 I1) breaks
+ * that symmetry: it turns about X while its radius swings (coupled
+ * flapping-whirling): the bulge radius swings by more than 10% over the
+ * cycle, and the bulge travels along X (the seed's red dots), here by more
+ * than a tenth of L. */
+static void test_section_rect_flaps_while_it_whirls(void)
+{
+    pr_motion_result r = tp_fig8_run(PR_SECTION_RECT, 15e-6, 22e-6);
+    double swing = (double)((r.bulge_radius_max - r.bulge_radius_min) / r.bulge_radius_max);
+    printf("  Fig. 8 rect 15 x 22 um: %s, f = %.4f Hz (spread %.1e), %.2f turns, bulge radius %.4e..%.4e m "
+           "(swing %.3f), bulge x %.3e..%.3e m\n", pr_motion_name(r.motion), (double)r.frequency,
+           (double)r.frequency_spread, (double)r.whirl_turns, (double)r.bulge_radius_min,
+           (double)r.bulge_radius_max, swing, (double)r.bulge_x_min, (double)r.bulge_x_max);
+    CHECK(r.motion == PR_MOTION_COUPLED);
+    CHECK(r.periods >= 3 && fabs((double)r.whirl_turns) >= 3);
+    CHECK(swing > 0.1);
+    CHECK((double)(r.bulge_x_max - r.bulge_x_min) > 0.1 * 15e-3);
+}
+
 /* Order of the explicit-implicit splitting with BDF2: the Fig. 2 scene from
  * the pre-stress to t = 0.2 s, node positions against dt / 16: errors fall as
  * dt^2 (the light is extrapolated linearly over each step). Euler: dt^1. */
@@ -3469,7 +3576,8 @@ static const tu_test tu_tests[] = {
     T(test_photo_time_profile_and_spot), T(test_photo_full_linear_matches_reduced), T(test_photo_fig2_whirls),
     T(test_photo_mirror_light_mirrors_the_whirl), T(test_photo_planar_flaps_while_planar_then_whirls),
     T(test_photo_perpendicular_light_is_stationary_but_unstable), T(test_photo_frequency_rises_with_intensity),
-    T(test_photo_splitting_order),
+    T(test_photo_low_intensity_still_whirls), T(test_photo_fig4_frequency_rises_with_twist_and_buckling),
+    T(test_section_square_whirls_uniformly), T(test_section_rect_flaps_while_it_whirls), T(test_photo_splitting_order),
     T(test_prop_rigid_translation_drag), T(test_prop_whirling_fiber_pushes_along_x), T(test_prop_planar_spikes_one_sign),
     T(test_prop_thrust_grows_with_intensity_and_frequency),
     T(test_extremes_finite_or_clean_error), T(test_extremes_fuzz_scene_and_dt), T(test_extremes_bad_struct_fields),

@@ -1,0 +1,54 @@
+#!/bin/sh
+# tests/test_sweep.sh - the sweep tool gives the same CSV bytes serial, with
+# OpenMP on two threads, and split into shards and concatenated (issue 7).
+#   tests/test_sweep.sh SERIAL_SWEEP [OPENMP_SWEEP]
+# A small 2 x 3 grid (n 12, 0.6 s of a whirl), so it takes seconds; it also
+# checks the SVGs are written and that bad input exits with status 2.
+set -u
+serial=$1
+omp=${2:-}
+dir=$(mktemp -d "${TMPDIR:-/tmp}/photorod_sweep.XXXXXX") || exit 1
+trap 'rm -rf "$dir"' EXIT
+fail=0
+args="--n 12 --dt 0.002 --t_end 0.6 --sweep intensity=100,300 --sweep psi1=0:60:3"
+
+check() { # check NAME CONDITION...
+    name=$1; shift
+    if "$@"; then echo "ok   sweep: $name"; else echo "FAIL sweep: $name"; fail=1; fi
+}
+
+"$serial" $args --out "$dir/serial.csv" --plot frequency_hz,mean_Fx_N~frequency_hz \
+    --svg "$dir/f.svg,$dir/fx.svg" 2>/dev/null
+check "serial run writes 6 rows" test "$(wc -l < "$dir/serial.csv")" -eq 7
+check "every point ran" test "$(grep -c ',ok$' "$dir/serial.csv")" -eq 6
+check "both SVGs written" test -s "$dir/f.svg" -a -s "$dir/fx.svg"
+
+for N in 2 4 7; do # 7 shards of 6 points: one is empty
+    : > "$dir/cat$N.csv"
+    i=0
+    while [ $i -lt $N ]; do
+        "$serial" $args --shard $i/$N --out "$dir/part$i.csv" 2>/dev/null
+        cat "$dir/part$i.csv" >> "$dir/cat$N.csv"
+        i=$((i + 1))
+    done
+    check "$N shards concatenated = serial" cmp -s "$dir/serial.csv" "$dir/cat$N.csv"
+done
+
+if [ -n "$omp" ]; then
+    OMP_NUM_THREADS=2 "$omp" $args --out "$dir/omp.csv" 2>/dev/null
+    check "OpenMP (2 threads) = serial" cmp -s "$dir/serial.csv" "$dir/omp.csv"
+    OMP_NUM_THREADS=2 "$omp" $args --shard 1/2 --out "$dir/omp1.csv" 2>/dev/null
+    "$serial" $args --shard 0/2 --out "$dir/ser0.csv" 2>/dev/null
+    cat "$dir/ser0.csv" "$dir/omp1.csv" > "$dir/mixed.csv"
+    check "serial shard + OpenMP shard = serial" cmp -s "$dir/serial.csv" "$dir/mixed.csv"
+else
+    echo "skip sweep: OpenMP identity (the compiler has no OpenMP)"
+fi
+
+for bad in "--sweep nokey=1:2:3" "--sweep intensity=1:2" "--sweep intensity=a,b" "--shard 2/2 --sweep n=8,12" \
+           "--sweep intensity=1,2 --plot nocolumn" "--sweep intensity=1,2 --plot frequency_hz --svg a.svg,b.svg"; do
+    "$serial" $bad > /dev/null 2>&1
+    rc=$?
+    check "bad input '$bad' exits 2" test $rc -eq 2
+done
+exit $fail
