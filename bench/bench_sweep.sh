@@ -1,19 +1,20 @@
 #!/bin/sh
 # bench/bench_sweep.sh - OpenMP speed-up of the sweep tool: a 64-point sweep
 # (the seed's Fig. 3A scene over intensity 50..500 W/m^2 x psi1 0..60 deg,
-# 2 s each, n 32, dt 1 ms) on 1 thread and on THREADS threads (2), each
-# REPS times (3) alternately; the best wall time of each (the least disturbed
-# by other work on the machine) and the median, the speed-up, and a check
-# that all runs wrote the same CSV bytes. For scale, the machine's own limit:
+# 1.5 s each, n 32, dt 1 ms) on 1 thread and on THREADS threads (2), REPS
+# times (5) alternately; the best wall time of each (the least disturbed by
+# other work on the machine: virtual machines here vary by 10% from run to
+# run), the speed-up of the bests and the median of the speed-ups of
+# neighbouring pairs of runs, and a check that all runs wrote the same CSV bytes. For scale, the machine's own limit:
 # the same 16 points as one process alone and as two copies side by side.
 #   bench/bench_sweep.sh OPENMP_SWEEP [THREADS [REPS]]
 set -u
 sweep=$1
 threads=${2:-2}
-reps=${3:-3}
+reps=${3:-5}
 dir=$(mktemp -d "${TMPDIR:-/tmp}/photorod_bench_sweep.XXXXXX") || exit 1
 trap 'rm -rf "$dir"' EXIT
-args="--sweep intensity=50:500:16 --sweep psi1=0:60:4 --t_end 2"
+args="--sweep intensity=50:500:16 --sweep psi1=0:60:4 --t_end 1.5"
 
 now() { date +%s.%N; }
 elapsed() { echo "$1 $2" | awk '{printf "%.2f", $2 - $1}'; }
@@ -26,20 +27,22 @@ stats() { # best and median of the numbers on stdin
     sort -n | awk '{v[NR] = $1} END {printf "%.2f %.2f", v[1], v[int((NR + 1) / 2)]}'
 }
 
-echo "sweep of 64 points (Fig. 3A scene, 2 s each), $(nproc 2>/dev/null || echo '?') cores, $reps runs each"
+echo "sweep of 64 points (Fig. 3A scene, 1.5 s each), $(nproc 2>/dev/null || echo '?') cores, $reps runs each"
 same=yes
-: > "$dir/t1"; : > "$dir/tn"
+: > "$dir/t1"; : > "$dir/tn"; : > "$dir/ratio"
 r=0
 while [ $r -lt "$reps" ]; do
-    run 1 "$dir/one.csv" >> "$dir/t1"; echo >> "$dir/t1"
-    run "$threads" "$dir/many$r.csv" >> "$dir/tn"; echo >> "$dir/tn"
+    a=$(run 1 "$dir/one.csv")
+    b=$(run "$threads" "$dir/many$r.csv")
+    echo "$a" >> "$dir/t1"; echo "$b" >> "$dir/tn"
+    echo "$a $b" | awk '{printf "%.4f\n", $1 / $2}' >> "$dir/ratio"
     cmp -s "$dir/one.csv" "$dir/many$r.csv" || same=NO
     r=$((r + 1))
 done
-s1=$(stats < "$dir/t1"); sn=$(stats < "$dir/tn")
+s1=$(stats < "$dir/t1"); sn=$(stats < "$dir/tn"); sr=$(stats < "$dir/ratio")
 echo "threads  best_s  median_s  points_per_s(best)"
-echo "$s1 $sn" | awk -v n="$threads" '{printf "1        %6.2f  %7.2f  %5.2f\n%-8d %6.2f  %7.2f  %5.2f\n", $1, $2, 64 / $1, n, $3, $4, 64 / $3;
-    printf "speed-up %.2fx (best), %.2fx (median) on %d threads\n", $1 / $3, $2 / $4, n}'
+echo "$s1 $sn $sr" | awk -v n="$threads" '{printf "1        %6.2f  %7.2f  %5.2f\n%-8d %6.2f  %7.2f  %5.2f\n", $1, $2, 64 / $1, n, $3, $4, 64 / $3;
+    printf "speed-up on %d threads: %.2fx (bests), %.2fx (median of %d pairs; lowest pair %.2fx)\n", n, $1 / $3, $6, '"$reps"', $5}'
 echo "same CSV bytes in every run: $same"
 
 # the machine's limit: 16 points alone, then two copies of it at once
