@@ -267,7 +267,8 @@ PHOTOROD_DEF int pr_band_solve(int n, int kl, int ku, const pr_real *ab,
  * the Beer's-law skin of depth d is resolved along the whole boundary (light
  * may come from any in-plane direction). Sizes: pr_section_quad_count.
  * The caller owns every array; nothing here allocates. */
-enum { PR_SECTION_CIRCLE = 0, PR_SECTION_RECT = 1 };
+/* section shapes; a scene's PR_SECTION_SQUARE is a rectangle of side `thickness` */
+enum { PR_SECTION_CIRCLE = 0, PR_SECTION_RECT = 1, PR_SECTION_SQUARE = 2 };
 /* the largest Gauss-Legendre order a quadrature panel may use */
 enum { PR_SECTION_GL_MAX = 32 };
 /* the largest angular count of the circle rule */
@@ -393,9 +394,9 @@ typedef struct pr_scene {
     int n;              /* segments (joints at their ends), 32; 2 .. 100000 */
     pr_real L;          /* [m] fiber length, 15e-3 */
     pr_real D;          /* [m] diameter of a circular section, 15e-6 */
-    int section;        /* PR_SECTION_CIRCLE or PR_SECTION_RECT, circle */
-    pr_real width;      /* [m] rectangle width b along d2, 15e-6 */
-    pr_real thickness;  /* [m] rectangle thickness h along d1, 15e-6 */
+    int section;        /* PR_SECTION_CIRCLE, _RECT or _SQUARE, circle */
+    pr_real width;      /* [m] rectangle width b along d2, 15e-6 (a square ignores it) */
+    pr_real thickness;  /* [m] rectangle thickness h along d1, the square's side, 15e-6 */
     pr_real E;          /* [Pa] Young's modulus, 4e9 */
     pr_real nu;         /* [-] Poisson ratio (G = E / (2 (1 + nu))), 0.5 */
     pr_real rho;        /* [kg/m^3] density, 1200 */
@@ -1867,11 +1868,6 @@ PHOTOROD_DEF int pr_scene_set(pr_scene *sc, const char *key, const char *value)
         if (k->kind == PR__K_ENUM) {
             int e = pr__enum_index(k->names, value);
             if (e < 0) return PR_ERR_VALUE;
-            if (strcmp(key, "section") == 0) {
-                /* "square" is a rectangle whose width is its thickness */
-                if (e == 2) { sc->width = sc->thickness; e = PR_SECTION_RECT; }
-                else e = (e == 0) ? PR_SECTION_CIRCLE : PR_SECTION_RECT;
-            }
             memcpy(field, &e, sizeof e);
             return PR_OK;
         }
@@ -1915,7 +1911,8 @@ PHOTOROD_DEF int pr_scene_check(const pr_scene *sc, const char **field)
                 bad = k->name;
         }
     }
-    if (!bad && sc->section != PR_SECTION_CIRCLE && sc->section != PR_SECTION_RECT) bad = "section";
+    if (!bad && sc->section != PR_SECTION_CIRCLE && sc->section != PR_SECTION_RECT && sc->section != PR_SECTION_SQUARE)
+        bad = "section";
     if (!bad && (sc->bc < 0 || sc->bc > 2)) bad = "bc";
     if (!bad && (sc->stepper < 0 || sc->stepper > 2)) bad = "stepper";
     if (!bad && (sc->inertia < 0 || sc->inertia > 2)) bad = "inertia";
@@ -1924,8 +1921,9 @@ PHOTOROD_DEF int pr_scene_check(const pr_scene *sc, const char **field)
     if (!bad && sc->section == PR_SECTION_CIRCLE && sc->quad_theta % 2) bad = "quad_theta";
     /* the drag law needs L > D (PHYSICS.md section 6: ln(L/D) - 0.2 > 0) */
     if (!bad && sc->mu > PHOTOROD_R(0)) {
+        pr_real b = sc->section == PR_SECTION_SQUARE ? sc->thickness : sc->width;
         pr_real dd = sc->section == PR_SECTION_CIRCLE ? sc->D
-                     : PHOTOROD_SQRT(PHOTOROD_R(4) * sc->width * sc->thickness / PHOTOROD_PI);
+                     : PHOTOROD_SQRT(PHOTOROD_R(4) * b * sc->thickness / PHOTOROD_PI);
         if (!(PHOTOROD_LOG(sc->L / dd) > PHOTOROD_R(0.25))) bad = "D";
     }
     if (field) *field = bad;
@@ -2069,9 +2067,9 @@ static pr_section pr__scene_section(const pr_scene *sc)
 {
     pr_section sec;
     memset(&sec, 0, sizeof sec);
-    sec.shape = sc->section;
+    sec.shape = sc->section == PR_SECTION_CIRCLE ? PR_SECTION_CIRCLE : PR_SECTION_RECT;
     if (sc->section == PR_SECTION_CIRCLE) sec.R = sc->D / PHOTOROD_R(2);
-    else { sec.h = sc->thickness; sec.b = sc->width; }
+    else { sec.h = sc->thickness; sec.b = sc->section == PR_SECTION_SQUARE ? sc->thickness : sc->width; }
     return sec;
 }
 static pr_section_quad_opts pr__scene_quad_opts(const pr_scene *sc)

@@ -58,7 +58,7 @@ int main(int argc, char **argv)
     if (sc.section == PR_SECTION_CIRCLE) {
         I = EX_PI * pow(sc.D, 4) / 64;
     } else { /* rectangle: width b, thickness h; it buckles about its weaker axis */
-        double b = sc.width, h = sc.thickness, Ib = b * h * h * h / 12, Ih = h * b * b * b / 12;
+        double h = sc.thickness, b = sc.section == PR_SECTION_SQUARE ? h : sc.width, Ib = b * h * h * h / 12, Ih = h * b * b * b / 12;
         I = Ib < Ih ? Ib : Ih;
     }
     double euler_load = 4 * EX_PI * EX_PI * E * I / (L * L); /* [N] clamped-clamped Euler load */
@@ -92,7 +92,7 @@ int main(int argc, char **argv)
     ex_put_real("L_m", L);
     ex_put_real("Lb", sc.Lb);
     ex_put_real("phi_deg", sc.phi / EX_DEG);
-    ex_put_str("section", sc.section == PR_SECTION_CIRCLE ? "circle" : "rect");
+    ex_put_str("section", sc.section == PR_SECTION_CIRCLE ? "circle" : sc.section == PR_SECTION_SQUARE ? "square" : "rect");
     ex_put_real("end_force_N", end_force);
     ex_put_real("end_torque_Nm", ML.x);
     ex_put_real("euler_load_N", euler_load);

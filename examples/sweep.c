@@ -353,6 +353,7 @@ static void write_svg(const char *path, const sweep_key *keys, int nkeys, long p
     snprintf(title, sizeof title, "%s%s%s against %s", heading ? heading : "", heading ? ": " : "",
              plot_columns[ycol], xlabel);
     if (base->section == PR_SECTION_CIRCLE) snprintf(label, sizeof label, "circle D %g um", (double)base->D * 1e6);
+    else if (base->section == PR_SECTION_SQUARE) snprintf(label, sizeof label, "square %g um", (double)base->thickness * 1e6);
     else snprintf(label, sizeof label, "rect %g wide x %g thick um", (double)base->width * 1e6,
                   (double)base->thickness * 1e6);
     snprintf(caption, sizeof caption, "%s", is_swept(keys, nkeys, "section") ? "section swept" : label);

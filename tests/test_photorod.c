@@ -2379,7 +2379,7 @@ static pr_motion_result tp_fig8_run(int section, double width, double thickness)
     sc.Lb = PHOTOROD_R(0.95); sc.phi = PHOTOROD_R(120) * PHOTOROD__DEG; sc.intensity = 500;
     sc.psi1 = 0; sc.psi2 = 0; sc.t_end = 6;
     sc.section = section;
-    if (section == PR_SECTION_RECT) { sc.width = (pr_real)width; sc.thickness = (pr_real)thickness; }
+    if (section != PR_SECTION_CIRCLE) { sc.width = (pr_real)width; sc.thickness = (pr_real)thickness; }
     return tp_run(sc, 2.0);
 }
 
@@ -2392,7 +2392,7 @@ static pr_motion_result tp_fig8_run(int section, double width, double thickness)
  * comparison. */
 static void test_section_square_whirls_uniformly(void)
 {
-    pr_motion_result sq = tp_fig8_run(PR_SECTION_RECT, 15e-6, 15e-6), ci = tp_fig8_run(PR_SECTION_CIRCLE, 0, 0);
+    pr_motion_result sq = tp_fig8_run(PR_SECTION_SQUARE, 15e-6, 15e-6), ci = tp_fig8_run(PR_SECTION_CIRCLE, 0, 0);
     double swing_sq = (double)((sq.bulge_radius_max - sq.bulge_radius_min) / sq.bulge_radius_max);
     double swing_ci = (double)((ci.bulge_radius_max - ci.bulge_radius_min) / ci.bulge_radius_max);
     printf("  Fig. 8 square 15 x 15 um: %s, f = %.4f Hz, %.2f turns, bulge radius %.4e..%.4e m (swing %.1e), "
@@ -2481,7 +2481,7 @@ static void test_api_scene_set(void)
     CHECK(pr_scene_set(&sc, "E", "1.5e9") == PR_OK);
     CHECK_REL(sc.E, 1.5e9, TOL(1e-15, 1e-7));
     CHECK(pr_scene_set(&sc, "bc", "clamped-free") == PR_OK && sc.bc == PR_BC_CLAMPED_FREE);
-    CHECK(pr_scene_set(&sc, "section", "square") == PR_OK && sc.section == PR_SECTION_RECT && sc.width == sc.thickness);
+    CHECK(pr_scene_set(&sc, "section", "square") == PR_OK && sc.section == PR_SECTION_SQUARE);
     CHECK(pr_scene_set(&sc, "stepper", "trapezoid") == PR_OK && sc.stepper == PR_STEPPER_TRAPEZOID);
     CHECK(pr_scene_set(&sc, "light_model", "full") == PR_OK && sc.light_model == PR_LIGHT_FULL);
     before = sc;
@@ -2582,7 +2582,7 @@ static void test_rod_moving_clamp_translates_rigidly(void)
 
 /* PHYSICS.md section 10: a straight rod translated rigidly at v feels
  * -Cn L v across and -Ct L v along its axis, in any orientation. */
-static void test_prop_rigid_translation_drag(void)
+static void tp_rigid_translation_drag(int section)
 {
     pr_scene sc = pr_scene_default();
     pr_sim *s;
@@ -2592,7 +2592,8 @@ static void test_prop_rigid_translation_drag(void)
     pr_vec3 t, F;
     double L, D, Cn, Ct, lnr;
     int i, k;
-    sc.n = 12; sc.bc = PR_BC_FREE_FREE;
+    sc.n = 12; sc.bc = PR_BC_FREE_FREE; sc.section = section;
+    sc.width = PHOTOROD_R(15e-6); sc.thickness = PHOTOROD_R(22e-6);
     s = tp_make(&sc, 0);
     if (!s) return;
     xyz = (pr_real *)malloc(sizeof(pr_real) * 3 * (size_t)(sc.n + 1));
@@ -2606,7 +2607,11 @@ static void test_prop_rigid_translation_drag(void)
     for (i = 0; i < sc.n; i++) q[i] = pr_q_mul(Q, q[i]);
     CHECK(pr_set_state(s, xyz, q, 0, 0) == PR_OK);
     t = pr_q_rotate(Q, pr_v3(1, 0, 0)); /* the axis */
-    L = (double)sc.L; D = (double)sc.D; lnr = log(L / D);
+    /* a non-circular section drags as the circle of the same area (PHYSICS.md section 6) */
+    L = (double)sc.L;
+    D = section == PR_SECTION_CIRCLE ? (double)sc.D
+      : section == PR_SECTION_SQUARE ? 22e-6 * sqrt(4 / M_PI) : sqrt(4 * 15e-6 * 22e-6 / M_PI);
+    lnr = log(L / D);
     Cn = 4 * M_PI * (double)sc.mu / (lnr + 0.84);
     Ct = 2 * M_PI * (double)sc.mu / (lnr - 0.2);
     for (k = 0; k < 2; k++) {
@@ -2620,6 +2625,12 @@ static void test_prop_rigid_translation_drag(void)
     }
     free(xyz); free(v); free(q);
     pr_sim_destroy(s);
+}
+static void test_prop_rigid_translation_drag(void)
+{
+    tp_rigid_translation_drag(PR_SECTION_CIRCLE);
+    tp_rigid_translation_drag(PR_SECTION_RECT);   /* 15 x 22 um */
+    tp_rigid_translation_drag(PR_SECTION_SQUARE); /* side = thickness 22 um, the width ignored */
 }
 
 /* run with the propulsive force fed to the tracker; amplitude of F after the
