@@ -108,9 +108,11 @@ figures: $(SWEEP) $(BUILD)/whirl
 	@echo "== Fig. 8: square 15 x 15 um and rectangle 15 wide x 22 um thick (Lb 0.95, phi 120, 500 W/m^2, light along X)"
 	mkdir -p $(FIG)/fig8_square $(FIG)/fig8_rect
 	./$(BUILD)/whirl --Lb 0.95 --phi 120 --intensity 500 --psi1 0 --psi2 0 --section square --width 15e-6 \
-	  --thickness 15e-6 --t_end 6 --out $(FIG)/fig8_square > $(FIG)/fig8_square/summary.txt
+	  --thickness 15e-6 --t_end 6 --out $(FIG)/fig8_square > $(FIG)/fig8_square/summary.tmp
+	grep -v '^wall_s=' $(FIG)/fig8_square/summary.tmp > $(FIG)/fig8_square/summary.txt; rm -f $(FIG)/fig8_square/summary.tmp
 	./$(BUILD)/whirl --Lb 0.95 --phi 120 --intensity 500 --psi1 0 --psi2 0 --section rect --width 15e-6 \
-	  --thickness 22e-6 --t_end 6 --out $(FIG)/fig8_rect > $(FIG)/fig8_rect/summary.txt
+	  --thickness 22e-6 --t_end 6 --out $(FIG)/fig8_rect > $(FIG)/fig8_rect/summary.tmp
+	grep -v '^wall_s=' $(FIG)/fig8_rect/summary.tmp > $(FIG)/fig8_rect/summary.txt; rm -f $(FIG)/fig8_rect/summary.tmp
 	@echo "figures written to $(FIG)/"
 
 clean:

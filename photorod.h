@@ -275,7 +275,7 @@ enum { PR_SECTION_GL_MAX = 32 };
 enum { PR_SECTION_THETA_MAX = 1048576 };
 
 typedef struct pr_section {
-    int shape;  /* PR_SECTION_CIRCLE or PR_SECTION_RECT */
+    int shape;  /* PR_SECTION_CIRCLE or PR_SECTION_RECT (PR_SECTION_SQUARE is a scene value only) */
     pr_real R;  /* [m] circle radius (circle only) */
     pr_real h;  /* [m] rectangle thickness along d1 (rectangle only) */
     pr_real b;  /* [m] rectangle width along d2 (rectangle only; square: b = h) */
@@ -395,7 +395,7 @@ typedef struct pr_scene {
     pr_real L;          /* [m] fiber length, 15e-3 */
     pr_real D;          /* [m] diameter of a circular section, 15e-6 */
     int section;        /* PR_SECTION_CIRCLE, _RECT or _SQUARE, circle */
-    pr_real width;      /* [m] rectangle width b along d2, 15e-6 (a square ignores it) */
+    pr_real width;      /* [m] rectangle width b along d2, 15e-6 (a square ignores it; valid all the same) */
     pr_real thickness;  /* [m] rectangle thickness h along d1, the square's side, 15e-6 */
     pr_real E;          /* [Pa] Young's modulus, 4e9 */
     pr_real nu;         /* [-] Poisson ratio (G = E / (2 (1 + nu))), 0.5 */

@@ -66,6 +66,7 @@ typedef struct point_result {
     double value[MAX_SWEEP_KEYS]; /* the swept keys' values (a listed word: its index) */
     int index[MAX_SWEEP_KEYS];    /* their indices along each key */
     int rc;                       /* PR_OK or the error */
+    const char *bad;              /* the scene field pr_scene_check named, or NULL */
     int motion, periods;
     double frequency, spread, turns, F[3], rb_min, rb_max, xb_min, xb_max;
     long steps, newton_iters;
@@ -210,7 +211,7 @@ static void run_point(const pr_scene *base, const sweep_key *keys, int nkeys, lo
         }
         if (rc != PR_OK) { r->rc = rc; return; }
     }
-    if ((rc = pr_scene_check(&sc, &bad)) != PR_OK) { r->rc = rc; return; }
+    if ((rc = pr_scene_check(&sc, &bad)) != PR_OK) { r->rc = rc; r->bad = bad; return; }
     nsteps = (long)((double)sc.t_end / (double)sc.dt + 0.5);
     if (nsteps < 1) nsteps = 1;
     r->steps = nsteps;
@@ -260,7 +261,7 @@ static void write_row(FILE *f, long p, const point_result *r, const sweep_key *k
                 pr_motion_name(r->motion), r->frequency, r->spread, r->periods, r->turns, r->F[0], r->F[1], r->F[2],
                 r->rb_min, r->rb_max, column_value(r, 9), r->xb_min, r->xb_max, r->steps, r->newton_iters);
     else
-        fprintf(f, ",,,,,,,,,,,,,,,,%s\n", pr_error_string(r->rc));
+        fprintf(f, ",,,,,,,,,,,,,,,,%s%s%s\n", pr_error_string(r->rc), r->bad ? ": " : "", r->bad ? r->bad : "");
 }
 
 #define MAX_PLOTS 8
@@ -503,13 +504,21 @@ int main(int argc, char **argv)
     }
 
     /* this shard's contiguous block of points */
-    p0 = shard_i * total / shard_n;
-    p1 = (shard_i + 1) * total / shard_n;
+    p0 = (long)((long long)shard_i * total / shard_n); /* (the product may pass 2^31) */
+    p1 = (long)((long long)(shard_i + 1) * total / shard_n);
     res = ex_alloc((size_t)(p1 - p0), sizeof *res);
     csv = stdout;
     if (out) { /* open now, so that a bad path fails before the run */
         csv = fopen(out, "w");
         if (!csv) ex_die(3, "%s: cannot open for writing: %s", out, strerror(errno));
+    }
+    for (i = 0; i < nsvg; i++) { /* the same for the pictures (written after the run) */
+        const char *slash = strrchr(svg_path[i], '/');
+        FILE *probe;
+        if (!*(slash ? slash + 1 : svg_path[i])) ex_die(2, "--svg %s: not a file name", svg_path[i]);
+        probe = fopen(svg_path[i], "w");
+        if (!probe) ex_die(3, "%s: cannot open for writing: %s", svg_path[i], strerror(errno));
+        fclose(probe);
     }
 
     /* ---- the points, in parallel when built with OpenMP ---- */

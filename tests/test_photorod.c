@@ -2320,36 +2320,46 @@ static void test_photo_frequency_rises_with_intensity(void)
 }
 
 /* Seed Fig. 3A at low intensity: a round fiber has no critical intensity in
- * this model (README finding). A turn about X costs no elastic energy, so any
- * light across the axis turns the buckle, at a rate that falls with Lambda:
- * f / Lambda at 25 W/m^2 is within 20% of its value at 100 W/m^2 (the linear
- * regime), and the fiber is not photo-stationary. dt = 4 ms (tau / 25):
- * the slow whirl needs 24 s for three periods. */
+ * this model (README finding). A turn about X costs no elastic energy, so
+ * nothing resists the light's drive along it: the turning rate is set by the
+ * photo-curvature gamma Lambda against the drag, and for gamma Lambda small
+ * next to the buckle's curvature it is linear in Lambda, f = c Lambda + o(Lambda),
+ * with no threshold. The test: at 25 W/m^2 the fiber whirls (not
+ * photo-stationary) and f / Lambda there is within 20% of its value at 100
+ * W/m^2 (a threshold Lambda_c would make f / Lambda at 25 smaller than at 100
+ * by the factor (1 - Lambda_c/25) / (1 - Lambda_c/100), below 0.8 for
+ * Lambda_c > 6 W/m^2). dt = 4 ms (tau / 25): the slow whirl takes 36 s for
+ * three periods after the transient. */
 static void test_photo_low_intensity_still_whirls(void)
 {
     static const double lam[2] = {25, 100};
     double f[2];
-    int k, motion[2];
+    int k, motion[2], periods[2];
     for (k = 0; k < 2; k++) {
         pr_scene sc = pr_scene_default();
         pr_motion_result r;
         sc.Lb = PHOTOROD_R(0.95); sc.phi = PHOTOROD_R(120) * PHOTOROD__DEG; sc.psi1 = PHOTOROD_R(30) * PHOTOROD__DEG;
         sc.psi2 = 0; sc.intensity = (pr_real)lam[k]; sc.dt = PHOTOROD_R(0.004);
-        sc.t_end = k == 0 ? 28 : 10;
+        sc.t_end = k == 0 ? 36 : 10;
         r = tp_run(sc, k == 0 ? 8.0 : 3.0);
         f[k] = (double)r.frequency;
         motion[k] = r.motion;
+        periods[k] = r.periods;
         printf("  Fig. 3A: %g W/m^2: %s, f = %.4f Hz over %d periods, f / Lambda = %.5f Hz m^2/W\n", lam[k],
                pr_motion_name(r.motion), f[k], r.periods, f[k] / lam[k]);
     }
     CHECK(motion[0] == PR_MOTION_WHIRLING && motion[1] == PR_MOTION_WHIRLING);
+    CHECK(periods[0] >= 3 && periods[1] >= 3);
     CHECK(f[0] > 0 && fabs(f[0] / lam[0] - f[1] / lam[1]) < 0.2 * f[1] / lam[1]);
 }
 
 /* Seed Fig. 4 (Lambda 500, psi1 30, psi2 0): once twisted, f rises with the
- * twist phi, and rises as Lb falls (more buckling). Five runs of 4 s; the
- * differences (a few % in phi, under 1% in Lb) are far above the frequency
- * spread (1e-5 Hz) of each. */
+ * twist phi, and rises as Lb falls (more buckling). Five runs of 4 s at
+ * n = 32. The differences (3-13% in phi, 0.3-0.5% in Lb) are far above the
+ * frequency spread of each run (asserted < 1e-3 f) and above the
+ * discretisation error of the differences: README, f(Lb 0.9) - f(Lb 0.975)
+ * at phi 120 is 0.0216, 0.0205, 0.0202 Hz at n = 32, 64, 128 (5% of it),
+ * while n 32 -> 64 moves each f by about 0.004 Hz, the same for all. */
 static double tp_fig4_frequency(double Lb, double phi_deg)
 {
     pr_scene sc = pr_scene_default();
@@ -2389,10 +2399,11 @@ static pr_motion_result tp_fig8_run(int section, double width, double thickness)
  * along X the problem is then symmetric under turns about X, and the steady
  * whirl is a rigid rotation: the bulge radius constant (to the decay of the
  * transient) and the bulge fixed along X. The circle of the same scene for
- * comparison. */
+ * comparison. The square's width is set to 40 um on purpose: a square
+ * ignores it (side = thickness), else the section would be anisotropic. */
 static void test_section_square_whirls_uniformly(void)
 {
-    pr_motion_result sq = tp_fig8_run(PR_SECTION_SQUARE, 15e-6, 15e-6), ci = tp_fig8_run(PR_SECTION_CIRCLE, 0, 0);
+    pr_motion_result sq = tp_fig8_run(PR_SECTION_SQUARE, 40e-6, 15e-6), ci = tp_fig8_run(PR_SECTION_CIRCLE, 0, 0);
     double swing_sq = (double)((sq.bulge_radius_max - sq.bulge_radius_min) / sq.bulge_radius_max);
     double swing_ci = (double)((ci.bulge_radius_max - ci.bulge_radius_min) / ci.bulge_radius_max);
     printf("  Fig. 8 square 15 x 15 um: %s, f = %.4f Hz, %.2f turns, bulge radius %.4e..%.4e m (swing %.1e), "

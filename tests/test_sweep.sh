@@ -2,15 +2,20 @@
 # tests/test_sweep.sh - the sweep tool gives the same CSV bytes serial, with
 # OpenMP on two threads, and split into shards and concatenated (issue 7).
 #   tests/test_sweep.sh SERIAL_SWEEP [OPENMP_SWEEP]
-# A small 2 x 3 grid (n 12, 0.6 s of a whirl), so it takes seconds; it also
-# checks the SVGs are written and that bad input exits with status 2.
+# A small 3 x 2 grid (n 12, dt 2 ms, 3 s: the whirls measure frequencies and
+# forces, and the two points at -100 W/m^2 are error rows), so it takes a few
+# seconds; it also checks the SVGs, the error rows, and that bad input exits
+# with status 2. The serial runs set OMP_NUM_THREADS=1 in case SERIAL_SWEEP
+# was itself built with OpenMP (make OPENMP=1).
 set -u
 serial=$1
 omp=${2:-}
 dir=$(mktemp -d "${TMPDIR:-/tmp}/photorod_sweep.XXXXXX") || exit 1
 trap 'rm -rf "$dir"' EXIT
 fail=0
-args="--n 12 --dt 0.002 --t_end 0.6 --sweep intensity=100,300 --sweep psi1=0:60:3"
+args="--n 12 --dt 0.002 --t_end 3 --sweep intensity=-100:500:3 --sweep psi1=0,30"
+OMP_NUM_THREADS=1
+export OMP_NUM_THREADS
 
 check() { # check NAME CONDITION...
     name=$1; shift
@@ -20,7 +25,10 @@ check() { # check NAME CONDITION...
 "$serial" $args --out "$dir/serial.csv" --plot frequency_hz,mean_Fx_N~frequency_hz \
     --svg "$dir/f.svg,$dir/fx.svg" 2>/dev/null
 check "serial run writes 6 rows" test "$(wc -l < "$dir/serial.csv")" -eq 7
-check "every point ran" test "$(grep -c ',ok$' "$dir/serial.csv")" -eq 6
+check "4 points ran, with periods measured" test "$(grep -c ',whirling,.*,ok$\|,coupled-flapping-whirling,.*,ok$' "$dir/serial.csv")" -eq 4
+check "2 error rows (intensity -100)" test "$(grep -c '^[01],-100,[0-9]*,,.*out-of-range' "$dir/serial.csv")" -eq 2
+"$serial" --sweep D=1.2e-2,15e-6 --t_end 0.01 --out "$dir/d.csv" 2>/dev/null
+check "an inconsistent scene names its field" grep -q '^0,1.2e-2,.*inconsistent.*: D$' "$dir/d.csv"
 check "both SVGs written" test -s "$dir/f.svg" -a -s "$dir/fx.svg"
 
 for N in 2 4 7; do # 7 shards of 6 points: one is empty
