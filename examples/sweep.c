@@ -416,20 +416,137 @@ static void write_svg(const char *path, const sweep_key *keys, int nkeys, long p
     free(x); free(y);
 }
 
+/* The pictures: --plot Y[~X],... matched one for one by --svg FILE,... and --title A|B|... */
+typedef struct pictures {
+    int n, nsvg, ntitles;
+    int ycol[MAX_PLOTS], xcol[MAX_PLOTS]; /* xcol -1: against the first swept key */
+    char *svg[MAX_PLOTS], *title[MAX_PLOTS];
+    char *text[3];                        /* the split copies of the three arguments */
+} pictures;
+
+/* A modifiable copy of text (freed by the caller). */
+static char *copy_text(const char *text)
+{
+    char *c = ex_alloc(strlen(text) + 1, 1);
+    strcpy(c, text);
+    return c;
+}
+
+static void parse_pictures(const char *plot_arg, const char *svg_arg, const char *title_arg, pictures *pic)
+{
+    char *plot[MAX_PLOTS];
+    int i;
+    memset(pic, 0, sizeof *pic);
+    pic->text[0] = copy_text(plot_arg);
+    pic->n = split_list(pic->text[0], ',', plot, MAX_PLOTS, "--plot");
+    for (i = 0; i < pic->n; i++) {
+        char *tilde = strchr(plot[i], '~');
+        pic->ycol[i] = find_column(plot[i], tilde ? (size_t)(tilde - plot[i]) : strlen(plot[i]));
+        pic->xcol[i] = tilde ? find_column(tilde + 1, strlen(tilde + 1)) : -1;
+        if (pic->ycol[i] < 0 || (tilde && pic->xcol[i] < 0))
+            ex_die(2, "--plot %s: expected Y or Y~X, numeric summary columns (e.g. frequency_hz, mean_Fx_N)", plot[i]);
+    }
+    if (svg_arg) {
+        pic->text[1] = copy_text(svg_arg);
+        pic->nsvg = split_list(pic->text[1], ',', pic->svg, MAX_PLOTS, "--svg");
+        if (pic->nsvg != pic->n) ex_die(2, "--svg: %d files for %d --plot entries", pic->nsvg, pic->n);
+    }
+    if (title_arg) {
+        pic->text[2] = copy_text(title_arg);
+        pic->ntitles = split_list(pic->text[2], '|', pic->title, MAX_PLOTS, "--title");
+        if (pic->ntitles != pic->n) ex_die(2, "--title: %d headings for %d --plot entries", pic->ntitles, pic->n);
+    }
+}
+
+/* Fail now, not after the run, if path cannot be written (exit 3) or names no file (exit 2). */
+static void check_writable(const char *path, const char *option)
+{
+    const char *slash = strrchr(path, '/');
+    FILE *probe;
+    if (!*(slash ? slash + 1 : path)) ex_die(2, "%s %s: not a file name", option, path);
+    probe = fopen(path, "w");
+    if (!probe) ex_die(3, "%s: cannot open for writing: %s", path, strerror(errno));
+    fclose(probe);
+}
+
+/* --sweep is repeatable: take its values out of argv (into sweep_text) and
+ * the rest into rest, for ex_parse; the number of keys. */
+static int take_sweep_args(int argc, char **argv, char **rest, int *nrest, char **sweep_text)
+{
+    int i, nkeys = 0;
+    if (argc > 0 && argv[0]) {
+        const char *slash = strrchr(argv[0], '/');
+        ex__prog = slash ? slash + 1 : argv[0];
+    }
+    *nrest = 0;
+    rest[(*nrest)++] = argc > 0 ? argv[0] : (char *)"sweep";
+    for (i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--sweep") == 0) {
+            if (i + 1 >= argc || strncmp(argv[i + 1], "--", 2) == 0) ex_die(2, "--sweep: missing value");
+            if (nkeys >= MAX_SWEEP_KEYS) ex_die(2, "--sweep: at most %d keys", MAX_SWEEP_KEYS);
+            sweep_text[nkeys++] = argv[++i];
+        } else {
+            rest[(*nrest)++] = argv[i];
+        }
+    }
+    return nkeys;
+}
+
+/* Points p0 .. p1-1 into res[0 .. p1-p0), in parallel when built with
+ * OpenMP (each point its own pr_sim; the results do not depend on the
+ * schedule), with a progress line on stderr. */
+static void run_points(const pr_scene *sc, const sweep_key *keys, int nkeys, long p0, long p1, long total,
+                       double t_transient, point_result *res)
+{
+    long p, done = 0;
+    int tty = isatty(2);
+    fprintf(stderr, "%s: %ld points (%ld..%ld of %ld)\n", ex__prog, p1 - p0, p0, p1 > p0 ? p1 - 1 : p0, total);
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic)
+#endif
+    for (p = p0; p < p1; p++) {
+        long d;
+        run_point(sc, keys, nkeys, p, t_transient, &res[p - p0]);
+#ifdef _OPENMP
+#pragma omp critical(sweep_progress)
+#endif
+        {
+            d = ++done;
+            if (tty) fprintf(stderr, "\r%s: %ld / %ld points done", ex__prog, d, p1 - p0);
+            else fprintf(stderr, "%s: %ld / %ld points done\n", ex__prog, d, p1 - p0);
+        }
+    }
+    if (tty && p1 > p0) fputc('\n', stderr);
+}
+
+/* The CSV of points p0 .. p1-1 in point order, the header line only if asked (shard 0). */
+static void write_csv(FILE *csv, int header, const sweep_key *keys, int nkeys, long p0, long p1,
+                      const point_result *res)
+{
+    long p;
+    int k;
+    if (header) {
+        fputs("point", csv);
+        for (k = 0; k < nkeys; k++) fprintf(csv, ",%s", keys[k].name);
+        fputs(",motion,frequency_hz,frequency_spread_hz,periods,whirl_turns,mean_Fx_N,mean_Fy_N,mean_Fz_N,"
+              "bulge_radius_min_m,bulge_radius_max_m,radius_swing,bulge_x_min_m,bulge_x_max_m,steps,newton_iters,"
+              "status\n", csv);
+    }
+    for (p = p0; p < p1; p++) write_row(csv, p, &res[p - p0], keys, nkeys);
+}
+
 int main(int argc, char **argv)
 {
     pr_scene sc = pr_scene_default();
     sweep_key keys[MAX_SWEEP_KEYS];
-    int nkeys = 0, k, tty, nplots = 0, nsvg = 0, ntitles = 0, ycol[MAX_PLOTS], xcol[MAX_PLOTS];
+    pictures pic;
+    int nkeys, k, nrest, i;
     const char *sweep_dummy = NULL; /* --sweep is taken out of argv before ex_parse; listed for --help */
     const char *out = NULL, *svg_arg = NULL, *plot_arg = "frequency_hz", *title_arg = NULL, *shard = NULL;
-    char *svg_path[MAX_PLOTS], *plot[MAX_PLOTS], *title[MAX_PLOTS], *plot_text = NULL, *svg_text = NULL,
-        *title_text = NULL;
     double t_transient = -1;
-    long total = 1, shard_i = 0, shard_n = 1, p0, p1, p, done = 0;
+    long total = 1, shard_i = 0, shard_n = 1, p0, p1;
     char **rest = ex_alloc((size_t)argc + 1, sizeof *rest);
     char *sweep_text[MAX_SWEEP_KEYS];
-    int nrest = 0, i;
     point_result *res;
     FILE *csv;
     ex_opt opts[] = {
@@ -455,21 +572,8 @@ int main(int argc, char **argv)
     pr_scene_set(&sc, "intensity", "200");
     pr_scene_set(&sc, "t_end", "6");
 
-    /* --sweep is repeatable: take it out of argv before ex_parse sees the rest */
-    if (argc > 0 && argv[0]) {
-        const char *slash = strrchr(argv[0], '/');
-        ex__prog = slash ? slash + 1 : argv[0];
-    }
-    rest[nrest++] = argc > 0 ? argv[0] : (char *)"sweep";
-    for (i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--sweep") == 0) {
-            if (i + 1 >= argc || strncmp(argv[i + 1], "--", 2) == 0) ex_die(2, "--sweep: missing value");
-            if (nkeys >= MAX_SWEEP_KEYS) ex_die(2, "--sweep: at most %d keys", MAX_SWEEP_KEYS);
-            sweep_text[nkeys++] = argv[++i];
-        } else {
-            rest[nrest++] = argv[i];
-        }
-    }
+    /* ---- the command line ---- */
+    nkeys = take_sweep_args(argc, argv, rest, &nrest, sweep_text);
     ex_parse(nrest, rest, &sc, opts, about);
     if (nkeys == 0) ex_die(2, "no --sweep KEY=START:STOP:COUNT given (try --help)");
     for (k = 0; k < nkeys; k++) {
@@ -479,84 +583,29 @@ int main(int argc, char **argv)
         if (total > MAX_POINTS) ex_die(2, "--sweep: more than %ld points", MAX_POINTS);
     }
     if (shard) parse_shard(shard, &shard_i, &shard_n);
-    /* the pictures: --plot Y[~X],... matched one for one by --svg FILE,... (and --title A|B|...) */
-    plot_text = ex_alloc(strlen(plot_arg) + 1, 1);
-    strcpy(plot_text, plot_arg);
-    nplots = split_list(plot_text, ',', plot, MAX_PLOTS, "--plot");
-    for (i = 0; i < nplots; i++) {
-        char *tilde = strchr(plot[i], '~');
-        ycol[i] = find_column(plot[i], tilde ? (size_t)(tilde - plot[i]) : strlen(plot[i]));
-        xcol[i] = tilde ? find_column(tilde + 1, strlen(tilde + 1)) : -1;
-        if (ycol[i] < 0 || (tilde && xcol[i] < 0))
-            ex_die(2, "--plot %s: expected Y or Y~X, numeric summary columns (e.g. frequency_hz, mean_Fx_N)", plot[i]);
-    }
-    if (svg_arg) {
-        svg_text = ex_alloc(strlen(svg_arg) + 1, 1);
-        strcpy(svg_text, svg_arg);
-        nsvg = split_list(svg_text, ',', svg_path, MAX_PLOTS, "--svg");
-        if (nsvg != nplots) ex_die(2, "--svg: %d files for %d --plot entries", nsvg, nplots);
-    }
-    if (title_arg) {
-        title_text = ex_alloc(strlen(title_arg) + 1, 1);
-        strcpy(title_text, title_arg);
-        ntitles = split_list(title_text, '|', title, MAX_PLOTS, "--title");
-        if (ntitles != nplots) ex_die(2, "--title: %d headings for %d --plot entries", ntitles, nplots);
-    }
+    parse_pictures(plot_arg, svg_arg, title_arg, &pic);
 
-    /* this shard's contiguous block of points */
+    /* this shard's contiguous block of points; the outputs opened before the run */
     p0 = (long)((long long)shard_i * total / shard_n); /* (the product may pass 2^31) */
     p1 = (long)((long long)(shard_i + 1) * total / shard_n);
     res = ex_alloc((size_t)(p1 - p0), sizeof *res);
     csv = stdout;
-    if (out) { /* open now, so that a bad path fails before the run */
+    if (out) {
         csv = fopen(out, "w");
         if (!csv) ex_die(3, "%s: cannot open for writing: %s", out, strerror(errno));
     }
-    for (i = 0; i < nsvg; i++) { /* the same for the pictures (written after the run) */
-        const char *slash = strrchr(svg_path[i], '/');
-        FILE *probe;
-        if (!*(slash ? slash + 1 : svg_path[i])) ex_die(2, "--svg %s: not a file name", svg_path[i]);
-        probe = fopen(svg_path[i], "w");
-        if (!probe) ex_die(3, "%s: cannot open for writing: %s", svg_path[i], strerror(errno));
-        fclose(probe);
-    }
+    for (i = 0; i < pic.nsvg; i++) check_writable(pic.svg[i], "--svg");
 
-    /* ---- the points, in parallel when built with OpenMP ---- */
-    tty = isatty(2);
-    fprintf(stderr, "%s: %ld points (%ld..%ld of %ld)\n", ex__prog, p1 - p0, p0, p1 > p0 ? p1 - 1 : p0, total);
-#ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic)
-#endif
-    for (p = p0; p < p1; p++) {
-        long d;
-        run_point(&sc, keys, nkeys, p, t_transient, &res[p - p0]);
-#ifdef _OPENMP
-#pragma omp critical(sweep_progress)
-#endif
-        {
-            d = ++done;
-            if (tty) fprintf(stderr, "\r%s: %ld / %ld points done", ex__prog, d, p1 - p0);
-            else fprintf(stderr, "%s: %ld / %ld points done\n", ex__prog, d, p1 - p0);
-        }
-    }
-    if (tty && p1 > p0) fputc('\n', stderr);
-
-    /* ---- the CSV, in point order ---- */
-    if (shard_i == 0) {
-        fputs("point", csv);
-        for (k = 0; k < nkeys; k++) fprintf(csv, ",%s", keys[k].name);
-        fputs(",motion,frequency_hz,frequency_spread_hz,periods,whirl_turns,mean_Fx_N,mean_Fy_N,mean_Fz_N,"
-              "bulge_radius_min_m,bulge_radius_max_m,radius_swing,bulge_x_min_m,bulge_x_max_m,steps,newton_iters,"
-              "status\n", csv);
-    }
-    for (p = p0; p < p1; p++) write_row(csv, p, &res[p - p0], keys, nkeys);
+    /* ---- the run, then the CSV in point order and the pictures ---- */
+    run_points(&sc, keys, nkeys, p0, p1, total, t_transient, res);
+    write_csv(csv, shard_i == 0, keys, nkeys, p0, p1, res);
     if (out) ex_close(csv);
     else if (fflush(stdout) != 0 || ferror(stdout)) ex_die(3, "error writing the CSV to stdout");
-
-    for (i = 0; i < nsvg; i++)
-        write_svg(svg_path[i], keys, nkeys, p0, p1, res, ycol[i], xcol[i], ntitles ? title[i] : NULL, &sc);
+    for (i = 0; i < pic.nsvg; i++)
+        write_svg(pic.svg[i], keys, nkeys, p0, p1, res, pic.ycol[i], pic.xcol[i],
+                  pic.ntitles ? pic.title[i] : NULL, &sc);
     free(res);
-    free(plot_text); free(svg_text); free(title_text);
+    for (i = 0; i < 3; i++) free(pic.text[i]);
     free(rest);
     return 0;
 }
