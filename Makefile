@@ -71,7 +71,7 @@ test: check-header $(TESTS) test-sweep
 test-sweep: $(BUILD)/sweep $(SWEEP_OMP)
 	sh tests/test_sweep.sh ./$(BUILD)/sweep $(SWEEP_OMP)
 
-# the benchmarks behind bench/RESULTS.md (about 6 minutes on 2 cores; bench_converge,
+# the benchmarks behind bench/RESULTS.md (about 5 minutes on 2 cores; bench_converge,
 # the n x dt frequency table, takes 3 more: make bench-converge)
 BENCH_RUN := bench_band bench_band_float bench_step bench_step_float bench_eig bench_eig_float \
              bench_switches bench_switches_float bench_workprec bench_workprec_float

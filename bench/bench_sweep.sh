@@ -1,20 +1,22 @@
 #!/bin/sh
 # bench/bench_sweep.sh - OpenMP speed-up of the sweep tool: a 64-point sweep
 # (the seed's Fig. 3A scene over intensity 50..500 W/m^2 x psi1 0..60 deg,
-# 1.5 s each, n 32, dt 1 ms) on 1 thread and on THREADS threads (2), REPS
-# times (5) alternately; the best wall time of each (the least disturbed by
-# other work on the machine: virtual machines here vary by 10% from run to
-# run), the speed-up of the bests and the median of the speed-ups of
-# neighbouring pairs of runs, and a check that all runs wrote the same CSV bytes. For scale, the machine's own limit:
-# the same 16 points as one process alone and as two copies side by side.
+# 0.5 s each from the pre-stress, n 32, dt 1 ms) on 1 thread and on THREADS
+# threads (2), REPS times (9) alternately; the best wall time of each (the
+# least disturbed by other work on the host: identical runs here vary by
+# 10-20%, drifting over tens of seconds, which is also why the runs are
+# short), the speed-up of the bests, the median of the speed-ups of
+# neighbouring pairs of runs, and a check that all runs wrote the same CSV
+# bytes. For scale, the machine's own limit: the same 16 points as one
+# process alone and as two copies side by side.
 #   bench/bench_sweep.sh OPENMP_SWEEP [THREADS [REPS]]
 set -u
 sweep=$1
 threads=${2:-2}
-reps=${3:-5}
+reps=${3:-9}
 dir=$(mktemp -d "${TMPDIR:-/tmp}/photorod_bench_sweep.XXXXXX") || exit 1
 trap 'rm -rf "$dir"' EXIT
-args="--sweep intensity=50:500:16 --sweep psi1=0:60:4 --t_end 1.5"
+args="--sweep intensity=50:500:16 --sweep psi1=0:60:4 --t_end 0.5"
 
 now() { date +%s.%N; }
 elapsed() { echo "$1 $2" | awk '{printf "%.2f", $2 - $1}'; }
@@ -27,7 +29,7 @@ stats() { # best and median of the numbers on stdin
     sort -n | awk '{v[NR] = $1} END {printf "%.2f %.2f", v[1], v[int((NR + 1) / 2)]}'
 }
 
-echo "sweep of 64 points (Fig. 3A scene, 1.5 s each), $(nproc 2>/dev/null || echo '?') cores, $reps runs each"
+echo "sweep of 64 points (Fig. 3A scene, 0.5 s each), $(nproc 2>/dev/null || echo '?') cores, $reps runs each"
 same=yes
 : > "$dir/t1"; : > "$dir/tn"; : > "$dir/ratio"
 r=0
