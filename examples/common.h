@@ -323,8 +323,9 @@ static void ex__fix_range(double r[2])
 }
 
 /* Pixel coordinates of data point (x, y) in the panel. */
-static double ex__px(const ex_plot *p, double x) { return p->bx + (x - p->xr[0]) / (p->xr[1] - p->xr[0]) * p->bw; }
-static double ex__py(const ex_plot *p, double y) { return p->by + p->bh - (y - p->yr[0]) / (p->yr[1] - p->yr[0]) * p->bh; }
+/* Pixel position of data point (x, y) in a panel after ex_plot_begin. */
+EX_FN double pixel_x(const ex_plot *p, double x) { return p->bx + (x - p->xr[0]) / (p->xr[1] - p->xr[0]) * p->bw; }
+EX_FN double pixel_y(const ex_plot *p, double y) { return p->by + p->bh - (y - p->yr[0]) / (p->yr[1] - p->yr[0]) * p->bh; }
 
 /* Draw one axis' grid lines and tick labels (axis 0: x, 1: y). */
 static void ex__ticks(ex_plot *p, int axis)
@@ -334,11 +335,11 @@ static void ex__ticks(ex_plot *p, int axis)
     for (k = k0; k <= k1; k++) {
         double v = (double)k * step, px;
         if (axis == 0) {
-            px = ex__px(p, v);
+            px = pixel_x(p, v);
             fprintf(p->f, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" stroke=\"#ddd\"/>\n", px, p->by, px, p->by + p->bh);
             fprintf(p->f, "<text x=\"%.2f\" y=\"%.2f\" text-anchor=\"middle\">%g</text>\n", px, p->by + p->bh + 15, v);
         } else {
-            px = ex__py(p, v);
+            px = pixel_y(p, v);
             fprintf(p->f, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" stroke=\"#ddd\"/>\n", p->bx, px, p->bx + p->bw, px);
             fprintf(p->f, "<text x=\"%.2f\" y=\"%.2f\" text-anchor=\"end\">%g</text>\n", p->bx - 5, px + 4, v);
         }
@@ -402,7 +403,7 @@ EX_FN void ex_plot_line(ex_plot *p, int n, const pr_real *x, const pr_real *y, i
             p->clip, ex__series(p, label, 0));
     for (i = 0; i < n; i++) {
         double a = (double)x[i * stride], b = (double)y[i * stride];
-        if (a - a == 0 && b - b == 0) fprintf(p->f, "%s%.2f,%.2f", i ? " " : "", ex__px(p, a), ex__py(p, b));
+        if (a - a == 0 && b - b == 0) fprintf(p->f, "%s%.2f,%.2f", i ? " " : "", pixel_x(p, a), pixel_y(p, b));
     }
     fputs("\"/>\n", p->f);
 }
@@ -414,7 +415,7 @@ EX_FN void ex_plot_dots(ex_plot *p, int n, const pr_real *x, const pr_real *y, i
     fprintf(p->f, "<g clip-path=\"url(#c%d)\" fill=\"%s\">\n", p->clip, ex__series(p, label, 1));
     for (i = 0; i < n; i++) {
         double a = (double)x[i * stride], b = (double)y[i * stride];
-        if (a - a == 0 && b - b == 0) fprintf(p->f, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"3\"/>\n", ex__px(p, a), ex__py(p, b));
+        if (a - a == 0 && b - b == 0) fprintf(p->f, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"3\"/>\n", pixel_x(p, a), pixel_y(p, b));
     }
     fputs("</g>\n", p->f);
 }
@@ -439,8 +440,8 @@ static void ex__colour(double t, int signed_map, char out[8])
 EX_FN void ex_plot_grid(ex_plot *p, int nx, int ny, const pr_real *v, double vmin, double vmax, const char *vlabel)
 {
     int i, j, sg = vmin < 0 && vmax > 0;
-    double cw = (ex__px(p, p->dx[1]) - ex__px(p, p->dx[0])) / nx, ch = (ex__py(p, p->dy[0]) - ex__py(p, p->dy[1])) / ny;
-    double x0 = ex__px(p, p->dx[0]), y0 = ex__py(p, p->dy[0]), span = vmax > vmin ? vmax - vmin : 1;
+    double cw = (pixel_x(p, p->dx[1]) - pixel_x(p, p->dx[0])) / nx, ch = (pixel_y(p, p->dy[0]) - pixel_y(p, p->dy[1])) / ny;
+    double x0 = pixel_x(p, p->dx[0]), y0 = pixel_y(p, p->dy[0]), span = vmax > vmin ? vmax - vmin : 1;
     char col[8];
     fprintf(p->f, "<g clip-path=\"url(#c%d)\" shape-rendering=\"crispEdges\">\n", p->clip);
     for (j = 0; j < ny; j++)
@@ -488,9 +489,27 @@ EX_FN void ex_plot_end(ex_plot *p)
     }
 }
 
-/* the pixel position of data x, y in a begun plot */
-/* Pixel position of data point (x, y) in a panel after ex_plot_begin. */
-EX_FN double pixel_x(const ex_plot *p, double x) { return p->bx + (x - p->xr[0]) / (p->xr[1] - p->xr[0]) * p->bw; }
-EX_FN double pixel_y(const ex_plot *p, double y) { return p->by + p->bh - (y - p->yr[0]) / (p->yr[1] - p->yr[0]) * p->bh; }
+/* A dashed vertical line at x across the panel, labelled near its top in text row 0, 1, ... */
+EX_FN void vertical_marker(ex_plot *p, double x, const char *label, int row)
+{
+    double px = pixel_x(p, x);
+    fprintf(p->f, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" stroke=\"#555\" stroke-dasharray=\"5,4\"/>\n",
+            px, p->by, px, p->by + p->bh);
+    ex_svg_text(p->f, px + 4, p->by + 14 + 16 * row, label);
+}
+
+/* ---- the fiber's shape ---------------------------------------------------- */
+
+/* The largest |y| and |z| [m] of the nodes x0 y0 z0 x1 ...: the size of the motion in and out
+ * of the XY plane. */
+EX_FN void largest_y_z(const pr_real *xyz, int n, double *ymax, double *zmax)
+{
+    int i;
+    *ymax = *zmax = 0;
+    for (i = 0; i <= n; i++) {
+        if (fabs((double)xyz[3 * i + 1]) > *ymax) *ymax = fabs((double)xyz[3 * i + 1]);
+        if (fabs((double)xyz[3 * i + 2]) > *zmax) *zmax = fabs((double)xyz[3 * i + 2]);
+    }
+}
 
 #endif /* PHOTOROD_EXAMPLES_COMMON_H */

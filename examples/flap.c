@@ -62,65 +62,7 @@
 #include "stability.h"
 #include "snapshots.h"
 
-#define MAX_SNAPSHOTS 64       /* --snapshots K: at most this many */
-#define MAX_SERIES_ROWS 20000  /* series.csv keeps every k-th step so it stays below this */
-#define MAX_KAPPA_COLUMNS 300  /* time samples of the kappa0 heat maps */
-
-/* ---- small helpers -------------------------------------------------------- */
-
-
-
-/* Write DIR/name: the centerline as s,x,y,z [m], one line per node. */
-static void write_centerline(const char *dir, const char *name, const pr_real *xyz, int n, double L)
-{
-    FILE *f = ex_open(dir, name, "s,x,y,z");
-    int i;
-    for (i = 0; i <= n; i++)
-        fprintf(f, "%.9g,%.9g,%.9g,%.9g\n", L * i / n, (double)xyz[3 * i], (double)xyz[3 * i + 1], (double)xyz[3 * i + 2]);
-    ex_close(f);
-}
-
-/* kappa0 at the n+1 joint slots in LAB components: kappa0_lab = R kappa0_body with the
- * frame of the segment before the slot (slot j sits between segments j-1 and j; slot 0,
- * the clamp at s = 0, takes segment 0). q holds n frames, k0 n+1 body vectors. */
-static void kappa0_lab(const pr_sim *sim, pr_quat *q, pr_vec3 *k0, pr_vec3 *lab)
-{
-    int j, n = pr_segments(sim);
-    ex_check(sim, pr_frames(sim, q), "pr_frames");
-    ex_check(sim, pr_curvatures(sim, NULL, k0), "pr_curvatures");
-    for (j = 0; j <= n; j++) lab[j] = pr_q_rotate(q[j >= 1 ? j - 1 : 0], k0[j]);
-}
-
-/* ---- plots: lines and dots in a colour of our own choosing --------------- */
-
-
-
-
-
-/* A dashed vertical line at x across the panel, labelled near its top in text row 0, 1, ... */
-static void vertical_marker(ex_plot *p, double x, const char *label, int row)
-{
-    double px = pixel_x(p, x);
-    fprintf(p->f, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" stroke=\"#555\" stroke-dasharray=\"5,4\"/>\n",
-            px, p->by, px, p->by + p->bh);
-    ex_svg_text(p->f, px + 4, p->by + 14 + 16 * row, label);
-}
-
-
-
-
-
-
-/* The largest |y| and |z| [m] of the nodes: the size of the motion in and out of the XY plane. */
-static void largest_y_z(const pr_real *xyz, int n, double *ymax, double *zmax)
-{
-    int i;
-    *ymax = *zmax = 0;
-    for (i = 0; i <= n; i++) {
-        if (fabs((double)xyz[3 * i + 1]) > *ymax) *ymax = fabs((double)xyz[3 * i + 1]);
-        if (fabs((double)xyz[3 * i + 2]) > *zmax) *zmax = fabs((double)xyz[3 * i + 2]);
-    }
-}
+/* ---- plots --------------------------------------------------------------- */
 
 /* series.svg: the midpoint's y and z [mm] against t; its whirl angle [turns]; and log10 of the
  * largest |y| and |z| [m] of the nodes, with the fitted exponential growth of |z| (rate, through
@@ -206,12 +148,9 @@ int main(int argc, char **argv)
 
     int n = sc.n, mid = n / 2;                    /* [-] segments; the tracked node */
     double L = sc.L, dt = sc.dt;                  /* [m] length, [s] time step */
-    long nsteps = (long)(sc.t_end / sc.dt + 0.5); /* steps of dt to reach t_end */
-    if (nsteps < 1) nsteps = 1;
-    long row_every = (nsteps + MAX_SERIES_ROWS - 1) / MAX_SERIES_ROWS;   /* series.csv: every k-th step */
-    long col_every = (nsteps + MAX_KAPPA_COLUMNS - 1) / MAX_KAPPA_COLUMNS; /* kappa0.svg: every k-th step */
-    int rows_max = (int)(nsteps / row_every) + 2;   /* rows kept for series.svg (at most) */
-    int cols_max = (int)(nsteps / col_every) + 1;   /* columns of the kappa0 maps (exactly) */
+    sampling sp = sampling_plan(&sc);             /* the steps the series and kappa0 maps keep */
+    long nsteps = sp.nsteps, row_every = sp.row_every, col_every = sp.col_every;
+    int rows_max = sp.rows_max, cols_max = sp.cols_max;
 
     /* ---- pre-stress: buckle to Lb in the XY plane, clamp ---- */
     int err, i, c;
@@ -293,15 +232,8 @@ int main(int argc, char **argv)
                 rows++;
             }
         }
-        if (step % col_every == 0 && cols < cols_max) { /* a column of the kappa0 maps */
-            kappa0_lab(sim, q, k0, k0lab);
-            for (i = 0; i <= n; i++) {
-                map[0][i * cols_max + cols] = k0lab[i].x;
-                map[1][i * cols_max + cols] = k0lab[i].y;
-                map[2][i * cols_max + cols] = k0lab[i].z;
-            }
-            cols++;
-        }
+        if (step % col_every == 0 && cols < cols_max) /* a column of the kappa0 maps */
+            kappa0_column(sim, q, k0, k0lab, map, cols_max, cols++);
     }
     if (csv) ex_close(csv);
 
@@ -351,14 +283,7 @@ int main(int argc, char **argv)
     ex_put_real("whirl_turns", (double)res.whirl_turns);    /* + : right-handed about +X */
     ex_put_real("whirl_turns_raw", (double)raw.whirl_turns);/* as the tracker counted them */
     ex_put_real("max_radius_m", max_radius);                /* largest node distance from X at t_end */
-    ex_put_real("mid_radius_min_m", (double)res.radius_min); /* the midpoint's, while measured */
-    ex_put_real("mid_radius_max_m", (double)res.radius_max);
-    ex_put_real("bulge_radius_min_m", (double)res.bulge_radius_min); /* the farthest node's, while measured */
-    ex_put_real("bulge_radius_max_m", (double)res.bulge_radius_max);
-    ex_put_real("radius_swing", res.bulge_radius_max > 0 ? (double)((res.bulge_radius_max - res.bulge_radius_min)
-                                                                    / res.bulge_radius_max) : 0);
-    ex_put_real("bulge_x_min_m", (double)res.bulge_x_min); /* where along X the farthest node goes */
-    ex_put_real("bulge_x_max_m", (double)res.bulge_x_max);
+    put_radii(&res);                                        /* while measured */
     if (planar_lost >= 0) { /* what it does once out of the plane (unknown if too little time is left) */
         ex_put_str("after_motion", pr_motion_name(res_after.motion));
         ex_put_real("after_frequency_hz", (double)res_after.frequency);
@@ -393,17 +318,13 @@ int main(int argc, char **argv)
             for (k = 0; k < K; k++) {
                 long target = start + (long)((double)k * cycle_steps / K + 0.5);
                 for (; done < target; done++) ex_check(replay, pr_step(replay, sc.dt), "pr_step (replay)");
-                ex_check(replay, pr_nodes(replay, xyz), "pr_nodes");
-                for (i = 0; i < 3 * (n + 1); i++) snap[k * 3 * (n + 1) + i] = xyz[i] * PHOTOROD_R(1e3);
-                ex_check(replay, pr_radial_distance(replay, snap_r + k * (n + 1)), "pr_radial_distance");
+                take_snapshot(replay, xyz, snap, snap_r, k);
             }
             t_cycle = (double)start * dt;
             pr_sim_destroy(replay);
             nsnap = K;
         } else { /* no period: the shape at t_end */
-            ex_check(sim, pr_nodes(sim, xyz), "pr_nodes");
-            for (i = 0; i < 3 * (n + 1); i++) snap[i] = xyz[i] * PHOTOROD_R(1e3);
-            ex_check(sim, pr_radial_distance(sim, snap_r), "pr_radial_distance");
+            take_snapshot(sim, xyz, snap, snap_r, 0);
         }
         for (i = 0; i < nsnap * (n + 1); i++) snap_r[i] *= PHOTOROD_R(1e3);
 
@@ -411,11 +332,7 @@ int main(int argc, char **argv)
         const char *caption[4];
         pr_real *s_mm = ex_alloc((size_t)n + 1, sizeof *s_mm);
         for (i = 0; i <= n; i++) s_mm[i] = (pr_real)(1e3 * L * i / n);
-        snprintf(line1, sizeof line1, "Lb %g, phi %g deg, %g W/m^2, psi1 %g, psi2 %g deg", (double)sc.Lb,
-                 (double)sc.phi / EX_DEG, (double)sc.intensity, (double)sc.psi1 / EX_DEG, (double)sc.psi2 / EX_DEG);
-        snprintf(line3, sizeof line3, "Lb %g, phi %g deg", (double)sc.Lb, (double)sc.phi / EX_DEG);
-        snprintf(line4, sizeof line4, "%g W/m^2, psi1 %g deg, psi2 %g deg", (double)sc.intensity,
-                 (double)sc.psi1 / EX_DEG, (double)sc.psi2 / EX_DEG);
+        scene_captions(&sc, line1, line3, line4);
         snprintf(first, sizeof first, "t=%.3g s", t_cycle);
         if (nsnap > 1) {
             snprintf(line2, sizeof line2, "%s, f = %.4g Hz", pr_motion_name(res.motion), (double)res.frequency);

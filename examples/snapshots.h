@@ -1,9 +1,102 @@
 /* examples/snapshots.h - pictures of the fiber over a cycle (seed Fig. 2 B-I), shared by
  * whirl.c and flap.c: the three projections with the farthest point and the midpoint marked, the
- * radial distance along s, and kappa0 in the lab frame over space and time. Include after
- * common.h. */
+ * radial distance along s, and kappa0 in the lab frame over space and time; and the pieces of
+ * their runs that feed them (which steps are kept, a kappa0 column, a snapshot, the summary of
+ * the radii, the scene's caption). Include after common.h. */
 #ifndef PHOTOROD_EXAMPLES_SNAPSHOTS_H
 #define PHOTOROD_EXAMPLES_SNAPSHOTS_H
+
+#define MAX_SNAPSHOTS 64       /* --snapshots K: at most this many */
+#define MAX_SERIES_ROWS 20000  /* series.csv keeps every k-th step so it stays below this */
+#define MAX_KAPPA_COLUMNS 300  /* time samples of the kappa0 heat maps */
+
+/* Which steps of a run of t_end the pictures keep: a series row every row_every steps (and the
+ * last), a kappa0 column every col_every steps. */
+typedef struct sampling {
+    long nsteps;             /* steps of dt to reach t_end */
+    long row_every, col_every;
+    int rows_max, cols_max;  /* rows kept for series.svg (at most), columns of the kappa0 maps (exactly) */
+} sampling;
+
+static sampling sampling_plan(const pr_scene *sc)
+{
+    sampling sp;
+    sp.nsteps = (long)(sc->t_end / sc->dt + 0.5);
+    if (sp.nsteps < 1) sp.nsteps = 1;
+    sp.row_every = (sp.nsteps + MAX_SERIES_ROWS - 1) / MAX_SERIES_ROWS;
+    sp.col_every = (sp.nsteps + MAX_KAPPA_COLUMNS - 1) / MAX_KAPPA_COLUMNS;
+    sp.rows_max = (int)(sp.nsteps / sp.row_every) + 2;
+    sp.cols_max = (int)(sp.nsteps / sp.col_every) + 1;
+    return sp;
+}
+
+/* Write DIR/name: the centerline as s,x,y,z [m], one line per node. */
+static void write_centerline(const char *dir, const char *name, const pr_real *xyz, int n, double L)
+{
+    FILE *f = ex_open(dir, name, "s,x,y,z");
+    int i;
+    for (i = 0; i <= n; i++)
+        fprintf(f, "%.9g,%.9g,%.9g,%.9g\n", L * i / n, (double)xyz[3 * i], (double)xyz[3 * i + 1], (double)xyz[3 * i + 2]);
+    ex_close(f);
+}
+
+/* kappa0 at the n+1 joint slots in LAB components: kappa0_lab = R kappa0_body with the
+ * frame of the segment before the slot (slot j sits between segments j-1 and j; slot 0,
+ * the clamp at s = 0, takes segment 0). q holds n frames, k0 n+1 body vectors. */
+static void kappa0_lab(const pr_sim *sim, pr_quat *q, pr_vec3 *k0, pr_vec3 *lab)
+{
+    int j, n = pr_segments(sim);
+    ex_check(sim, pr_frames(sim, q), "pr_frames");
+    ex_check(sim, pr_curvatures(sim, NULL, k0), "pr_curvatures");
+    for (j = 0; j <= n; j++) lab[j] = pr_q_rotate(q[j >= 1 ? j - 1 : 0], k0[j]);
+}
+
+/* Column col of the kappa0 maps (map[c][j cols_max + col], lab component c at joint slot j)
+ * from the state now; q, k0, lab are work arrays of n, n+1, n+1. */
+static void kappa0_column(const pr_sim *sim, pr_quat *q, pr_vec3 *k0, pr_vec3 *lab, pr_real *const map[3],
+                          int cols_max, int col)
+{
+    int j, n = pr_segments(sim);
+    kappa0_lab(sim, q, k0, lab);
+    for (j = 0; j <= n; j++) {
+        map[0][j * cols_max + col] = lab[j].x;
+        map[1][j * cols_max + col] = lab[j].y;
+        map[2][j * cols_max + col] = lab[j].z;
+    }
+}
+
+/* Snapshot k of the state now: node positions [mm] into snap + k 3(n+1), radial distances [m]
+ * into snap_r + k (n+1); xyz is a work array of 3(n+1). */
+static void take_snapshot(const pr_sim *sim, pr_real *xyz, pr_real *snap, pr_real *snap_r, int k)
+{
+    int i, n = pr_segments(sim);
+    ex_check(sim, pr_nodes(sim, xyz), "pr_nodes");
+    for (i = 0; i < 3 * (n + 1); i++) snap[k * 3 * (n + 1) + i] = xyz[i] * PHOTOROD_R(1e3);
+    ex_check(sim, pr_radial_distance(sim, snap_r + k * (n + 1)), "pr_radial_distance");
+}
+
+/* The summary lines of the radii a tracker saw while it measured (PHYSICS.md section 7). */
+static void put_radii(const pr_motion_result *res)
+{
+    ex_put_real("mid_radius_min_m", (double)res->radius_min); /* the midpoint's */
+    ex_put_real("mid_radius_max_m", (double)res->radius_max);
+    ex_put_real("bulge_radius_min_m", (double)res->bulge_radius_min); /* the farthest node's */
+    ex_put_real("bulge_radius_max_m", (double)res->bulge_radius_max);
+    ex_put_real("radius_swing", res->bulge_radius_max > 0 ? (double)((res->bulge_radius_max - res->bulge_radius_min)
+                                                                     / res->bulge_radius_max) : 0);
+    ex_put_real("bulge_x_min_m", (double)res->bulge_x_min); /* where along X the farthest node goes */
+    ex_put_real("bulge_x_max_m", (double)res->bulge_x_max);
+}
+
+/* The scene for the captions: all of it in one line, and in two (geometry; light). */
+static void scene_captions(const pr_scene *sc, char one[160], char geometry[160], char light[160])
+{
+    snprintf(one, 160, "Lb %g, phi %g deg, %g W/m^2, psi1 %g, psi2 %g deg", (double)sc->Lb, (double)sc->phi / EX_DEG,
+             (double)sc->intensity, (double)sc->psi1 / EX_DEG, (double)sc->psi2 / EX_DEG);
+    snprintf(geometry, 160, "Lb %g, phi %g deg", (double)sc->Lb, (double)sc->phi / EX_DEG);
+    snprintf(light, 160, "%g W/m^2, psi1 %g deg, psi2 %g deg", (double)sc->intensity, (double)sc->psi1 / EX_DEG,
+             (double)sc->psi2 / EX_DEG);
+}
 
 /* Radial distance [m] of node i from the X axis, from node positions x0 y0 z0 x1 ... */
 static double node_radius(const pr_real *xyz, int i)

@@ -95,31 +95,10 @@ static void put_str(const char *name, const char *v) { ex_put_str(key(name), v);
 
 /* ---- small helpers -------------------------------------------------------- */
 
-/* The largest |y| and |z| [m] of the nodes: the size of the motion in and out of the XY plane. */
-static void largest_y_z(const pr_real *xyz, int n, double *ymax, double *zmax)
-{
-    int i;
-    *ymax = *zmax = 0;
-    for (i = 0; i <= n; i++) {
-        if (fabs((double)xyz[3 * i + 1]) > *ymax) *ymax = fabs((double)xyz[3 * i + 1]);
-        if (fabs((double)xyz[3 * i + 2]) > *zmax) *zmax = fabs((double)xyz[3 * i + 2]);
-    }
-}
-
 /* Component c (0 x, 1 y, 2 z) of a vector. */
 static double comp(pr_vec3 v, int c) { return c == 0 ? (double)v.x : c == 1 ? (double)v.y : (double)v.z; }
 
 /* ---- plots ---------------------------------------------------------------- */
-
-
-/* A dashed vertical line at x across the panel, labelled near its top in text row 0, 1, ... */
-static void vertical_marker(ex_plot *p, double x, const char *label, int row)
-{
-    double px = pixel_x(p, x);
-    fprintf(p->f, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" stroke=\"#555\" stroke-dasharray=\"5,4\"/>\n",
-            px, p->by, px, p->by + p->bh);
-    ex_svg_text(p->f, px + 4, p->by + 14 + 16 * row, label);
-}
 
 /* A thin horizontal line at y = 0 across the panel (if 0 is in range). */
 static void zero_line(ex_plot *p)
