@@ -18,6 +18,7 @@ endif
 HAVE_OMP := $(shell printf 'int main(void){return 0;}' | $(CC) -fopenmp -x c - -o /dev/null 2>/dev/null && echo 1)
 ifeq ($(HAVE_OMP),1)
   SWEEP_OMP := $(BUILD)/omp/sweep
+  SWEEP_OMP_FLOAT := $(BUILD)/omp/sweep_float
 endif
 
 EXAMPLES := $(patsubst examples/%.c,$(BUILD)/%,$(wildcard examples/*.c))
@@ -43,6 +44,11 @@ $(BUILD)/test_photorod_asan: tests/test_photorod.c tests/test_util.h $(HDR) | $(
 $(BUILD)/omp/%: examples/%.c $(HDR) $(EXHDR) | $(BUILD)
 	mkdir -p $(BUILD)/omp
 	$(CC) $(WARN) $(CFLAGS) -fopenmp -o $@ $< $(LDLIBS)
+$(BUILD)/sweep_float: examples/sweep.c $(HDR) $(EXHDR) | $(BUILD)
+	$(CC) $(WARN) $(CFLAGS) -DPHOTOROD_REAL=float -o $@ $< $(LDLIBS)
+$(BUILD)/omp/sweep_float: examples/sweep.c $(HDR) $(EXHDR) | $(BUILD)
+	mkdir -p $(BUILD)/omp
+	$(CC) $(WARN) $(CFLAGS) -fopenmp -DPHOTOROD_REAL=float -o $@ $< $(LDLIBS)
 $(BUILD)/%: examples/%.c $(HDR) $(EXHDR) | $(BUILD)
 	$(CC) $(WARN) $(CFLAGS) $(OMPFLAGS) -o $@ $< $(LDLIBS)
 $(BUILD)/%_float: bench/%.c bench/bench.h $(HDR) | $(BUILD)
@@ -67,9 +73,10 @@ test: check-header $(TESTS) test-sweep
 	./$(BUILD)/test_photorod_float
 	./$(BUILD)/test_photorod_asan
 
-# the sweep tool: serial = OpenMP = concatenated shards, byte for byte
-test-sweep: $(BUILD)/sweep $(SWEEP_OMP)
+# the sweep tool: serial = OpenMP = concatenated shards, byte for byte, in double and float
+test-sweep: $(BUILD)/sweep $(SWEEP_OMP) $(BUILD)/sweep_float $(SWEEP_OMP_FLOAT)
 	sh tests/test_sweep.sh ./$(BUILD)/sweep $(SWEEP_OMP)
+	sh tests/test_sweep.sh ./$(BUILD)/sweep_float $(SWEEP_OMP_FLOAT)
 
 # the benchmarks behind bench/RESULTS.md (about 5 minutes on 2 cores; bench_converge,
 # the n x dt frequency table, takes 3 more: make bench-converge)
