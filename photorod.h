@@ -76,6 +76,10 @@
 
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" { /* a C-compiled implementation links into C++ programs */
+#endif
+
 /* ---- configuration -------------------------------------------------------
  * PHOTOROD_REAL      scalar type, double (default) or float
  * PHOTOROD_STATIC    define to give every function static linkage
@@ -732,6 +736,10 @@ PHOTOROD_DEF int pr_lowest_eigenvalue(pr_sim *sim, pr_real *sigma, pr_real *mode
 /* How many eigenvalues of the same problem lie below sigma_below (as
  * sigma L^2 / (E I)): an inertia count, no iteration (opts may be NULL). */
 PHOTOROD_DEF int pr_eigenvalues_below(pr_sim *sim, const pr_stability_opts *opts, pr_real sigma_below, int *count);
+
+#ifdef __cplusplus
+}
+#endif
 #endif /* PHOTOROD_H */
 
 #ifdef PHOTOROD_IMPLEMENTATION
