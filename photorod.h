@@ -416,6 +416,7 @@ typedef struct pr_scene {
     pr_real mu;         /* [Pa s] fluid viscosity (0 = vacuum), 1e-3 (water) */
     pr_real bead_drag;  /* [N s/m] bead drag C_b (identity times this), 1 (the seed's) */
     pr_real bead_radius;/* [m] if > 0, C_b = 6 pi mu a of a Stokes sphere instead, 0 */
+    pr_real gravity_x, gravity_y, gravity_z; /* [m/s^2] uniform gravity (a body force), 0 */
     int bc;             /* PR_BC_*, clamped-clamped */
     pr_real dt;         /* [s] time step the examples use, 1e-3 */
     pr_real t_end;      /* [s] simulated time the examples run, 2 */
@@ -428,7 +429,7 @@ typedef struct pr_scene {
     int kinetics;       /* PR_KINETICS_*, linear */
     int newton_max;     /* Newton iterations per (sub-)step before it is split, 25 */
     pr_real newton_tol; /* [-] Newton stops when the scaled update is below this;
-                           0 = automatic (1e-9 double, 1e-4 float) */
+                           0 = automatic (1e-9 double, 1e-6 float) */
     int substep_max;    /* halvings of a failing step before PR_ERR_NEWTON, 8 */
     /* the light's time profile and mask (PHYSICS.md section 4 gives steady,
      * uniform light: these default to that) */
@@ -474,6 +475,10 @@ PHOTOROD_DEF const char *pr_error_string(int err);
  * a clamped end a half-length joint between the clamp frame and the end
  * segment (j = 0 and j = n), carry m = B (kappa - kappa0). */
 typedef struct pr_sim pr_sim;
+/* The layout of the Newton system (PHYSICS.md section 14): unknowns per
+ * segment [x_i, theta_i, lambda_i] (and 3 for the last node, N = 9 n + 3),
+ * and the half band width kl = ku of its matrix. */
+enum { PR_SEGMENT_UNKNOWNS = 9, PR_BAND_WIDTH = 11 };
 
 /* Bytes pr_sim_init needs for this scene; 0 if the scene is invalid. */
 PHOTOROD_DEF size_t pr_sim_size(const pr_scene *sc);
@@ -563,7 +568,7 @@ PHOTOROD_DEF int pr_last_error(const pr_sim *sim, const char **detail);
  * radial distance sqrt(y^2 + z^2); upward crossings of y through its running
  * mean; full turns of the angle; the largest node speed; the bulge (the node
  * farthest from X: its radius and its position along X). After t_transient
- * it keeps the times of those events (the last PR_MOTION_EVENTS of each) and,
+ * it keeps the times of those events (the last PHOTOROD_MOTION_EVENTS of each) and,
  * if given, the running integral of a vector quantity (the propulsive force,
  * say) at each event, so averages over whole periods need no storage of the
  * series. pr_motion_result classifies the motion and measures its frequency. */
@@ -575,11 +580,11 @@ enum {
     PR_MOTION_COUPLED = 4,     /* turning while the bulge radius swings by more than 10% */
     PR_MOTION_IRREGULAR = 5    /* moving, but neither periodic turning nor flapping */
 };
-#define PR_MOTION_EVENTS 64
+#define PHOTOROD_MOTION_EVENTS 64
 typedef struct pr_motion_events {
     int count;                         /* events recorded (may exceed the ring) */
-    pr_real t[PR_MOTION_EVENTS];       /* [s] event times, ring buffer */
-    pr_vec3 integral[PR_MOTION_EVENTS];/* running integral of the quantity at each */
+    pr_real t[PHOTOROD_MOTION_EVENTS];       /* [s] event times, ring buffer */
+    pr_vec3 integral[PHOTOROD_MOTION_EVENTS];/* running integral of the quantity at each */
 } pr_motion_events;
 typedef struct pr_motion {
     int node;                 /* tracked node, n/2 */
@@ -717,9 +722,9 @@ typedef struct pr_stability {
     int counts;            /* inertia counts */
 } pr_stability;
 /* Number of entries of a mode shape: 6 n + 3 (below). */
-#define PR_MODE_SIZE(n) (6 * (n) + 3)
+#define PHOTOROD_MODE_SIZE(n) (6 * (n) + 3)
 /* The lowest eigenvalue and its mode at the current state. opts may be NULL
- * (the defaults). res receives the figures above; mode (may be NULL) receives PR_MODE_SIZE(n) values: the node
+ * (the defaults). res receives the figures above; mode (may be NULL) receives PHOTOROD_MODE_SIZE(n) values: the node
  * displacements dx_i / L (lab frame, 3 (n+1) values x0 y0 z0 x1 ...), then
  * the segment rotations dtheta_i (body frame, radians, 3 n values),
  * normalised to m(v) / L = sum_i (h/L) |dtheta_i|^2 = 1, its sign such that
@@ -777,6 +782,32 @@ PHOTOROD_DEF int pr_eigenvalues_below(pr_sim *sim, const pr_stability_opts *opts
 #define PHOTOROD_EPS PHOTOROD_R(2.220446049250313e-16)
 #endif
 #define PHOTOROD_PI PHOTOROD_R(3.14159265358979323846)
+
+/* ---- precision-dependent tolerances ---------------------------------------
+ * Every tolerance that depends on the precision, in one place: the value in
+ * double (eps 2.2e-16) and in float (eps 1.2e-7), each with its reason.
+ *   name                   double  float  reason
+ *   PHOTOROD__TOL_NEWTON   1e-9    1e-6   default of scene.newton_tol: Newton stops when the
+ *                                         largest scaled update (lengths / L, radians, forces
+ *                                         / (B/L^2)) is below it; far below any discretisation
+ *                                         error, and in float about 10 eps, the smallest
+ *                                         update of O(1) unknowns that rounding resolves
+ *   PHOTOROD__CREG         1e-10   1e-5   Jacobian-only compliance of the constraints on a
+ *                                         retry (pr__term_constraints): it must exceed the
+ *                                         rounding of an O(1) pivot (~1e6 eps in double,
+ *                                         ~100 eps in float) without steering a converging step
+ *   PHOTOROD__SREG         1e-8    1e-4   Jacobian-only rotational stiffness of static solves
+ *                                         (pr__static_regularisation): the same, for the round
+ *                                         rod's null mode, whose pivot rounds 100x worse
+ *   PHOTOROD__TOL_EIGEN    1e-12   2e-5   relative change of the Rayleigh quotient at which
+ *                                         the inverse iteration stops (~1e4 eps, ~170 eps)
+ * Tolerances tied to eps itself (Newton's noise floor 8 eps, the band
+ * factorisation's (kl + ku + 1) eps) are written where they are used. */
+#define PHOTOROD__BY_PRECISION(d, f) (PHOTOROD_EPS < PHOTOROD_R(1e-10) ? PHOTOROD_R(d) : PHOTOROD_R(f))
+#define PHOTOROD__TOL_NEWTON PHOTOROD__BY_PRECISION(1e-9, 1e-6)
+#define PHOTOROD__CREG PHOTOROD__BY_PRECISION(1e-10, 1e-5)
+#define PHOTOROD__SREG PHOTOROD__BY_PRECISION(1e-8, 1e-4)
+#define PHOTOROD__TOL_EIGEN PHOTOROD__BY_PRECISION(1e-12, 2e-5)
 
 
 /* ==== vec3 and quaternions ================================================ */
@@ -1771,6 +1802,9 @@ static const pr__key pr__keys[] = {
     {"mu", PR__K_REAL, PHOTOROD__OFF(mu), 0, 1e6, 0, 0},
     {"bead_drag", PR__K_REAL, PHOTOROD__OFF(bead_drag), 0, 1e12, 1, 0},
     {"bead_radius", PR__K_REAL, PHOTOROD__OFF(bead_radius), 0, 1, 0, 0},
+    {"gravity_x", PR__K_REAL, PHOTOROD__OFF(gravity_x), -1e6, 1e6, 0, 0},
+    {"gravity_y", PR__K_REAL, PHOTOROD__OFF(gravity_y), -1e6, 1e6, 0, 0},
+    {"gravity_z", PR__K_REAL, PHOTOROD__OFF(gravity_z), -1e6, 1e6, 0, 0},
     {"bc", PR__K_ENUM, PHOTOROD__OFF(bc), 0, 0, 0, "clamped-clamped|clamped-free|free-free"},
     {"dt", PR__K_REAL, PHOTOROD__OFF(dt), 0, 1e6, 1, 0},
     {"t_end", PR__K_REAL, PHOTOROD__OFF(t_end), 0, 1e9, 0, 0},
@@ -1801,7 +1835,7 @@ PHOTOROD_DEF const char *const *pr_scene_keys(void)
     static const char *const names[] = {
         "n", "L", "D", "section", "width", "thickness", "E", "nu", "rho", "Lb", "phi",
         "intensity", "psi1", "psi2", "alpha", "tau", "lambda", "depth", "mu", "bead_drag", "bead_radius",
-        "bc", "dt", "t_end", "stepper", "rho_inf", "inertia", "light_model", "kinetics",
+        "gravity_x", "gravity_y", "gravity_z", "bc", "dt", "t_end", "stepper", "rho_inf", "inertia", "light_model", "kinetics",
         "newton_max", "newton_tol", "substep_max", "light_t_on", "light_duration", "light_ramp",
         "pulse_period", "pulse_duty", "spot_center", "spot_width", "quad_skin", "quad_core", "quad_theta", "stability", 0};
     return names;
@@ -1951,6 +1985,10 @@ typedef struct pr__head {
     pr_quat qc[2];      /* clamp frames at s = 0, L */
 } pr__head;
 
+/* What an end holds (PHYSICS.md section 5): its node's position and its
+ * frame, independently; scene.bc sets both ends (pr__ends_of_bc). */
+typedef struct pr__end { int pos_fixed, rot_fixed; } pr__end;
+
 struct pr_sim {
     pr_scene sc;
     int n;               /* segments */
@@ -1960,11 +1998,15 @@ struct pr_sim {
     const char *detail;  /* its cause */
     int heap;            /* 1 if made by pr_sim_create */
     int mem_offset;      /* bytes from the malloc'ed pointer to the struct */
-    int clamped[2];      /* end 0 / end 1 clamped */
+    pr__end end[2];      /* s = 0 / s = L: what is held (from scene.bc) */
     pr_real h;           /* [m] segment length */
     pr_real area, I1, I2, J;   /* section [m^2], [m^4] */
     pr_real B[3];        /* [N m^2] E I1, E I2, G J */
     pr_real mline;       /* [kg/m] rho A (0 with inertia none) */
+    pr_real wline;       /* [kg/m] rho A, the mass that gravity pulls (whatever the inertia) */
+    pr_vec3 gravity;     /* [m/s^2] scene.gravity_x, _y, _z */
+    int has_gravity;     /* gravity != 0: the term is assembled */
+    pr_section sec;      /* the cross-section, cached at creation */
     pr_real jline[3];    /* [kg m] rho (I1, I2, I1 + I2) (0 unless inertia full) */
     pr_real Cn, Ct;      /* [Pa s] resistive-force coefficients */
     pr_real gamma1, gamma2; /* [m/W] photo-curvature coefficients */
@@ -1973,16 +2015,9 @@ struct pr_sim {
     pr_real tol;         /* Newton tolerance on the scaled update */
     pr_real creg;        /* Jacobian-only compliance of the constraints, see pr__assemble */
     pr_real sreg;        /* Jacobian-only rotational stiffness of static solves */
-    int use_creg;        /* creg on: set for the retry after a failed solve (see pr__assemble) */
-    int no_reg;          /* stability analysis: the Jacobian without creg and sreg */
-    int eig_lambda;      /* stability analysis: 0 least-squares static multipliers, 1 the current ones */
-    int eig_turn;        /* stability analysis: exclude the turn about the clamp axis whenever it exists */
     pr_real rmag[3];     /* largest scaled term of the last residual assembly, per
                             row kind: node force, torque, constraint */
     pr_real rtol;        /* Newton also stops when the scaled residual is below this */
-    pr_real F_imp;       /* [N] pre-stress imperfection at the mid node, +Y */
-    pr_vec3 xcs[2], xcu[2]; /* clamp positions at the start of pr_step / for this solve */
-    pr_quat qcs[2], qcu[2]; /* clamp frames likewise */
     pr_stats st;
     /* state region */
     unsigned char *state, *backup;
@@ -1993,7 +2028,6 @@ struct pr_sim {
     pr_quat *q, *q1, *qc_to;
     /* work */
     pr_vec3 *xt, *lt, *Fnew, *Tnew, *kt, *lb_now;
-    pr_vec3 *k0;         /* the kappa0 the assembly uses: kappa0, or kt in a step */
     pr_real *nct, *qy1, *qy2, *qw; /* full model: trial n_c; the section rule */
     int npts;            /* full model: points per joint slot (0: reduced) */
     pr_quat *qt;
@@ -2019,15 +2053,14 @@ static size_t pr__take(size_t *at, size_t bytes)
     return o;
 }
 
-static int pr__band_width(void) { return 11; }
 
 static pr__layout pr__layout_for(int n, int npts, int stability)
 {
     pr__layout L;
     size_t at = PHOTOROD__ALIGN(sizeof(pr_sim)), s0;
     size_t nn = (size_t)n + 1, ns = (size_t)n, v3 = sizeof(pr_vec3), qq = sizeof(pr_quat);
-    size_t N = 9 * (size_t)n + 3;
-    int kl = pr__band_width(), ku = kl;
+    size_t N = PR_SEGMENT_UNKNOWNS * (size_t)n + 3;
+    int kl = PR_BAND_WIDTH, ku = kl;
     size_t ldab = (size_t)(2 * kl + ku + 1);
     memset(&L, 0, sizeof L);
     s0 = at;
@@ -2103,6 +2136,19 @@ PHOTOROD_DEF size_t pr_sim_size(const pr_scene *sc)
     return pr__layout_for(sc->n, pr__cis_count(sc), sc->stability).total + 16; /* + 16: room to align the block */
 }
 
+/* The one place that says what each scene.bc holds at each end. A new end
+ * condition is a PR_BC_* value, its name in the scene table and a case here. */
+static int pr__ends_of_bc(int bc, pr__end end[2])
+{
+    const pr__end clamped = {1, 1}, free_end = {0, 0};
+    switch (bc) {
+    case PR_BC_CLAMPED_CLAMPED: end[0] = clamped; end[1] = clamped; return PR_OK;
+    case PR_BC_CLAMPED_FREE: end[0] = clamped; end[1] = free_end; return PR_OK;
+    case PR_BC_FREE_FREE: end[0] = free_end; end[1] = free_end; return PR_OK;
+    default: return PR_ERR_SCENE;
+    }
+}
+
 /* section properties and the derived constants of PHYSICS.md sections 3, 6 */
 static int pr__derive(pr_sim *s)
 {
@@ -2135,14 +2181,15 @@ static int pr__derive(pr_sim *s)
     s->sG = PHOTOROD_R(1) / sc->L;
     s->cX = sc->L;
     s->cL = Bref / (sc->L * sc->L);
-    s->tol = sc->newton_tol > PHOTOROD_R(0) ? sc->newton_tol
-             : (PHOTOROD_EPS < PHOTOROD_R(1e-10) ? PHOTOROD_R(1e-9) : PHOTOROD_R(1e-6));
-    s->creg = PHOTOROD_EPS < PHOTOROD_R(1e-10) ? PHOTOROD_R(1e-10) : PHOTOROD_R(1e-5);
-    s->sreg = PHOTOROD_EPS < PHOTOROD_R(1e-10) ? PHOTOROD_R(1e-8) : PHOTOROD_R(1e-4);
+    s->tol = sc->newton_tol > PHOTOROD_R(0) ? sc->newton_tol : PHOTOROD__TOL_NEWTON;
+    s->creg = PHOTOROD__CREG;
+    s->sreg = PHOTOROD__SREG;
     s->rtol = PHOTOROD_R(8) * PHOTOROD_EPS;
-    s->clamped[0] = sc->bc != PR_BC_FREE_FREE;
-    s->clamped[1] = sc->bc == PR_BC_CLAMPED_CLAMPED;
-    return PR_OK;
+    s->wline = sc->rho * s->area;
+    s->gravity = pr_v3(sc->gravity_x, sc->gravity_y, sc->gravity_z);
+    s->has_gravity = sc->gravity_x != PHOTOROD_R(0) || sc->gravity_y != PHOTOROD_R(0) || sc->gravity_z != PHOTOROD_R(0);
+    s->sec = sec;
+    return pr__ends_of_bc(sc->bc, s->end);
 }
 
 /* the reference frame: d1 = e_Y, d2 = e_Z, d3 = e_X (PHYSICS.md section 2),
@@ -2187,8 +2234,8 @@ PHOTOROD_DEF pr_sim *pr_sim_init(void *mem, size_t bytes, const pr_scene *sc, in
     s = (pr_sim *)(void *)base;
     s->sc = *sc;
     s->n = sc->n;
-    s->N = 9 * sc->n + 3;
-    s->kl = s->ku = pr__band_width();
+    s->N = PR_SEGMENT_UNKNOWNS * sc->n + 3;
+    s->kl = s->ku = PR_BAND_WIDTH;
     s->ldab = 2 * s->kl + s->ku + 1;
     if (pr__derive(s) != PR_OK) { *err = PR_ERR_SCENE; return 0; }
 #define PHOTOROD__AT(T, off) ((T *)(void *)(base + (off)))
@@ -2214,7 +2261,6 @@ PHOTOROD_DEF pr_sim *pr_sim_init(void *mem, size_t bytes, const pr_scene *sc, in
     s->qy1 = PHOTOROD__AT(pr_real, L.qy1);
     s->qy2 = PHOTOROD__AT(pr_real, L.qy2);
     s->qw = PHOTOROD__AT(pr_real, L.qw);
-    s->k0 = s->kappa0;
     s->npts = pr__cis_count(sc);
     if (s->npts > 0) {
         pr_section sec = pr__scene_section(sc);
@@ -2262,19 +2308,51 @@ PHOTOROD_DEF void pr_sim_destroy(pr_sim *s)
  * Unknowns, in band order, segment by segment: [x_i (3), theta_i (3),
  * lambda_i (3)] for i = 0..n-1, then x_n (3). theta_i is a BODY-frame
  * rotation increment of the current iterate (q_i <- q_i exp(theta_i / 2)).
- * Rows in the same order: node force balance (or x_i = clamp position),
+ * Rows in the same order: node force balance (or x_i = held position),
  * segment torque balance (body frame), constraint x_{i+1} - x_i - h d3_i.
  * Every coupling is to the neighbouring segment, so the matrix is banded with
- * kl = ku = 11. Rows and columns are scaled (lengths by L, forces by B/L^2,
- * moments by B/L) so that partial pivoting sees O(1) entries. */
-#define PHOTOROD__IX(i) (9 * (i))
-#define PHOTOROD__ITH(i) (9 * (i) + 3)
-#define PHOTOROD__ILA(i) (9 * (i) + 6)
+ * kl = ku = PR_BAND_WIDTH. Rows and columns are scaled (lengths by L, forces
+ * by B/L^2, moments by B/L) so that partial pivoting sees O(1) entries.
+ *
+ * The residual is a sum of TERMS, each in one function below, each adding
+ * its rows and Jacobian blocks (PHYSICS.md section 14 gives the equations):
+ *   pr__term_constraints     inextensibility and unshearability, the
+ *                            multipliers' forces and torques
+ *   pr__term_drag            resistive-force drag (section 6)
+ *   pr__term_rot_inertia     rotational inertia (section 3)
+ *   pr__term_elastic         bending and twist at the joints (section 3)
+ *   pr__term_body_forces     gravity and the pre-stress imperfection
+ *   pr__term_trans_inertia   translational inertia (section 3)
+ *   pr__term_ends            a held end node: x = its clamp position (section 5)
+ * pr__assemble calls them in this order (the order fixes the rounding of the
+ * sums, so it is part of the behaviour). Every input a term reads besides the
+ * state is in the solve context pr__ctx, an argument. */
+#define PHOTOROD__IX(i) (PR_SEGMENT_UNKNOWNS * (i))
+#define PHOTOROD__ITH(i) (PR_SEGMENT_UNKNOWNS * (i) + 3)
+#define PHOTOROD__ILA(i) (PR_SEGMENT_UNKNOWNS * (i) + 6)
 
 /* One time step of a linear two-step method on every first-order equation
  * y' = f:  a2 y_{n+1} + a1 y_n + a0 y_{n-1} = dt (b2 f_{n+1} + b1 f_n).
  * Static solves set dynamic = 0 (no inertia, no drag, f at the new state). */
 typedef struct pr__coef { pr_real a2, a1, a0, b2, b1, dt; int dynamic; } pr__coef;
+
+/* the terms of the residual, as bits of pr__ctx.terms */
+enum {
+    PR__TERM_CONSTRAINTS = 1, PR__TERM_DRAG = 2, PR__TERM_ROT_INERTIA = 4, PR__TERM_ELASTIC = 8,
+    PR__TERM_BODY_FORCES = 16, PR__TERM_TRANS_INERTIA = 32, PR__TERM_ENDS = 64, PR__TERMS_ALL = 127
+};
+
+/* The solve context: everything a Newton solve reads besides the state. */
+typedef struct pr__ctx {
+    pr__coef c;         /* the time-stepping coefficients (static: a2 = b2 = 1) */
+    const pr_vec3 *k0;  /* [1/m] spontaneous curvature at the n+1 joint slots */
+    pr_vec3 xc[2];      /* [m] where the ends are held in this solve (s = 0, L) */
+    pr_quat qc[2];      /* their clamp frames */
+    int regularise;     /* the Jacobian-only regularisations (off for the stability analysis) */
+    int soft_tension;   /* the constraint compliance everywhere (a retry after a failed solve) */
+    pr_real F_imp;      /* [N] pre-stress imperfection at the middle node, +Y */
+    int terms;          /* PR__TERM_* bits to assemble (PR__TERMS_ALL) */
+} pr__ctx;
 
 static pr__coef pr__coef_static(void)
 {
@@ -2313,6 +2391,22 @@ static pr__coef pr__coef_dynamic(const pr_sim *s, pr_real dt)
     return c;
 }
 
+/* A static solve with the ends held at xc, qc, kappa0 as committed, every
+ * term and the regularisations on. */
+static pr__ctx pr__ctx_static(const pr_sim *s, const pr_vec3 *xc, const pr_quat *qc)
+{
+    pr__ctx cx;
+    cx.c = pr__coef_static();
+    cx.k0 = s->kappa0;
+    cx.xc[0] = xc[0]; cx.xc[1] = xc[1];
+    cx.qc[0] = qc[0]; cx.qc[1] = qc[1];
+    cx.regularise = 1;
+    cx.soft_tension = 0;
+    cx.F_imp = PHOTOROD_R(0);
+    cx.terms = PR__TERMS_ALL;
+    return cx;
+}
+
 /* velocity at the new time from the positions: the method's x-equation */
 static pr_vec3 pr__new_velocity(const pr_sim *s, const pr__coef *c, int i)
 {
@@ -2322,19 +2416,25 @@ static pr_vec3 pr__new_velocity(const pr_sim *s, const pr__coef *c, int i)
     return pr_v3_scale(u, PHOTOROD_R(1) / (c->dt * c->b2));
 }
 
-/* body angular velocity at the new time: the same equation in the local
- * chart y = rotation vector from q_n, whose rate is dy/dt = Jr(y)^-1 omega;
- * omega = Jr(y) y' with Jr(y) u = u - y x u / 2 + y x (y x u) / 6 (to the
- * order the second-order methods need). */
+/* The same equation for the frames, in the local chart y = rotation vector
+ * from q_n: u = dy/dt at the new time (before the chart's Jacobian). */
+static pr_vec3 pr__chart_rate(const pr_sim *s, const pr__coef *c, int i, pr_vec3 y)
+{
+    pr_vec3 u = pr_v3_scale(y, c->a2);
+    if (c->a0 != PHOTOROD_R(0))
+        u = pr_v3_add(u, pr_v3_scale(pr_q_rotvec(pr_q_mul(pr_q_conj(s->q[i]), s->q1[i])), c->a0));
+    u = pr_v3_sub(u, pr_v3_scale(s->w[i], c->dt * c->b1));
+    return pr_v3_scale(u, PHOTOROD_R(1) / (c->dt * c->b2));
+}
+
+/* body angular velocity at the new time: the chart's rate is
+ * dy/dt = Jr(y)^-1 omega, so omega = Jr(y) u with
+ * Jr(y) u = u - y x u / 2 + y x (y x u) / 6 (to the order the second-order
+ * methods need). */
 static pr_vec3 pr__new_omega(const pr_sim *s, const pr__coef *c, int i)
 {
-    pr_quat qn_conj = pr_q_conj(s->q[i]);
-    pr_vec3 y = pr_q_rotvec(pr_q_mul(qn_conj, s->qt[i])), u, yu;
-    u = pr_v3_scale(y, c->a2);
-    if (c->a0 != PHOTOROD_R(0))
-        u = pr_v3_add(u, pr_v3_scale(pr_q_rotvec(pr_q_mul(qn_conj, s->q1[i])), c->a0));
-    u = pr_v3_sub(u, pr_v3_scale(s->w[i], c->dt * c->b1));
-    u = pr_v3_scale(u, PHOTOROD_R(1) / (c->dt * c->b2));
+    pr_vec3 y = pr_q_rotvec(pr_q_mul(pr_q_conj(s->q[i]), s->qt[i])), u, yu;
+    u = pr__chart_rate(s, c, i, y);
     yu = pr_v3_cross(y, u);
     return pr_v3_add(pr_v3_sub(u, pr_v3_scale(yu, PHOTOROD_R(0.5))),
                      pr_v3_scale(pr_v3_cross(y, yu), PHOTOROD_R(1) / PHOTOROD_R(6)));
@@ -2347,15 +2447,10 @@ static pr_vec3 pr__new_omega(const pr_sim *s, const pr__coef *c, int i)
  *   d(-w x Jw)/dw = [Jw] - [w] J */
 static pr__m3 pr__rot_inertia_jacobian(const pr_sim *s, const pr__coef *c, int i, pr_vec3 w, const pr_real *Jd)
 {
-    pr_quat qn_conj = pr_q_conj(s->q[i]);
-    pr_vec3 y = pr_q_rotvec(pr_q_mul(qn_conj, s->qt[i])), u;
+    pr_vec3 y = pr_q_rotvec(pr_q_mul(pr_q_conj(s->q[i]), s->qt[i])), u;
     pr_real cv = c->a2 / (c->dt * c->b2);
     pr__m3 I = pr__m3_diag(1, 1, 1), Y = pr__m3_skew(y), Y2 = pr__m3_mul(Y, Y), U, Jr, dfdy, dydth, J, dg;
-    u = pr_v3_scale(y, c->a2);
-    if (c->a0 != PHOTOROD_R(0))
-        u = pr_v3_add(u, pr_v3_scale(pr_q_rotvec(pr_q_mul(qn_conj, s->q1[i])), c->a0));
-    u = pr_v3_sub(u, pr_v3_scale(s->w[i], c->dt * c->b1));
-    u = pr_v3_scale(u, PHOTOROD_R(1) / (c->dt * c->b2));
+    u = pr__chart_rate(s, c, i, y);
     U = pr__m3_skew(u);
     Jr = pr__m3_add(pr__m3_add(I, pr__m3_scale(Y, PHOTOROD_R(-0.5))), pr__m3_scale(Y2, PHOTOROD_R(1) / PHOTOROD_R(6)));
     dfdy = pr__m3_add(pr__m3_add(pr__m3_scale(Jr, cv), pr__m3_scale(U, PHOTOROD_R(0.5))),
@@ -2367,19 +2462,25 @@ static pr__m3 pr__rot_inertia_jacobian(const pr_sim *s, const pr__coef *c, int i
     return pr__m3_mul(pr__m3_add(pr__m3_scale(dg, c->b2), pr__m3_scale(J, -c->a2 / c->dt)), pr__m3_mul(dfdy, dydth));
 }
 
-/* band entry A(i, j), LAPACK layout */
-#define PHOTOROD__AB(s, i, j) ((s)->ab[((s)->kl + (s)->ku + (i) - (j)) + (size_t)(j) * (size_t)(s)->ldab])
-
+/* entry A(i, j) of the band storage of the Newton matrix, LAPACK layout */
+static pr_real *pr__jac_at(pr_sim *s, int i, int j)
+{
+    return s->ab + ((size_t)(s->kl + s->ku + i - j) + (size_t)j * (size_t)s->ldab);
+}
+static pr_real pr__jac_get(const pr_sim *s, int i, int j)
+{
+    return s->ab[(size_t)(s->kl + s->ku + i - j) + (size_t)j * (size_t)s->ldab];
+}
 static void pr__jadd(pr_sim *s, int row0, int col0, pr__m3 M, pr_real scale)
 {
     int i, j;
     for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++) PHOTOROD__AB(s, row0 + i, col0 + j) += scale * M.a[i][j];
+        for (j = 0; j < 3; j++) *pr__jac_at(s, row0 + i, col0 + j) += scale * M.a[i][j];
 }
 /* the row kind of row r: 0 node force, 1 torque, 2 constraint */
 static void pr__rmag(pr_sim *s, int row, pr_real a)
 {
-    int kind = (row % 9) / 3;
+    int kind = (row % PR_SEGMENT_UNKNOWNS) / 3;
     if (a > s->rmag[kind]) s->rmag[kind] = a;
 }
 /* add a term to three residual rows; remember the largest term, whose
@@ -2402,6 +2503,27 @@ typedef struct pr__joint {
     pr_real energy;
 } pr__joint;
 
+/* the torque derivatives of a joint: p = qa* qb = (pw, pv), m its moment */
+static void pr__joint_jacobian(const pr_sim *s, pr_real pw, pr_vec3 pv, pr_vec3 m, pr_real ell, pr__joint *o)
+{
+    pr__m3 I = pr__m3_diag(1, 1, 1), S = pr__m3_skew(pv), Sm = pr__m3_skew(m);
+    pr__m3 Bk = pr__m3_diag(PHOTOROD_R(2) / ell * s->B[0], PHOTOROD_R(2) / ell * s->B[1],
+                            PHOTOROD_R(2) / ell * s->B[2]);
+    /* d pv / d theta and d pw / d theta for x = a, b */
+    pr__m3 Pb = pr__m3_scale(pr__m3_add(pr__m3_scale(I, pw), S), PHOTOROD_R(0.5));
+    pr__m3 Pa = pr__m3_scale(pr__m3_add(pr__m3_scale(I, pw), pr__m3_scale(S, -1)), PHOTOROD_R(-0.5));
+    pr_vec3 wb = pr_v3_scale(pv, PHOTOROD_R(-0.5)), wa = pr_v3_scale(pv, PHOTOROD_R(0.5));
+    pr__m3 Mb = pr__m3_mul(pr__m3_add(pr__m3_scale(I, -pw), S), Bk);
+    pr__m3 Ma = pr__m3_mul(pr__m3_add(pr__m3_scale(I, pw), S), Bk);
+    pr__m3 SmPa = pr__m3_mul(Sm, Pa), SmPb = pr__m3_mul(Sm, Pb);
+    o->Tba = pr__m3_add(pr__m3_add(pr__m3_scale(pr__m3_outer(m, wa), -1), pr__m3_scale(SmPa, -1)),
+                        pr__m3_mul(Mb, Pa));
+    o->Tbb = pr__m3_add(pr__m3_add(pr__m3_scale(pr__m3_outer(m, wb), -1), pr__m3_scale(SmPb, -1)),
+                        pr__m3_mul(Mb, Pb));
+    o->Taa = pr__m3_add(pr__m3_add(pr__m3_outer(m, wa), pr__m3_scale(SmPa, -1)), pr__m3_mul(Ma, Pa));
+    o->Tab = pr__m3_add(pr__m3_add(pr__m3_outer(m, wb), pr__m3_scale(SmPb, -1)), pr__m3_mul(Ma, Pb));
+}
+
 static void pr__joint_eval(const pr_sim *s, pr_quat qa, pr_quat qb, pr_real ell, pr_vec3 k0, int jac,
                            pr__joint *o)
 {
@@ -2419,39 +2541,23 @@ static void pr__joint_eval(const pr_sim *s, pr_quat qa, pr_quat qb, pr_real ell,
      * (0, -theta_a/2) p, hence the moments -pw m + pv x m on b, pw m + pv x m on a */
     o->Tb = pr_v3_add(pr_v3_scale(m, -pw), pr_v3_cross(pv, m));
     o->Ta = pr_v3_add(pr_v3_scale(m, pw), pr_v3_cross(pv, m));
-    if (jac) {
-        pr__m3 I = pr__m3_diag(1, 1, 1), S = pr__m3_skew(pv), Sm = pr__m3_skew(m);
-        pr__m3 Bk = pr__m3_diag(PHOTOROD_R(2) / ell * s->B[0], PHOTOROD_R(2) / ell * s->B[1],
-                                PHOTOROD_R(2) / ell * s->B[2]);
-        /* d pv / d theta and d pw / d theta for x = a, b */
-        pr__m3 Pb = pr__m3_scale(pr__m3_add(pr__m3_scale(I, pw), S), PHOTOROD_R(0.5));
-        pr__m3 Pa = pr__m3_scale(pr__m3_add(pr__m3_scale(I, pw), pr__m3_scale(S, -1)), PHOTOROD_R(-0.5));
-        pr_vec3 wb = pr_v3_scale(pv, PHOTOROD_R(-0.5)), wa = pr_v3_scale(pv, PHOTOROD_R(0.5));
-        pr__m3 Mb = pr__m3_mul(pr__m3_add(pr__m3_scale(I, -pw), S), Bk);
-        pr__m3 Ma = pr__m3_mul(pr__m3_add(pr__m3_scale(I, pw), S), Bk);
-        pr__m3 SmPa = pr__m3_mul(Sm, Pa), SmPb = pr__m3_mul(Sm, Pb);
-        o->Tba = pr__m3_add(pr__m3_add(pr__m3_scale(pr__m3_outer(m, wa), -1), pr__m3_scale(SmPa, -1)),
-                            pr__m3_mul(Mb, Pa));
-        o->Tbb = pr__m3_add(pr__m3_add(pr__m3_scale(pr__m3_outer(m, wb), -1), pr__m3_scale(SmPb, -1)),
-                            pr__m3_mul(Mb, Pb));
-        o->Taa = pr__m3_add(pr__m3_add(pr__m3_outer(m, wa), pr__m3_scale(SmPa, -1)), pr__m3_mul(Ma, Pa));
-        o->Tab = pr__m3_add(pr__m3_add(pr__m3_outer(m, wb), pr__m3_scale(SmPb, -1)), pr__m3_mul(Ma, Pb));
-    }
+    if (jac) pr__joint_jacobian(s, pw, pv, m, ell, o);
 }
 
 /* Joint slot j (0..n): its frames (ia/ib = segment index, -1 = clamp frame),
- * their distance, and whether it exists (a free end has no joint). */
+ * their distance, and whether it exists: an end whose rotation is not held
+ * has no joint (a free or pinned end is moment-free). */
 static int pr__joint_slot(const pr_sim *s, const pr_quat *q, const pr_quat *qc, int j, pr_quat *qa, pr_quat *qb, int *ia,
                           int *ib, pr_real *ell)
 {
     int n = s->n;
     if (j == 0) {
-        if (!s->clamped[0]) return 0;
+        if (!s->end[0].rot_fixed) return 0;
         *ia = -1; *qa = qc[0]; *ib = 0; *qb = q[0]; *ell = PHOTOROD_R(0.5) * s->h;
         return 1;
     }
     if (j == n) {
-        if (!s->clamped[1]) return 0;
+        if (!s->end[1].rot_fixed) return 0;
         *ia = n - 1; *qa = q[n - 1]; *ib = -1; *qb = qc[1]; *ell = PHOTOROD_R(0.5) * s->h;
         return 1;
     }
@@ -2467,42 +2573,46 @@ static pr_vec3 pr__segment_drag(const pr_sim *s, pr_vec3 vbar, pr_vec3 d3)
     return pr_v3_scale(pr_v3_add(pr_v3_scale(vbar, s->Cn), pr_v3_scale(d3, (s->Ct - s->Cn) * vt)), -s->h);
 }
 
-static int pr__node_clamped(const pr_sim *s, int i)
+/* node i's position is held (an end whose position is fixed) */
+static int pr__node_held(const pr_sim *s, int i)
 {
-    return (i == 0 && s->clamped[0]) || (i == s->n && s->clamped[1]);
+    return (i == 0 && s->end[0].pos_fixed) || (i == s->n && s->end[1].pos_fixed);
 }
 
-/* node mass: rho A h, half at the ends (lumped) */
-static pr_real pr__node_mass(const pr_sim *s, int i)
+/* the share of node i in a quantity per length (lumped): h, half at the ends */
+static pr_real pr__node_length(const pr_sim *s, int i)
 {
-    return s->mline * s->h * ((i == 0 || i == s->n) ? PHOTOROD_R(0.5) : PHOTOROD_R(1));
+    return s->h * ((i == 0 || i == s->n) ? PHOTOROD_R(0.5) : PHOTOROD_R(1));
+}
+/* node mass: rho A h, half at the ends (0 with inertia none) */
+static pr_real pr__node_mass(const pr_sim *s, int i) { return s->mline * pr__node_length(s, i); }
+
+/* Both ends held L apart: an inextensible rod between them is straight and
+ * its tension indeterminate (see pr__term_constraints). */
+static int pr__taut(const pr_sim *s, const pr__ctx *cx)
+{
+    return s->end[0].pos_fixed && s->end[1].pos_fixed &&
+           pr_v3_norm(pr_v3_sub(cx->xc[1], cx->xc[0])) > s->sc.L * (PHOTOROD_R(1) - PHOTOROD_R(1e-6));
 }
 
-static void pr__assemble(pr_sim *s, const pr__coef *c, int jac)
+/* Inextensibility (PHYSICS.md section 14): the constraint rows
+ * x_{i+1} - x_i - h d3(q_i) = 0 and the multiplier lambda_i's pull on both
+ * nodes and its torque on the segment. */
+static void pr__term_constraints(pr_sim *s, const pr__ctx *cx, int jac)
 {
-    const int n = s->n;
-    const pr_real h = s->h, b1 = c->b1, b2 = c->b2;
+    const pr_real h = s->h, b1 = cx->c.b1, b2 = cx->c.b2;
     const pr_vec3 e3 = pr_v3(0, 0, 1);
     const pr__m3 E3 = pr__m3_skew(e3), I = pr__m3_diag(1, 1, 1);
-    pr_real cv = c->dynamic ? c->a2 / (c->dt * c->b2) : PHOTOROD_R(0);
-    int i, j, k, taut = s->clamped[0] && s->clamped[1] &&
-                        pr_v3_norm(pr_v3_sub(s->xcu[1], s->xcu[0])) > s->sc.L * (PHOTOROD_R(1) - PHOTOROD_R(1e-6));
-    memset(s->r, 0, (size_t)s->N * sizeof(pr_real));
-    if (jac) memset(s->ab, 0, (size_t)s->N * (size_t)s->ldab * sizeof(pr_real));
-    s->rmag[0] = s->rmag[1] = s->rmag[2] = PHOTOROD_R(0);
-    for (i = 0; i <= n; i++) s->Fnew[i] = pr_v3(0, 0, 0);
-    for (i = 0; i < n; i++) s->Tnew[i] = pr_v3(0, 0, 0);
-
-    for (i = 0; i < n; i++) {
+    const int taut = pr__taut(s, cx);
+    int i, k;
+    for (i = 0; i < s->n; i++) {
         const int ix0 = PHOTOROD__IX(i), ith = PHOTOROD__ITH(i), ila = PHOTOROD__ILA(i), ix1 = PHOTOROD__IX(i + 1);
         pr__m3 R = pr__m3_rot(s->qt[i]), RT = pr__m3_T(R), RE3 = pr__m3_mul(R, E3);
         pr_vec3 d3 = pr_v3(R.a[0][2], R.a[1][2], R.a[2][2]);
         pr_vec3 lam = s->lt[i], lb = pr__m3_apply(RT, lam);
-        /* constraint: x_{i+1} - x_i - h d3 = 0 */
         pr__radd(s, ila, pr_v3_sub(pr_v3_sub(s->xt[i + 1], s->xt[i]), pr_v3_scale(d3, h)), s->sG);
-        {   /* the difference of positions of size |x| rounds at eps |x| */
-            pr__rmag(s, ila, s->sG * (pr_v3_norm(s->xt[i + 1]) + pr_v3_norm(s->xt[i])));
-        }
+        /* the difference of positions of size |x| rounds at eps |x| */
+        pr__rmag(s, ila, s->sG * (pr_v3_norm(s->xt[i + 1]) + pr_v3_norm(s->xt[i])));
         /* the multiplier pulls node i along +lambda, node i+1 along -lambda */
         pr__radd(s, ix0, lam, s->sF);
         pr__radd(s, ix1, pr_v3_scale(lam, -1), s->sF);
@@ -2511,142 +2621,256 @@ static void pr__assemble(pr_sim *s, const pr__coef *c, int jac)
         pr__radd(s, ith, pr_v3_cross(e3, lb), s->sT * h * b2);
         if (b1 != PHOTOROD_R(0))
             pr__radd(s, ith, pr_v3_cross(e3, pr_q_rotate_T(s->q[i], lam)), s->sT * h * b1);
-        if (jac) {
-            pr__jadd(s, ila, ix1, I, s->sG * s->cX);
-            pr__jadd(s, ila, ix0, I, -s->sG * s->cX);
-            pr__jadd(s, ila, ith, RE3, s->sG * h);
-            /* A straight rod between two clamps has an indeterminate tension
-             * (an inextensible rod carries any axial force without moving), a
-             * singular Jacobian. A tiny compliance -creg in the JACOBIAN only
-             * (never in the residual) picks the smallest change of tension;
-             * Newton still converges to the exact constraints. It is used
-             * when the clamps hold the rod taut (end-to-end distance L) and
-             * on a retry after a failed solve: in a slightly bent rod the
-             * tension is determined, but so weakly (near a clamp, behind
-             * inertia, or in float) that creg would take over the step. */
-            if ((s->use_creg || taut) && !s->no_reg)
-                for (k = 0; k < 3; k++) PHOTOROD__AB(s, ila + k, ila + k) -= taut ? PHOTOROD_R(1e-3) : s->creg;
-            pr__jadd(s, ix0, ila, I, s->sF * s->cL);
-            pr__jadd(s, ix1, ila, I, -s->sF * s->cL);
-            pr__jadd(s, ith, ila, pr__m3_mul(E3, RT), s->sT * h * b2 * s->cL);
-            pr__jadd(s, ith, ith, pr__m3_mul(E3, pr__m3_skew(lb)), s->sT * h * b2);
-            if (b1 != PHOTOROD_R(0))
-                pr__jadd(s, ith, ila, pr__m3_mul(E3, pr__m3_T(pr__m3_rot(s->q[i]))), s->sT * h * b1 * s->cL);
-        }
-        if (!c->dynamic) continue;
-        /* drag on the segment at its mean velocity, half to each node */
-        if (s->Cn > PHOTOROD_R(0)) {
-            pr_vec3 vbar = pr_v3_scale(pr_v3_add(pr__new_velocity(s, c, i), pr__new_velocity(s, c, i + 1)),
-                                       PHOTOROD_R(0.5));
-            pr_vec3 f = pr__segment_drag(s, vbar, d3);
-            {   /* the same rounding of velocities, through the drag */
-                pr__rmag(s, ix0, s->sF * b2 * h * s->Cn * cv * (pr_v3_norm(s->xt[i]) + h));
-            }
-            s->Fnew[i] = pr_v3_add(s->Fnew[i], pr_v3_scale(f, PHOTOROD_R(0.5)));
-            s->Fnew[i + 1] = pr_v3_add(s->Fnew[i + 1], pr_v3_scale(f, PHOTOROD_R(0.5)));
-            if (jac) {
-                pr_real vt = pr_v3_dot(vbar, d3);
-                pr__m3 Dv = pr__m3_scale(pr__m3_add(pr__m3_scale(I, s->Cn),
-                                                    pr__m3_scale(pr__m3_outer(d3, d3), s->Ct - s->Cn)), -h);
-                pr__m3 Dq = pr__m3_scale(pr__m3_mul(pr__m3_add(pr__m3_outer(d3, vbar), pr__m3_scale(I, vt)), RE3),
-                                         h * (s->Ct - s->Cn));
-                pr_real sv = s->sF * s->cX * b2 * cv * PHOTOROD_R(0.25);
-                pr__jadd(s, ix0, ix0, Dv, sv); pr__jadd(s, ix0, ix1, Dv, sv);
-                pr__jadd(s, ix1, ix0, Dv, sv); pr__jadd(s, ix1, ix1, Dv, sv);
-                pr__jadd(s, ix0, ith, Dq, s->sF * b2 * PHOTOROD_R(0.5));
-                pr__jadd(s, ix1, ith, Dq, s->sF * b2 * PHOTOROD_R(0.5));
-            }
-        }
-        /* rotational inertia: J omega' = T - omega x J omega (body frame) */
-        if (s->jline[0] > PHOTOROD_R(0)) {
-            pr_vec3 wn = pr__new_omega(s, c, i), Jw, dJw;
-            pr_real Jd[3];
-            for (k = 0; k < 3; k++) Jd[k] = s->jline[k] * h;
-            Jw = pr__v3_mulc(wn, Jd);
-            s->Tnew[i] = pr_v3_sub(s->Tnew[i], pr_v3_cross(wn, Jw));
-            dJw = pr_v3_add(pr_v3_scale(Jw, c->a2), pr__v3_mulc(pr_v3_scale(s->w[i], c->a1), Jd));
-            if (c->a0 != PHOTOROD_R(0)) dJw = pr_v3_add(dJw, pr__v3_mulc(pr_v3_scale(s->w1[i], c->a0), Jd));
-            pr__radd(s, ith, dJw, -s->sT / c->dt);
-            {   /* the chart y = rotvec(q_n* q) rounds at eps absolute */
-                pr__rmag(s, ith, s->sT * Jd[2] * c->a2 * cv / c->dt);
-            }
-            if (jac) pr__jadd(s, ith, ith, pr__rot_inertia_jacobian(s, c, i, wn, Jd), s->sT);
-        }
+        if (!jac) continue;
+        pr__jadd(s, ila, ix1, I, s->sG * s->cX);
+        pr__jadd(s, ila, ix0, I, -s->sG * s->cX);
+        pr__jadd(s, ila, ith, RE3, s->sG * h);
+        /* A straight rod between two clamps has an indeterminate tension
+         * (an inextensible rod carries any axial force without moving), a
+         * singular Jacobian. A tiny compliance -creg in the JACOBIAN only
+         * (never in the residual) picks the smallest change of tension;
+         * Newton still converges to the exact constraints. It is used
+         * when the clamps hold the rod taut (end-to-end distance L) and
+         * on a retry after a failed solve: in a slightly bent rod the
+         * tension is determined, but so weakly (near a clamp, behind
+         * inertia, or in float) that creg would take over the step. */
+        if ((cx->soft_tension || taut) && cx->regularise)
+            for (k = 0; k < 3; k++) *pr__jac_at(s, ila + k, ila + k) -= taut ? PHOTOROD_R(1e-3) : s->creg;
+        pr__jadd(s, ix0, ila, I, s->sF * s->cL);
+        pr__jadd(s, ix1, ila, I, -s->sF * s->cL);
+        pr__jadd(s, ith, ila, pr__m3_mul(E3, RT), s->sT * h * b2 * s->cL);
+        pr__jadd(s, ith, ith, pr__m3_mul(E3, pr__m3_skew(lb)), s->sT * h * b2);
+        if (b1 != PHOTOROD_R(0))
+            pr__jadd(s, ith, ila, pr__m3_mul(E3, pr__m3_T(pr__m3_rot(s->q[i]))), s->sT * h * b1 * s->cL);
     }
+}
 
-    /* A static solve of a round rod between clamps on the X axis has an exact
-     * null mode: turning the buckle about X while each frame turns back about
-     * its own tangent changes no curvature magnitude (B1 = B2) and moves no
-     * clamp. Its Jacobian is singular; a tiny rotational stiffness -sreg in
-     * the Jacobian only keeps Newton steps out of that mode (the residual, and
-     * so the solution, is exact). Dynamic steps have inertia or drag there. */
-    if (jac && !c->dynamic && !s->no_reg)
-        for (i = 0; i < n; i++)
-            for (k = 0; k < 3; k++) PHOTOROD__AB(s, PHOTOROD__ITH(i) + k, PHOTOROD__ITH(i) + k) -= s->sreg;
+/* the drag's Jacobian blocks for segment i (nodes ix0, ix1, rotation ith) */
+static void pr__drag_jacobian(pr_sim *s, const pr__ctx *cx, int i, pr_vec3 vbar, pr_vec3 d3, pr_real cv)
+{
+    const pr_real h = s->h, b2 = cx->c.b2;
+    const int ix0 = PHOTOROD__IX(i), ith = PHOTOROD__ITH(i), ix1 = PHOTOROD__IX(i + 1);
+    const pr__m3 I = pr__m3_diag(1, 1, 1), RE3 = pr__m3_mul(pr__m3_rot(s->qt[i]), pr__m3_skew(pr_v3(0, 0, 1)));
+    pr_real vt = pr_v3_dot(vbar, d3);
+    pr__m3 Dv = pr__m3_scale(pr__m3_add(pr__m3_scale(I, s->Cn),
+                                        pr__m3_scale(pr__m3_outer(d3, d3), s->Ct - s->Cn)), -h);
+    pr__m3 Dq = pr__m3_scale(pr__m3_mul(pr__m3_add(pr__m3_outer(d3, vbar), pr__m3_scale(I, vt)), RE3),
+                             h * (s->Ct - s->Cn));
+    pr_real sv = s->sF * s->cX * b2 * cv * PHOTOROD_R(0.25);
+    /* a held node's row belongs to pr__term_ends */
+    if (!pr__node_held(s, i)) {
+        pr__jadd(s, ix0, ix0, Dv, sv); pr__jadd(s, ix0, ix1, Dv, sv);
+        pr__jadd(s, ix0, ith, Dq, s->sF * b2 * PHOTOROD_R(0.5));
+    }
+    if (!pr__node_held(s, i + 1)) {
+        pr__jadd(s, ix1, ix0, Dv, sv); pr__jadd(s, ix1, ix1, Dv, sv);
+        pr__jadd(s, ix1, ith, Dq, s->sF * b2 * PHOTOROD_R(0.5));
+    }
+}
 
-    /* bending and twist at the joints */
-    for (j = 0; j <= n; j++) {
+/* Resistive-force drag (PHYSICS.md section 6) on each segment at its mean
+ * velocity, half to each node; the node forces Fnew enter the node rows
+ * weighted like the other forces (b2 at n+1, b1 at n). Off in vacuum and in
+ * static solves. */
+static void pr__term_drag(pr_sim *s, const pr__ctx *cx, int jac)
+{
+    const pr__coef *c = &cx->c;
+    const pr_real h = s->h, cv = c->dynamic ? c->a2 / (c->dt * c->b2) : PHOTOROD_R(0);
+    int i;
+    if (!c->dynamic || !(s->Cn > PHOTOROD_R(0))) return;
+    for (i = 0; i < s->n; i++) {
+        pr_vec3 d3 = pr_q_rotate(s->qt[i], pr_v3(0, 0, 1));
+        pr_vec3 vbar = pr_v3_scale(pr_v3_add(pr__new_velocity(s, c, i), pr__new_velocity(s, c, i + 1)),
+                                   PHOTOROD_R(0.5));
+        pr_vec3 f = pr__segment_drag(s, vbar, d3);
+        /* the same rounding of velocities, through the drag */
+        pr__rmag(s, PHOTOROD__IX(i), s->sF * c->b2 * h * s->Cn * cv * (pr_v3_norm(s->xt[i]) + h));
+        s->Fnew[i] = pr_v3_add(s->Fnew[i], pr_v3_scale(f, PHOTOROD_R(0.5)));
+        s->Fnew[i + 1] = pr_v3_add(s->Fnew[i + 1], pr_v3_scale(f, PHOTOROD_R(0.5)));
+        if (jac) pr__drag_jacobian(s, cx, i, vbar, d3, cv);
+    }
+    for (i = 0; i <= s->n; i++) {
+        if (pr__node_held(s, i)) continue; /* pr__term_ends owns that row */
+        pr__radd(s, PHOTOROD__IX(i), s->Fnew[i], s->sF * c->b2);
+        if (c->b1 != PHOTOROD_R(0)) pr__radd(s, PHOTOROD__IX(i), s->Fnc[i], s->sF * c->b1);
+    }
+}
+
+/* Rotational inertia (PHYSICS.md section 3): J omega' = T - omega x J omega
+ * in the body frame; the gyroscopic torque joins the elastic ones in Tnew. */
+static void pr__term_rot_inertia(pr_sim *s, const pr__ctx *cx, int jac)
+{
+    const pr__coef *c = &cx->c;
+    const pr_real cv = c->dynamic ? c->a2 / (c->dt * c->b2) : PHOTOROD_R(0);
+    int i, k;
+    if (!c->dynamic || !(s->jline[0] > PHOTOROD_R(0))) return;
+    for (i = 0; i < s->n; i++) {
+        const int ith = PHOTOROD__ITH(i);
+        pr_vec3 wn = pr__new_omega(s, c, i), Jw, dJw;
+        pr_real Jd[3];
+        for (k = 0; k < 3; k++) Jd[k] = s->jline[k] * s->h;
+        Jw = pr__v3_mulc(wn, Jd);
+        s->Tnew[i] = pr_v3_sub(s->Tnew[i], pr_v3_cross(wn, Jw));
+        dJw = pr_v3_add(pr_v3_scale(Jw, c->a2), pr__v3_mulc(pr_v3_scale(s->w[i], c->a1), Jd));
+        if (c->a0 != PHOTOROD_R(0)) dJw = pr_v3_add(dJw, pr__v3_mulc(pr_v3_scale(s->w1[i], c->a0), Jd));
+        pr__radd(s, ith, dJw, -s->sT / c->dt);
+        /* the chart y = rotvec(q_n* q) rounds at eps absolute */
+        pr__rmag(s, ith, s->sT * Jd[2] * c->a2 * cv / c->dt);
+        if (jac) pr__jadd(s, ith, ith, pr__rot_inertia_jacobian(s, c, i, wn, Jd), s->sT);
+    }
+}
+
+/* A static solve of a round rod between clamps on the X axis has an exact
+ * null mode (PHYSICS.md section 11): turning the buckle about X while each
+ * frame turns back about its own tangent changes no curvature magnitude
+ * (B1 = B2) and moves no clamp. Its Jacobian is singular; a tiny rotational
+ * stiffness -sreg in the Jacobian only keeps Newton steps out of that mode
+ * (the residual, and so the solution, is exact). Dynamic steps have inertia
+ * or drag there. */
+static void pr__static_regularisation(pr_sim *s, const pr__ctx *cx)
+{
+    int i, k;
+    if (cx->c.dynamic || !cx->regularise) return;
+    for (i = 0; i < s->n; i++)
+        for (k = 0; k < 3; k++) *pr__jac_at(s, PHOTOROD__ITH(i) + k, PHOTOROD__ITH(i) + k) -= s->sreg;
+}
+
+/* Bending and twist (PHYSICS.md section 3): m = B (kappa - kappa0) at every
+ * joint slot, its torques on the two frames it joins (into Tnew). */
+static void pr__term_elastic(pr_sim *s, const pr__ctx *cx, int jac)
+{
+    const pr_real Bmax = s->B[2] > s->B[0] ? s->B[2] : s->B[0], w = s->sT * cx->c.b2;
+    int j;
+    for (j = 0; j <= s->n; j++) {
         pr_quat qa, qb;
         int ia, ib;
         pr_real ell;
         pr__joint jt;
-        if (!pr__joint_slot(s, s->qt, s->qcu, j, &qa, &qb, &ia, &ib, &ell)) continue;
-        pr__joint_eval(s, qa, qb, ell, s->k0[j], jac, &jt);
+        if (!pr__joint_slot(s, s->qt, cx->qc, j, &qa, &qb, &ia, &ib, &ell)) continue;
+        pr__joint_eval(s, qa, qb, ell, cx->k0[j], jac, &jt);
         if (ia >= 0) s->Tnew[ia] = pr_v3_add(s->Tnew[ia], jt.Ta);
         if (ib >= 0) s->Tnew[ib] = pr_v3_add(s->Tnew[ib], jt.Tb);
-        {   /* rounding floor of the joint moments: they cancel in the sums,
-             * and kappa = (2/ell) Im(qa* qb) carries an error eps 2/ell from
-             * the product of O(1) quaternion components */
-            pr_real Bmax = s->B[2] > s->B[0] ? s->B[2] : s->B[0];
-            pr__rmag(s, PHOTOROD__ITH(0), s->sT * b2 * (PHOTOROD_FABS(jt.Ta.x) + PHOTOROD_FABS(jt.Ta.y) +
-                                                       PHOTOROD_FABS(jt.Ta.z) + Bmax * PHOTOROD_R(2) / ell));
-        }
-        if (jac) {
-            pr_real w = s->sT * b2;
-            if (ia >= 0) pr__jadd(s, PHOTOROD__ITH(ia), PHOTOROD__ITH(ia), jt.Taa, w);
-            if (ia >= 0 && ib >= 0) pr__jadd(s, PHOTOROD__ITH(ia), PHOTOROD__ITH(ib), jt.Tab, w);
-            if (ia >= 0 && ib >= 0) pr__jadd(s, PHOTOROD__ITH(ib), PHOTOROD__ITH(ia), jt.Tba, w);
-            if (ib >= 0) pr__jadd(s, PHOTOROD__ITH(ib), PHOTOROD__ITH(ib), jt.Tbb, w);
-        }
+        /* rounding floor of the joint moments: they cancel in the sums, and
+         * kappa = (2/ell) Im(qa* qb) carries an error eps 2/ell from the
+         * product of O(1) quaternion components */
+        pr__rmag(s, PHOTOROD__ITH(0), w * (PHOTOROD_FABS(jt.Ta.x) + PHOTOROD_FABS(jt.Ta.y) +
+                                          PHOTOROD_FABS(jt.Ta.z) + Bmax * PHOTOROD_R(2) / ell));
+        if (!jac) continue;
+        if (ia >= 0) pr__jadd(s, PHOTOROD__ITH(ia), PHOTOROD__ITH(ia), jt.Taa, w);
+        if (ia >= 0 && ib >= 0) pr__jadd(s, PHOTOROD__ITH(ia), PHOTOROD__ITH(ib), jt.Tab, w);
+        if (ia >= 0 && ib >= 0) pr__jadd(s, PHOTOROD__ITH(ib), PHOTOROD__ITH(ia), jt.Tba, w);
+        if (ib >= 0) pr__jadd(s, PHOTOROD__ITH(ib), PHOTOROD__ITH(ib), jt.Tbb, w);
     }
+}
 
-    /* torque rows: b2 T(n+1) + b1 T(n) (elastic, gyroscopic) */
-    for (i = 0; i < n; i++) {
-        pr__radd(s, PHOTOROD__ITH(i), s->Tnew[i], s->sT * b2);
-        if (b1 != PHOTOROD_R(0)) pr__radd(s, PHOTOROD__ITH(i), s->Tnc[i], s->sT * b1);
+/* torque rows: b2 T(n+1) + b1 T(n) of the torques collected in Tnew (elastic,
+ * gyroscopic) */
+static void pr__torque_rows(pr_sim *s, const pr__ctx *cx)
+{
+    int i;
+    for (i = 0; i < s->n; i++) {
+        pr__radd(s, PHOTOROD__ITH(i), s->Tnew[i], s->sT * cx->c.b2);
+        if (cx->c.b1 != PHOTOROD_R(0)) pr__radd(s, PHOTOROD__ITH(i), s->Tnc[i], s->sT * cx->c.b1);
     }
-    /* node rows: drag, inertia, the imperfection; clamped nodes: x = clamp */
-    for (i = 0; i <= n; i++) {
+}
+
+/* Body forces on the nodes (PHYSICS.md section 15): uniform gravity g, lumped
+ * like the mass (rho A h, half at the ends), constant in time, so the method
+ * weights it by b2 + b1 = 1; and in pre-stress the imperfection F_imp along
+ * +Y at the middle node (static solves only). */
+static void pr__term_body_forces(pr_sim *s, const pr__ctx *cx)
+{
+    int i;
+    if (s->has_gravity)
+        for (i = 0; i <= s->n; i++)
+            if (!pr__node_held(s, i))
+                pr__radd(s, PHOTOROD__IX(i), pr_v3_scale(s->gravity, s->wline * pr__node_length(s, i)),
+                         s->sF * (cx->c.b2 + cx->c.b1));
+    if (!cx->c.dynamic && cx->F_imp != PHOTOROD_R(0))
+        pr__radd(s, PHOTOROD__IX(s->n / 2), pr_v3(0, cx->F_imp, 0), s->sF);
+}
+
+/* Translational inertia (PHYSICS.md section 3): the node's momentum change
+ * -M (a2 v_{n+1} + a1 v_n + a0 v_{n-1}) / dt in its force row. */
+static void pr__term_trans_inertia(pr_sim *s, const pr__ctx *cx, int jac)
+{
+    const pr__coef *c = &cx->c;
+    const pr_real cv = c->dynamic ? c->a2 / (c->dt * c->b2) : PHOTOROD_R(0);
+    int i;
+    if (!c->dynamic || !(s->mline > PHOTOROD_R(0))) return;
+    for (i = 0; i <= s->n; i++) {
         const int ix = PHOTOROD__IX(i);
-        if (pr__node_clamped(s, i)) {
-            int col, lo = ix - s->kl < 0 ? 0 : ix - s->kl;
-            for (k = 0; k < 3; k++) {
-                int hi = ix + k + s->ku > s->N - 1 ? s->N - 1 : ix + k + s->ku;
-                if (jac) {
-                    for (col = lo; col <= hi; col++)
-                        if (col >= ix + k - s->kl) PHOTOROD__AB(s, ix + k, col) = PHOTOROD_R(0);
-                    PHOTOROD__AB(s, ix + k, ix + k) = s->sG * s->cX;
-                }
-                s->r[ix + k] = PHOTOROD_R(0);
-            }
-            pr__radd(s, ix, pr_v3_sub(s->xt[i], s->xcu[i == 0 ? 0 : 1]), s->sG);
-            continue;
-        }
-        pr__radd(s, ix, s->Fnew[i], s->sF * b2);
-        if (c->dynamic && b1 != PHOTOROD_R(0)) pr__radd(s, ix, s->Fnc[i], s->sF * b1);
-        if (!c->dynamic && i == n / 2 && s->F_imp != PHOTOROD_R(0)) pr__radd(s, ix, pr_v3(0, s->F_imp, 0), s->sF);
-        if (c->dynamic && s->mline > PHOTOROD_R(0)) {
-            pr_real M = pr__node_mass(s, i);
-            pr_vec3 dp = pr_v3_add(pr_v3_scale(pr__new_velocity(s, c, i), c->a2), pr_v3_scale(s->v[i], c->a1));
-            if (c->a0 != PHOTOROD_R(0)) dp = pr_v3_add(dp, pr_v3_scale(s->v1[i], c->a0));
-            pr__radd(s, ix, dp, -s->sF * M / c->dt);
-            {   /* v comes from differences of positions of size |x|: the
-                 * inertia term rounds at eps M |x| cv / dt */
-                pr__rmag(s, ix, s->sF * M * c->a2 * cv / c->dt * (pr_v3_norm(s->xt[i]) + s->h));
-            }
-            if (jac) pr__jadd(s, ix, ix, I, -s->sF * s->cX * M * c->a2 * cv / c->dt);
-        }
+        pr_real M = pr__node_mass(s, i);
+        if (pr__node_held(s, i)) continue;
+        pr_vec3 dp = pr_v3_add(pr_v3_scale(pr__new_velocity(s, c, i), c->a2), pr_v3_scale(s->v[i], c->a1));
+        if (c->a0 != PHOTOROD_R(0)) dp = pr_v3_add(dp, pr_v3_scale(s->v1[i], c->a0));
+        pr__radd(s, ix, dp, -s->sF * M / c->dt);
+        /* v comes from differences of positions of size |x|: the inertia
+         * term rounds at eps M |x| cv / dt */
+        pr__rmag(s, ix, s->sF * M * c->a2 * cv / c->dt * (pr_v3_norm(s->xt[i]) + s->h));
+        if (jac) pr__jadd(s, ix, ix, pr__m3_diag(1, 1, 1), -s->sF * s->cX * M * c->a2 * cv / c->dt);
     }
+}
+
+/* A held end (PHYSICS.md section 5): its node row becomes x = clamp position,
+ * replacing whatever the other terms put there. */
+static void pr__term_ends(pr_sim *s, const pr__ctx *cx, int jac)
+{
+    int e, k, col;
+    for (e = 0; e < 2; e++) {
+        const int i = e == 0 ? 0 : s->n, ix = PHOTOROD__IX(i);
+        const int lo = ix - s->kl < 0 ? 0 : ix - s->kl;
+        if (!s->end[e].pos_fixed) continue;
+        for (k = 0; k < 3; k++) {
+            int hi = ix + k + s->ku > s->N - 1 ? s->N - 1 : ix + k + s->ku;
+            if (jac) {
+                for (col = lo; col <= hi; col++)
+                    if (col >= ix + k - s->kl) *pr__jac_at(s, ix + k, col) = PHOTOROD_R(0);
+                *pr__jac_at(s, ix + k, ix + k) = s->sG * s->cX;
+            }
+            s->r[ix + k] = PHOTOROD_R(0);
+        }
+        pr__radd(s, ix, pr_v3_sub(s->xt[i], cx->xc[e]), s->sG);
+    }
+}
+
+/* The residual r (and with jac the Newton matrix ab) of the terms cx->terms
+ * at the trial state xt, qt, lt. Fnew and Tnew receive the new drag forces
+ * and torques, rmag the largest term per row kind. */
+static void pr__assemble(pr_sim *s, const pr__ctx *cx, int jac)
+{
+    const int t = cx->terms;
+    int i;
+    memset(s->r, 0, (size_t)s->N * sizeof(pr_real));
+    if (jac) memset(s->ab, 0, (size_t)s->N * (size_t)s->ldab * sizeof(pr_real));
+    s->rmag[0] = s->rmag[1] = s->rmag[2] = PHOTOROD_R(0);
+    for (i = 0; i <= s->n; i++) s->Fnew[i] = pr_v3(0, 0, 0);
+    for (i = 0; i < s->n; i++) s->Tnew[i] = pr_v3(0, 0, 0);
+    if (t & PR__TERM_CONSTRAINTS) pr__term_constraints(s, cx, jac);
+    if (t & PR__TERM_DRAG) pr__term_drag(s, cx, jac);
+    if (t & PR__TERM_ROT_INERTIA) pr__term_rot_inertia(s, cx, jac);
+    if (jac) pr__static_regularisation(s, cx);
+    if (t & PR__TERM_ELASTIC) pr__term_elastic(s, cx, jac);
+    pr__torque_rows(s, cx);
+    if (t & PR__TERM_BODY_FORCES) pr__term_body_forces(s, cx);
+    if (t & PR__TERM_TRANS_INERTIA) pr__term_trans_inertia(s, cx, jac);
+    if (t & PR__TERM_ENDS) pr__term_ends(s, cx, jac);
+}
+
+/* The symmetric KKT form of the static Newton matrix just assembled, entry
+ * (i, j) (|i - j| <= PR_BAND_WIDTH), for the stability analysis (PHYSICS.md
+ * section 14): minus the symmetric part of the primal block (the Hessian
+ * of the Lagrangian), the constraint rows as they are, zero between
+ * multipliers; a held node's unknowns decouple (identity). */
+static pr_real pr__kkt_entry(const pr_sim *s, int i, int j)
+{
+    int ki = (i % PR_SEGMENT_UNKNOWNS) / 3, kj = (j % PR_SEGMENT_UNKNOWNS) / 3;
+    if ((ki == 0 && pr__node_held(s, i / PR_SEGMENT_UNKNOWNS)) || (kj == 0 && pr__node_held(s, j / PR_SEGMENT_UNKNOWNS)))
+        return i == j ? PHOTOROD_R(1) : PHOTOROD_R(0);
+    if (ki == 2 && kj == 2) return PHOTOROD_R(0);
+    if (ki == 2) return pr__jac_get(s, i, j);
+    if (kj == 2) return pr__jac_get(s, j, i);
+    return -PHOTOROD_R(0.5) * (pr__jac_get(s, i, j) + pr__jac_get(s, j, i));
 }
 
 /* ==== light and photochemistry (PHYSICS.md section 4) =====================
@@ -2858,20 +3082,21 @@ static int pr__apply_update(pr_sim *s, pr_real *step_out)
  * along it; with null_only it is also required to be the static null mode of
  * a round rod (see pr__assemble): B1 = B2 and no spontaneous bending.
  * Returns 1 and fills u (scaled unknowns) if so. */
-static int pr__turn_mode(pr_sim *s, pr_real *u, int null_only)
+static int pr__turn_mode(pr_sim *s, const pr__ctx *cx, pr_real *u, int null_only)
 {
-    pr_vec3 a = pr_v3_sub(s->xcu[1], s->xcu[0]), e3 = pr_v3(0, 0, 1);
+    pr_vec3 a = pr_v3_sub(cx->xc[1], cx->xc[0]), e3 = pr_v3(0, 0, 1);
     pr_real na = pr_v3_norm(a);
     int i, j, e;
-    if (!s->clamped[0] || !s->clamped[1] || !(na > PHOTOROD_R(0))) return 0;
+    if (!s->end[0].pos_fixed || !s->end[1].pos_fixed || !(na > PHOTOROD_R(0))) return 0;
     if (null_only && s->B[0] != s->B[1]) return 0;
     a = pr_v3_scale(a, PHOTOROD_R(1) / na);
-    for (e = 0; e < 2; e++)
-        if (pr_v3_norm(pr_v3_cross(pr_q_rotate(s->qcu[e], e3), a)) > PHOTOROD_R(1e3) * PHOTOROD_EPS) return 0;
+    for (e = 0; e < 2; e++) /* a held frame must be carried into itself */
+        if (s->end[e].rot_fixed &&
+            pr_v3_norm(pr_v3_cross(pr_q_rotate(cx->qc[e], e3), a)) > PHOTOROD_R(1e3) * PHOTOROD_EPS) return 0;
     for (j = 0; null_only && j <= s->n; j++)
-        if (s->k0[j].x != PHOTOROD_R(0) || s->k0[j].y != PHOTOROD_R(0)) return 0;
+        if (cx->k0[j].x != PHOTOROD_R(0) || cx->k0[j].y != PHOTOROD_R(0)) return 0;
     for (i = 0; i <= s->n; i++) {
-        pr_vec3 dx = pr_v3_scale(pr_v3_cross(a, pr_v3_sub(s->xt[i], s->xcu[0])), PHOTOROD_R(1) / s->cX);
+        pr_vec3 dx = pr_v3_scale(pr_v3_cross(a, pr_v3_sub(s->xt[i], cx->xc[0])), PHOTOROD_R(1) / s->cX);
         u[PHOTOROD__IX(i)] = dx.x; u[PHOTOROD__IX(i) + 1] = dx.y; u[PHOTOROD__IX(i) + 2] = dx.z;
         if (i == s->n) break;
         {
@@ -2884,16 +3109,16 @@ static int pr__turn_mode(pr_sim *s, pr_real *u, int null_only)
     return 1;
 }
 
-static int pr__null_mode(pr_sim *s, pr_real *u) { return pr__turn_mode(s, u, 1); }
+static int pr__null_mode(pr_sim *s, const pr__ctx *cx, pr_real *u) { return pr__turn_mode(s, cx, u, 1); }
 
 /* remove the null-mode part of a static Newton step (r holds the step):
  * rounding noise alone would move the solution along it */
-static void pr__project_out_null_mode(pr_sim *s)
+static void pr__project_out_null_mode(pr_sim *s, const pr__ctx *cx)
 {
     pr_real *u = s->ab; /* the factors are no longer needed: reuse their storage */
     pr_real uu = PHOTOROD_R(0), ur = PHOTOROD_R(0);
     int k;
-    if (!pr__null_mode(s, u)) return;
+    if (!pr__null_mode(s, cx, u)) return;
     for (k = 0; k < s->N; k++) { uu += u[k] * u[k]; ur += u[k] * s->r[k]; }
     if (uu > PHOTOROD_R(0))
         for (k = 0; k < s->N; k++) s->r[k] -= ur / uu * u[k];
@@ -2904,8 +3129,9 @@ static void pr__project_out_null_mode(pr_sim *s)
  * re-evaluate the residual (a chord iteration): linear convergence, but at
  * the cost of an assembly and a solve; a chord step that does not at least
  * halve the last one refactorises. Static solves always refactorise. */
-static int pr__newton(pr_sim *s, const pr__coef *c, int *iters)
+static int pr__newton(pr_sim *s, const pr__ctx *cx, int *iters)
 {
+    const pr__coef *c = &cx->c;
     int it, rc, have_lu = 0, chord;
     pr_real step = PHOTOROD_R(1), last = PHOTOROD_R(0), last_step = PHOTOROD_R(1);
     *iters = 0;
@@ -2913,7 +3139,7 @@ static int pr__newton(pr_sim *s, const pr__coef *c, int *iters)
         pr_real rmax[3], worst = PHOTOROD_R(0);
         int k, noise;
         chord = c->dynamic && have_lu && last_step < PHOTOROD_R(1e-2);
-        pr__assemble(s, c, !chord);
+        pr__assemble(s, cx, !chord);
         rmax[0] = rmax[1] = rmax[2] = PHOTOROD_R(0);
         for (k = 0; k < s->N; k++) {
             pr_real a = PHOTOROD_FABS(s->r[k]);
@@ -2945,7 +3171,7 @@ static int pr__newton(pr_sim *s, const pr__coef *c, int *iters)
         }
         rc = pr_band_solve(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, s->r, s->N, 1);
         if (rc != PR_OK) return rc;
-        if (!c->dynamic && s->F_imp == PHOTOROD_R(0)) pr__project_out_null_mode(s);
+        if (!c->dynamic && cx->F_imp == PHOTOROD_R(0)) pr__project_out_null_mode(s, cx);
         rc = pr__apply_update(s, &step);
         PHOTOROD_TRACE_NEWTON(-1, step, PHOTOROD_R(0), s->tol);
         if (rc < 0) return rc;
@@ -2957,29 +3183,39 @@ static int pr__newton(pr_sim *s, const pr__coef *c, int *iters)
     return PR_ERR_NEWTON;
 }
 
-/* the clamps at fraction f of the current pr_step: positions linear, frames
+/* The clamp motion of one pr_step: the ends move from where they were at its
+ * start (xc0, qc0) to their targets xc_to, qc_to (pr_set_clamp). */
+typedef struct pr__span { pr_vec3 xc0[2]; pr_quat qc0[2]; pr_real T; } pr__span;
+
+/* the ends at fraction f of the pr_step into cx: positions linear, frames
  * along the geodesic qs exp(f log(qs* qe)) */
-static void pr__clamps_at(pr_sim *s, pr_real f)
+static void pr__clamps_at(const pr_sim *s, const pr__span *sp, pr_real f, pr__ctx *cx)
 {
     int e;
     for (e = 0; e < 2; e++) {
-        pr_vec3 lg = pr_q_log(pr_q_mul(pr_q_conj(s->qcs[e]), s->qc_to[e]));
-        s->xcu[e] = pr_v3_add(s->xcs[e], pr_v3_scale(pr_v3_sub(s->xc_to[e], s->xcs[e]), f));
-        s->qcu[e] = pr_q_normalize(pr_q_mul(s->qcs[e], pr_q_exp(pr_v3_scale(lg, f))));
+        pr_vec3 lg = pr_q_log(pr_q_mul(pr_q_conj(sp->qc0[e]), s->qc_to[e]));
+        cx->xc[e] = pr_v3_add(sp->xc0[e], pr_v3_scale(pr_v3_sub(s->xc_to[e], sp->xc0[e]), f));
+        cx->qc[e] = pr_q_normalize(pr_q_mul(sp->qc0[e], pr_q_exp(pr_v3_scale(lg, f))));
     }
 }
 
-/* accept the Newton solution of a dynamic step: shift the history */
-static void pr__commit_dynamic(pr_sim *s, const pr__coef *c)
+/* the bead (PHYSICS.md section 6): V = -F / C_b, trapezoidal in time */
+static void pr__bead_advance(pr_sim *s, pr_real dt)
 {
+    pr_vec3 F0 = pr_v3(0, 0, 0), F1 = pr_v3(0, 0, 0);
+    pr_real Cb = pr_bead_drag(&s->sc);
     int i;
-    {   /* the bead: V = -F / C_b, trapezoidal in time */
-        pr_vec3 F0 = pr_v3(0, 0, 0), F1 = pr_v3(0, 0, 0);
-        pr_real Cb = pr_bead_drag(&s->sc);
-        for (i = 0; i <= s->n; i++) { F0 = pr_v3_add(F0, s->Fnc[i]); F1 = pr_v3_add(F1, s->Fnew[i]); }
-        if (Cb > PHOTOROD_R(0))
-            s->hd->bead = pr_v3_sub(s->hd->bead, pr_v3_scale(pr_v3_add(F0, F1), PHOTOROD_R(0.5) * c->dt / Cb));
-    }
+    for (i = 0; i <= s->n; i++) { F0 = pr_v3_add(F0, s->Fnc[i]); F1 = pr_v3_add(F1, s->Fnew[i]); }
+    if (Cb > PHOTOROD_R(0))
+        s->hd->bead = pr_v3_sub(s->hd->bead, pr_v3_scale(pr_v3_add(F0, F1), PHOTOROD_R(0.5) * dt / Cb));
+}
+
+/* accept the Newton solution of a dynamic step: shift the history */
+static void pr__commit_dynamic(pr_sim *s, const pr__ctx *cx)
+{
+    const pr__coef *c = &cx->c;
+    int i;
+    pr__bead_advance(s, c->dt);
     for (i = 0; i <= s->n; i++) {
         pr_vec3 vn = pr__new_velocity(s, c, i);
         s->x1[i] = s->x[i]; s->v1[i] = s->v[i];
@@ -2996,12 +3232,12 @@ static void pr__commit_dynamic(pr_sim *s, const pr__coef *c)
     s->hd->t += c->dt;
     s->hd->dt_prev = c->dt;
     s->hd->have_prev = 1;
-    s->hd->xc[0] = s->xcu[0]; s->hd->xc[1] = s->xcu[1];
-    s->hd->qc[0] = s->qcu[0]; s->hd->qc[1] = s->qcu[1];
+    s->hd->xc[0] = cx->xc[0]; s->hd->xc[1] = cx->xc[1];
+    s->hd->qc[0] = cx->qc[0]; s->hd->qc[1] = cx->qc[1];
 }
 
 /* accept a static solution: at rest, no history */
-static void pr__commit_static(pr_sim *s)
+static void pr__commit_static(pr_sim *s, const pr__ctx *cx)
 {
     int i;
     for (i = 0; i <= s->n; i++) {
@@ -3015,8 +3251,8 @@ static void pr__commit_static(pr_sim *s)
         s->Tnc[i] = s->Tnew[i];
     }
     s->hd->have_prev = 0;
-    s->hd->xc[0] = s->xcu[0]; s->hd->xc[1] = s->xcu[1];
-    s->hd->qc[0] = s->qcu[0]; s->hd->qc[1] = s->qcu[1];
+    s->hd->xc[0] = cx->xc[0]; s->hd->xc[1] = cx->xc[1];
+    s->hd->qc[0] = cx->qc[0]; s->hd->qc[1] = cx->qc[1];
 }
 
 static int pr__state_finite(const pr_sim *s)
@@ -3031,61 +3267,72 @@ static int pr__state_finite(const pr_sim *s)
     return 1;
 }
 
-/* one step from the committed state, clamps at fraction f1 of the pr_step */
 /* Newton's starting point: the state carried on at its velocities,
- * x + dt v and q exp(dt w / 2) (clamped nodes at their clamps). It is one
+ * x + dt v and q exp(dt w / 2) (held nodes at their clamps). It is one
  * Newton iteration closer than the old state when the motion is smooth, and
  * harmless when it is not (Newton corrects the constraints it breaks). */
-static void pr__predict_motion(pr_sim *s, pr_real dt)
+static void pr__predict_motion(pr_sim *s, const pr__ctx *cx, pr_real dt)
 {
     int i;
     if (!s->hd->have_prev) return;
     for (i = 0; i <= s->n; i++) s->xt[i] = pr_v3_add(s->x[i], pr_v3_scale(s->v[i], dt));
-    if (s->clamped[0]) s->xt[0] = s->xcu[0];
-    if (s->clamped[1]) s->xt[s->n] = s->xcu[1];
+    if (s->end[0].pos_fixed) s->xt[0] = cx->xc[0];
+    if (s->end[1].pos_fixed) s->xt[s->n] = cx->xc[1];
     for (i = 0; i < s->n; i++) s->qt[i] = pr_q_update(s->q[i], pr_v3_scale(s->w[i], dt));
 }
 
-static int pr__try_step(pr_sim *s, pr_real dt, pr_real f1)
+/* Newton from the trial state, and once more from the committed state with
+ * the tension regularised (a straight rod between clamps) if that fails;
+ * the iterations are counted in the stats. */
+static int pr__solve_with_retry(pr_sim *s, pr__ctx *cx, int *iters)
 {
-    pr__coef c = pr__coef_dynamic(s, dt);
-    int it, rc;
-    pr__clamps_at(s, f1);
-    pr__photo_predict(s, dt);
-    s->k0 = s->kt;
-    pr__trial_from_state(s);
-    pr__predict_motion(s, dt);
-    rc = pr__newton(s, &c, &it);
-    s->st.newton_iters += it;
-    s->st.total_newton += it;
-    if (rc != PR_OK) { /* again with the tension regularised (a straight rod between clamps) */
-        s->use_creg = 1;
+    int rc, more = 0;
+    rc = pr__newton(s, cx, iters);
+    if (rc != PR_OK) {
+        cx->soft_tension = 1;
         pr__trial_from_state(s);
-        rc = pr__newton(s, &c, &it);
-        s->use_creg = 0;
-        s->st.newton_iters += it;
-        s->st.total_newton += it;
+        rc = pr__newton(s, cx, &more);
+        cx->soft_tension = 0;
+        *iters += more;
     }
-    s->k0 = s->kappa0;
+    s->st.newton_iters += *iters;
+    s->st.total_newton += *iters;
+    return rc;
+}
+
+/* one step of length dt from the committed state, the ends at fraction f1
+ * of the pr_step: the light explicitly, then the mechanics implicitly with
+ * the new kappa0 (PHYSICS.md section 14) */
+static int pr__try_step(pr_sim *s, const pr__span *sp, pr_real dt, pr_real f1)
+{
+    pr__ctx cx = pr__ctx_static(s, s->hd->xc, s->hd->qc);
+    int it = 0, rc;
+    cx.c = pr__coef_dynamic(s, dt);
+    pr__clamps_at(s, sp, f1, &cx);
+    pr__photo_predict(s, dt);
+    cx.k0 = s->kt;
+    pr__trial_from_state(s);
+    pr__predict_motion(s, &cx, dt);
+    rc = pr__solve_with_retry(s, &cx, &it);
     if (rc != PR_OK) return rc;
     pr__photo_commit(s); /* before the frames move on: lb_now is l(t) */
-    pr__commit_dynamic(s, &c);
+    pr__commit_dynamic(s, &cx);
     s->st.total_steps++;
     return pr__state_finite(s) ? PR_OK : PR_ERR_NONFINITE;
 }
 
-/* advance from fraction f0 to f1 of the pr_step (length T): try in one go,
- * else in two halves, down to scene.substep_max halvings */
-static int pr__advance(pr_sim *s, pr_real T, pr_real f0, pr_real f1, int depth)
+/* advance from fraction f0 to f1 of the pr_step: try in one go, else in two
+ * halves, down to scene.substep_max halvings */
+static int pr__advance(pr_sim *s, const pr__span *sp, pr_real f0, pr_real f1, int depth)
 {
     int rc;
-    rc = pr__try_step(s, T * (f1 - f0), f1);
+    rc = pr__try_step(s, sp, sp->T * (f1 - f0), f1);
     if (rc == PR_OK) { s->st.substeps++; return PR_OK; }
     if (depth >= s->sc.substep_max) return rc;
     if (depth == 0) s->st.total_substeps++;
-    rc = pr__advance(s, T, f0, PHOTOROD_R(0.5) * (f0 + f1), depth + 1);
+    rc = pr__advance(s, sp, f0, PHOTOROD_R(0.5) * (f0 + f1), depth + 1);
     if (rc != PR_OK) return rc;
-    return pr__advance(s, T, PHOTOROD_R(0.5) * (f0 + f1), f1, depth + 1);
+    return pr__advance(s, sp, PHOTOROD_R(0.5) * (f0 + f1), f1, depth + 1);
 }
 
 static int pr__fail(pr_sim *s, int rc, const char *detail)
@@ -3096,14 +3343,16 @@ static int pr__fail(pr_sim *s, int rc, const char *detail)
 
 PHOTOROD_DEF int pr_step(pr_sim *s, pr_real dt)
 {
+    pr__span sp;
     int rc, e;
     if (!s) return PR_ERR_ARG;
     if (!pr__finite(dt) || !(dt > PHOTOROD_R(0))) return pr__fail(s, PR_ERR_DT, "pr_step: dt");
     s->st.newton_iters = 0;
     s->st.substeps = 0;
     memcpy(s->backup, s->state, s->state_bytes);
-    for (e = 0; e < 2; e++) { s->xcs[e] = s->hd->xc[e]; s->qcs[e] = s->hd->qc[e]; }
-    rc = pr__advance(s, dt, PHOTOROD_R(0), PHOTOROD_R(1), 0);
+    for (e = 0; e < 2; e++) { sp.xc0[e] = s->hd->xc[e]; sp.qc0[e] = s->hd->qc[e]; }
+    sp.T = dt;
+    rc = pr__advance(s, &sp, PHOTOROD_R(0), PHOTOROD_R(1), 0);
     if (rc != PR_OK) {
         memcpy(s->state, s->backup, s->state_bytes);
         return pr__fail(s, rc, "pr_step: Newton failed at the smallest sub-step");
@@ -3112,36 +3361,32 @@ PHOTOROD_DEF int pr_step(pr_sim *s, pr_real dt)
     return PR_OK;
 }
 
-/* static equilibrium with the clamps where they are now */
-static int pr__static_solve(pr_sim *s, int *iters)
+/* static equilibrium of the context cx (its ends, kappa0, loads) from the
+ * committed shape */
+static int pr__static_solve(pr_sim *s, pr__ctx *cx, int *iters)
 {
-    pr__coef c = pr__coef_static();
-    int rc, more;
+    int rc;
+    *iters = 0;
     pr__trial_from_state(s);
-    rc = pr__newton(s, &c, iters);
-    if (rc != PR_OK) { /* again with the tension regularised (a straight rod between clamps) */
-        s->use_creg = 1;
-        pr__trial_from_state(s);
-        rc = pr__newton(s, &c, &more);
-        s->use_creg = 0;
-        *iters += more;
-    }
-    s->st.newton_iters += *iters;
-    s->st.total_newton += *iters;
+    rc = pr__solve_with_retry(s, cx, iters);
     if (rc != PR_OK) return rc;
-    pr__commit_static(s);
+    pr__commit_static(s, cx);
     return pr__state_finite(s) ? PR_OK : PR_ERR_NONFINITE;
 }
 
+/* the ends hold no position at all: no static problem (rigid translations) */
+static int pr__unanchored(const pr_sim *s) { return !s->end[0].pos_fixed && !s->end[1].pos_fixed; }
+
 PHOTOROD_DEF int pr_equilibrium(pr_sim *s)
 {
-    int rc, it, e;
+    pr__ctx cx;
+    int rc, it;
     if (!s) return PR_ERR_ARG;
-    if (s->sc.bc == PR_BC_FREE_FREE) return pr__fail(s, PR_ERR_BC, "pr_equilibrium: a free-free rod has no equilibrium");
+    if (pr__unanchored(s)) return pr__fail(s, PR_ERR_BC, "pr_equilibrium: a free-free rod has no equilibrium");
     s->st.newton_iters = 0;
     memcpy(s->backup, s->state, s->state_bytes);
-    for (e = 0; e < 2; e++) { s->xcu[e] = s->xc_to[e]; s->qcu[e] = s->qc_to[e]; }
-    rc = pr__static_solve(s, &it);
+    cx = pr__ctx_static(s, s->xc_to, s->qc_to);
+    rc = pr__static_solve(s, &cx, &it);
     if (rc != PR_OK) {
         memcpy(s->state, s->backup, s->state_bytes);
         return pr__fail(s, rc, "pr_equilibrium: Newton failed");
@@ -3175,38 +3420,32 @@ static void pr__buckled_guess(pr_sim *s, pr_real p)
  * 1e-3 of the Euler load at the middle node, along +Y, picks the +Y branch and
  * is removed for the final solve. Steps grow when Newton is fast and halve
  * when it fails. */
-PHOTOROD_DEF int pr_prestress(pr_sim *s)
+static void pr__prestress_ends(const pr_sim *s, pr_real p, pr__ctx *cx)
 {
-    pr_real p = PHOTOROD_R(0), dp = PHOTOROD_R(1) / PHOTOROD_R(16), dp_max = PHOTOROD_R(0.25), Bmin, scale;
+    pr_real xend = s->sc.L * (PHOTOROD_R(1) - p * (PHOTOROD_R(1) - s->sc.Lb));
+    cx->xc[1] = pr_v3(xend, 0, 0);
+    cx->qc[1] = pr_q_mul(pr_q_axis_angle(pr_v3(1, 0, 0), p * s->sc.phi), pr__q_reference());
+}
+
+/* the continuation from p = 0 to 1; returns the last solve's code */
+static int pr__prestress_continue(pr_sim *s, pr__ctx *cx)
+{
+    pr_real p = PHOTOROD_R(0), dp = PHOTOROD_R(1) / PHOTOROD_R(16), dp_max = PHOTOROD_R(0.25), scale;
     int rc = PR_OK, it, i;
-    if (!s) return PR_ERR_ARG;
-    if (s->sc.bc != PR_BC_CLAMPED_CLAMPED) return pr__fail(s, PR_ERR_BC, "pr_prestress: needs bc clamped-clamped");
-    pr__set_straight(s);
-    pr__buckled_guess(s, PHOTOROD_R(1) / PHOTOROD_R(16));
-    s->st.newton_iters = 0;
-    Bmin = s->B[0] < s->B[1] ? s->B[0] : s->B[1];
-    /* the imperfection load; none for Lb = 1, where an inextensible rod
-     * between the clamps cannot deflect and would need infinite tension */
-    s->F_imp = s->sc.Lb < PHOTOROD_R(1)
-                   ? PHOTOROD_R(1e-3) * PHOTOROD_R(4) * PHOTOROD_PI * PHOTOROD_PI * Bmin / (s->sc.L * s->sc.L)
-                   : PHOTOROD_R(0);
     /* at most 30 degrees of end rotation per load step: each joint must
      * follow the clamp continuously (a quaternion does not tell a turn by
      * 2 pi from none) */
     if (PHOTOROD_FABS(s->sc.phi) * dp_max > PHOTOROD_PI / PHOTOROD_R(6))
         dp_max = PHOTOROD_PI / PHOTOROD_R(6) / PHOTOROD_FABS(s->sc.phi);
     if (dp > dp_max) dp = dp_max;
-    s->xcu[0] = s->hd->xc[0]; s->qcu[0] = s->hd->qc[0];
     while (p < PHOTOROD_R(1)) {
         pr_real pn = p + dp > PHOTOROD_R(1) ? PHOTOROD_R(1) : p + dp;
-        pr_real xend = s->sc.L * (PHOTOROD_R(1) - pn * (PHOTOROD_R(1) - s->sc.Lb));
-        s->xcu[1] = pr_v3(xend, 0, 0);
-        s->qcu[1] = pr_q_mul(pr_q_axis_angle(pr_v3(1, 0, 0), pn * s->sc.phi), pr__q_reference());
+        pr__prestress_ends(s, pn, cx);
         /* predictor: shrink the current shape along X to the new end */
         memcpy(s->backup, s->state, s->state_bytes);
-        scale = xend / s->hd->xc[1].x;
+        scale = cx->xc[1].x / s->hd->xc[1].x;
         for (i = 0; i <= s->n; i++) s->x[i].x *= scale;
-        rc = pr__static_solve(s, &it);
+        rc = pr__static_solve(s, cx, &it);
         if (rc == PR_OK) {
             p = pn;
             if (it <= 6) dp = dp * PHOTOROD_R(1.5) > dp_max ? dp_max : dp * PHOTOROD_R(1.5);
@@ -3216,8 +3455,38 @@ PHOTOROD_DEF int pr_prestress(pr_sim *s)
             if (dp < PHOTOROD_R(1e-5)) break;
         }
     }
-    s->F_imp = PHOTOROD_R(0);
-    if (rc == PR_OK) rc = pr__static_solve(s, &it);
+    return rc;
+}
+
+PHOTOROD_DEF int pr_prestress(pr_sim *s)
+{
+    pr__ctx cx;
+    pr_real Bmin;
+    int rc, it;
+    if (!s) return PR_ERR_ARG;
+    /* nothing to do but straighten: the straight rod is the pre-stressed
+     * state, whatever the ends */
+    if (s->sc.Lb == PHOTOROD_R(1) && s->sc.phi == PHOTOROD_R(0)) {
+        pr__set_straight(s);
+        s->st.newton_iters = 0;
+        s->err = PR_OK;
+        return PR_OK;
+    }
+    if (s->sc.bc != PR_BC_CLAMPED_CLAMPED)
+        return pr__fail(s, PR_ERR_BC, "pr_prestress: Lb < 1 or phi != 0 needs bc clamped-clamped");
+    pr__set_straight(s);
+    s->st.newton_iters = 0;
+    pr__buckled_guess(s, PHOTOROD_R(1) / PHOTOROD_R(16));
+    Bmin = s->B[0] < s->B[1] ? s->B[0] : s->B[1];
+    cx = pr__ctx_static(s, s->hd->xc, s->hd->qc);
+    /* the imperfection load; none for Lb = 1, where an inextensible rod
+     * between the clamps cannot deflect and would need infinite tension */
+    cx.F_imp = s->sc.Lb < PHOTOROD_R(1)
+                   ? PHOTOROD_R(1e-3) * PHOTOROD_R(4) * PHOTOROD_PI * PHOTOROD_PI * Bmin / (s->sc.L * s->sc.L)
+                   : PHOTOROD_R(0);
+    rc = pr__prestress_continue(s, &cx);
+    cx.F_imp = PHOTOROD_R(0);
+    if (rc == PR_OK) rc = pr__static_solve(s, &cx, &it);
     if (rc != PR_OK) {
         pr__set_straight(s);
         return pr__fail(s, rc, "pr_prestress: continuation failed");
@@ -3295,18 +3564,31 @@ PHOTOROD_DEF int pr_set_kappa0(pr_sim *s, const pr_vec3 *k0)
     memcpy(s->kappa0, k0, (size_t)(s->n + 1) * sizeof(pr_vec3));
     return PR_OK;
 }
+/* The force a held end applies to its node: the node balance
+ * clamp force + internal force + drag share + weight share = 0 (the held
+ * node does not move). */
+static pr_vec3 pr__end_force(const pr_sim *s, int e)
+{
+    int i = e == 0 ? 0 : s->n;
+    pr_vec3 f;
+    if (!s->end[e].pos_fixed) return pr_v3(0, 0, 0);
+    /* the internal force pulls node 0 along +lambda_0, node n along -lambda_{n-1} */
+    f = e == 0 ? pr_v3_scale(pr_v3_add(s->lam[0], s->Fnc[0]), -1) : pr_v3_sub(s->lam[s->n - 1], s->Fnc[i]);
+    if (s->has_gravity) f = pr_v3_sub(f, pr_v3_scale(s->gravity, s->wline * pr__node_length(s, i)));
+    return f;
+}
+
 PHOTOROD_DEF int pr_end_reactions(const pr_sim *s, pr_vec3 *F0, pr_vec3 *M0, pr_vec3 *FL, pr_vec3 *ML)
 {
     int n;
     if (!s) return PR_ERR_ARG;
     n = s->n;
-    /* node balance: clamp force = -(internal force + drag share) */
-    if (F0) *F0 = s->clamped[0] ? pr_v3_scale(pr_v3_add(s->lam[0], s->Fnc[0]), -1) : pr_v3(0, 0, 0);
-    if (FL) *FL = s->clamped[1] ? pr_v3_sub(s->lam[n - 1], s->Fnc[n]) : pr_v3(0, 0, 0);
+    if (F0) *F0 = pr__end_force(s, 0);
+    if (FL) *FL = pr__end_force(s, 1);
     if (M0) {
         pr__joint jt;
         *M0 = pr_v3(0, 0, 0);
-        if (s->clamped[0]) {
+        if (s->end[0].rot_fixed) {
             pr__joint_eval(s, s->hd->qc[0], s->q[0], PHOTOROD_R(0.5) * s->h, s->kappa0[0], 0, &jt);
             *M0 = pr_q_rotate(s->q[0], jt.Tb);
         }
@@ -3314,7 +3596,7 @@ PHOTOROD_DEF int pr_end_reactions(const pr_sim *s, pr_vec3 *F0, pr_vec3 *M0, pr_
     if (ML) {
         pr__joint jt;
         *ML = pr_v3(0, 0, 0);
-        if (s->clamped[1]) {
+        if (s->end[1].rot_fixed) {
             pr__joint_eval(s, s->q[n - 1], s->hd->qc[1], PHOTOROD_R(0.5) * s->h, s->kappa0[n], 0, &jt);
             *ML = pr_q_rotate(s->q[n - 1], jt.Ta);
         }
@@ -3379,11 +3661,9 @@ PHOTOROD_DEF int pr_set_state(pr_sim *s, const pr_real *xyz, const pr_quat *q, c
     }
     /* forces at the new state, for the trapezoidal part of the next step */
     {
-        pr__coef c = pr__coef_static();
-        int e;
-        for (e = 0; e < 2; e++) { s->xcu[e] = s->hd->xc[e]; s->qcu[e] = s->hd->qc[e]; }
+        pr__ctx cx = pr__ctx_static(s, s->hd->xc, s->hd->qc);
         pr__trial_from_state(s);
-        pr__assemble(s, &c, 0);
+        pr__assemble(s, &cx, 0);
         memcpy(s->Tnc, s->Tnew, (size_t)s->n * sizeof(pr_vec3));
     }
     s->hd->have_prev = 0;
@@ -3475,7 +3755,7 @@ PHOTOROD_DEF int pr_motion_init(pr_motion *m, const pr_sim *s, int node, pr_real
 
 static void pr__motion_event(pr_motion_events *e, pr_real t, pr_vec3 integral)
 {
-    int k = e->count % PR_MOTION_EVENTS;
+    int k = e->count % PHOTOROD_MOTION_EVENTS;
     e->t[k] = t;
     e->integral[k] = integral;
     e->count++;
@@ -3572,23 +3852,23 @@ PHOTOROD_DEF int pr_motion_update(pr_motion *m, const pr_sim *s, const pr_vec3 *
 /* frequency and its spread from the recorded events (whole periods) */
 static int pr__motion_periods(const pr_motion_events *e, pr_motion_result *res)
 {
-    int n = e->count < PR_MOTION_EVENTS ? e->count : PR_MOTION_EVENTS, k, first = e->count - n;
+    int n = e->count < PHOTOROD_MOTION_EVENTS ? e->count : PHOTOROD_MOTION_EVENTS, k, first = e->count - n;
     pr_real sum = PHOTOROD_R(0), sum2 = PHOTOROD_R(0), t0, t1, mean;
     if (n < 2) return 0;
     for (k = 1; k < n; k++) {
-        pr_real a = e->t[(first + k - 1) % PR_MOTION_EVENTS], b = e->t[(first + k) % PR_MOTION_EVENTS];
+        pr_real a = e->t[(first + k - 1) % PHOTOROD_MOTION_EVENTS], b = e->t[(first + k) % PHOTOROD_MOTION_EVENTS];
         pr_real f = PHOTOROD_R(1) / (b - a);
         sum += f; sum2 += f * f;
     }
-    t0 = e->t[first % PR_MOTION_EVENTS];
-    t1 = e->t[(first + n - 1) % PR_MOTION_EVENTS];
+    t0 = e->t[first % PHOTOROD_MOTION_EVENTS];
+    t1 = e->t[(first + n - 1) % PHOTOROD_MOTION_EVENTS];
     res->periods = n - 1;
     res->t_first = t0; res->t_last = t1;
     res->frequency = (pr_real)(n - 1) / (t1 - t0);
     mean = sum / (pr_real)(n - 1);
     res->frequency_spread = PHOTOROD_SQRT(PHOTOROD_FABS(sum2 / (pr_real)(n - 1) - mean * mean));
-    res->mean_quantity = pr_v3_scale(pr_v3_sub(e->integral[(first + n - 1) % PR_MOTION_EVENTS],
-                                               e->integral[first % PR_MOTION_EVENTS]), PHOTOROD_R(1) / (t1 - t0));
+    res->mean_quantity = pr_v3_scale(pr_v3_sub(e->integral[(first + n - 1) % PHOTOROD_MOTION_EVENTS],
+                                               e->integral[first % PHOTOROD_MOTION_EVENTS]), PHOTOROD_R(1) / (t1 - t0));
     return 1;
 }
 
@@ -3675,7 +3955,12 @@ static pr_real pr__ek_shift(const pr_sim *s, int i, int j, pr_real shift)
     if (i == j && pr__var_kind(i) == 1) v -= shift * s->h / s->sc.L;
     return v;
 }
-static int pr__var_clamped(const pr_sim *s, int k) { return pr__var_kind(k) == 0 && pr__node_clamped(s, k / 9); }
+static int pr__var_clamped(const pr_sim *s, int k) { return pr__var_kind(k) == 0 && pr__node_held(s, k / PR_SEGMENT_UNKNOWNS); }
+
+/* The analysis asked for (pr_stability_opts, checked) and the static
+ * context it reads the state in: the ends where they are, the committed
+ * kappa0, no regularisation (it would shift the eigenvalues). */
+typedef struct pr__eig { pr__ctx cx; int exclude, multipliers; } pr__eig;
 
 /* The static multipliers (see pr_stability): every segment carries the same
  * force F (the node balances without drag or inertia), the one whose torques
@@ -3684,19 +3969,18 @@ static int pr__var_clamped(const pr_sim *s, int k) { return pr__var_kind(k) == 0
  * not determine (the tension of a straight rod) is kept from the mean of
  * the current internal forces. A free end carries no force: F = 0. Into lt;
  * needs the trial state. */
-static void pr__eig_static_force(pr_sim *s)
+static void pr__eig_static_force(pr_sim *s, const pr__ctx *cx)
 {
-    pr__coef c = pr__coef_static();
     pr_real A[3][3], V[3][3], b[3], x[3], d[3], lmax = PHOTOROD_R(0), h = s->h, cut;
     pr_vec3 Fm = pr_v3(0, 0, 0), r;
     int i, j, k, sweep;
     for (i = 0; i < s->n; i++) Fm = pr_v3_add(Fm, s->lt[i]);
     Fm = pr_v3_scale(Fm, PHOTOROD_R(1) / (pr_real)s->n);
-    if (!(s->clamped[0] && s->clamped[1])) Fm = pr_v3(0, 0, 0);
+    if (!(s->end[0].pos_fixed && s->end[1].pos_fixed)) Fm = pr_v3(0, 0, 0);
     for (i = 0; i < s->n; i++) s->lt[i] = Fm;
-    if (!(s->clamped[0] && s->clamped[1])) return;
+    if (!(s->end[0].pos_fixed && s->end[1].pos_fixed)) return;
     /* the torque residuals at F = Fm: normal equations for the correction */
-    pr__assemble(s, &c, 0);
+    pr__assemble(s, cx, 0);
     for (j = 0; j < 3; j++) { b[j] = PHOTOROD_R(0); for (k = 0; k < 3; k++) A[j][k] = PHOTOROD_R(0); }
     for (i = 0; i < s->n; i++) {
         pr__m3 R = pr__m3_rot(s->qt[i]);
@@ -3757,32 +4041,18 @@ static void pr__eig_static_force(pr_sim *s)
  * regularisations and store K0; returns 1 if the rod is taut. The work
  * arrays xt, qt, lt (and ab, r, Fnew, Tnew) are overwritten, the state is
  * not touched. */
-static int pr__eig_build(pr_sim *s)
+static int pr__eig_build(pr_sim *s, const pr__eig *eg)
 {
-    pr__coef c = pr__coef_static();
     int N = s->N, i, j, taut;
     pr_vec3 a;
     pr__trial_from_state(s);
-    s->k0 = s->kappa0;
-    s->xcu[0] = s->hd->xc[0]; s->xcu[1] = s->hd->xc[1];
-    s->qcu[0] = s->hd->qc[0]; s->qcu[1] = s->hd->qc[1];
-    s->no_reg = 1;
-    if (!s->eig_lambda) pr__eig_static_force(s);
-    pr__assemble(s, &c, 1);
-    s->no_reg = 0;
+    if (eg->multipliers == PR_MULTIPLIERS_STATIC) pr__eig_static_force(s, &eg->cx);
+    pr__assemble(s, &eg->cx, 1);
     for (j = 0; j < N; j++)
-        for (i = j; i < N && i < j + PHOTOROD__EKW; i++) {
-            int ki = pr__var_kind(i), kj = pr__var_kind(j);
-            pr_real v;
-            if (pr__var_clamped(s, i) || pr__var_clamped(s, j)) v = i == j ? PHOTOROD_R(1) : PHOTOROD_R(0);
-            else if (ki == 2 && kj == 2) v = PHOTOROD_R(0);
-            else if (ki == 2) v = PHOTOROD__AB(s, i, j);
-            else if (kj == 2) v = PHOTOROD__AB(s, j, i);
-            else v = -PHOTOROD_R(0.5) * (PHOTOROD__AB(s, i, j) + PHOTOROD__AB(s, j, i));
-            s->ek[(size_t)j * PHOTOROD__EKW + (size_t)(i - j)] = v;
-        }
-    a = pr_v3_sub(s->hd->xc[1], s->hd->xc[0]);
-    taut = s->clamped[0] && s->clamped[1] && pr_v3_norm(a) > s->sc.L * (PHOTOROD_R(1) - PHOTOROD_R(1e-6));
+        for (i = j; i < N && i < j + PHOTOROD__EKW; i++)
+            s->ek[(size_t)j * PHOTOROD__EKW + (size_t)(i - j)] = pr__kkt_entry(s, i, j);
+    a = pr_v3_sub(eg->cx.xc[1], eg->cx.xc[0]);
+    taut = pr__taut(s, &eg->cx);
     if (taut) {
         int k0 = PHOTOROD__ILA(s->n / 2), p, q;
         pr_real ax[3];
@@ -3796,11 +4066,11 @@ static int pr__eig_build(pr_sim *s)
 
 /* The null mode's rotations (into u, scaled unknowns) if it exists and is
  * not trivial; returns 1 then. Needs pr__eig_build's trial state. */
-static int pr__eig_null_mode(pr_sim *s, pr_real *u)
+static int pr__eig_null_mode(pr_sim *s, const pr__eig *eg, pr_real *u)
 {
     pr_real mu = PHOTOROD_R(0), mth = s->h / s->sc.L;
     int i, k;
-    if (!pr__turn_mode(s, u, s->eig_turn != PR_EXCLUDE_TURN)) return 0;
+    if (!pr__turn_mode(s, &eg->cx, u, eg->exclude != PR_EXCLUDE_TURN)) return 0;
     for (i = 0; i < s->n; i++)
         for (k = 0; k < 3; k++) mu += mth * u[PHOTOROD__ITH(i) + k] * u[PHOTOROD__ITH(i) + k];
     /* a fiber straight along the axis is carried into itself: no mode */
@@ -3947,7 +4217,7 @@ static int pr__eig_factor(pr_sim *s, pr_real shift)
     int N = s->N, i, j;
     memset(s->ab, 0, (size_t)N * (size_t)s->ldab * sizeof(pr_real));
     for (j = 0; j < N; j++)
-        for (i = j - s->ku < 0 ? 0 : j - s->ku; i <= j + s->kl && i < N; i++) PHOTOROD__AB(s, i, j) = pr__ek_shift(s, i, j, shift);
+        for (i = j - s->ku < 0 ? 0 : j - s->ku; i <= j + s->kl && i < N; i++) *pr__jac_at(s, i, j) = pr__ek_shift(s, i, j, shift);
     return pr_band_factor_tol(N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, PHOTOROD_R(0));
 }
 
@@ -4008,36 +4278,137 @@ static pr_real pr__eig_rayleigh(const pr_sim *s, const pr_real *u)
 }
 
 /* the setup shared by the public functions: K0 and the null mode */
-static int pr__eig_setup(pr_sim *s, pr_real **u, pr_real *null_sigma)
+static int pr__eig_setup(pr_sim *s, const pr__eig *eg, pr_real **u, pr_real *null_sigma)
 {
     pr_real *eu = s->ew + 3 * (size_t)s->N;
-    if (s->sc.bc == PR_BC_FREE_FREE) return PR_ERR_BC;
-    pr__eig_build(s);
+    if (pr__unanchored(s)) return PR_ERR_BC;
+    pr__eig_build(s, eg);
     memset(eu, 0, (size_t)s->N * sizeof(pr_real));
-    *u = s->eig_turn != PR_EXCLUDE_NONE && pr__eig_null_mode(s, eu) ? eu : 0;
+    *u = eg->exclude != PR_EXCLUDE_NONE && pr__eig_null_mode(s, eg, eu) ? eu : 0;
     if (null_sigma) *null_sigma = *u ? pr__eig_rayleigh(s, eu) : PHOTOROD_R(0);
     return PR_OK;
 }
 
-/* the clamp copies the assembly overwrote: restored, so that nothing but
- * work arrays changes */
-typedef struct pr__eig_saved { pr_vec3 xcu[2]; pr_quat qcu[2]; } pr__eig_saved;
-static int pr__eig_opts(pr_sim *s, const pr_stability_opts *opts, pr__eig_saved *v)
+/* check the options (NULL: the defaults) and set up the analysis */
+static int pr__eig_begin(const pr_sim *s, const pr_stability_opts *opts, pr__eig *eg)
 {
     pr_stability_opts o;
     if (opts) o = *opts;
     else o.exclude = o.multipliers = 0;
     if (o.exclude < 0 || o.exclude > 2 || o.multipliers < 0 || o.multipliers > 1) return PR_ERR_ARG;
-    s->eig_turn = o.exclude;
-    s->eig_lambda = o.multipliers;
-    v->xcu[0] = s->xcu[0]; v->xcu[1] = s->xcu[1]; v->qcu[0] = s->qcu[0]; v->qcu[1] = s->qcu[1];
+    eg->exclude = o.exclude;
+    eg->multipliers = o.multipliers;
+    eg->cx = pr__ctx_static(s, s->hd->xc, s->hd->qc);
+    eg->cx.regularise = 0;
     return PR_OK;
 }
-static void pr__eig_restore(pr_sim *s, const pr__eig_saved *v)
+
+/* The inverse iteration's state: iterate v, solve y, bordered solve z (with
+ * bz), the turn u excluded (or NULL), the shift and the Rayleigh quotients. */
+typedef struct pr__eig_run {
+    pr_real *v, *y, *z, *u, bz, mth;
+    pr_real sft, rho, rho_prev, d, d_prev, hi;
+    int have_hi, moves;
+} pr__eig_run;
+
+/* a certified lower bound: -1, -8, -64, ... until nothing lies below; also
+ * an upper bound hi when a count found something below */
+static int pr__eig_lower_bound(pr_sim *s, pr__eig_run *e, pr_stability *st)
 {
-    s->xcu[0] = v->xcu[0]; s->xcu[1] = v->xcu[1]; s->qcu[0] = v->qcu[0]; s->qcu[1] = v->qcu[1];
-    s->k0 = s->kappa0;
-    s->eig_turn = s->eig_lambda = 0;
+    pr_real lo = PHOTOROD_R(-1), used;
+    int k, c = 0, rc;
+    for (k = 0;; k++) {
+        rc = pr__eig_count(s, lo, e->u, &c, &used, &st->counts);
+        if (rc != PR_OK) return rc;
+        lo = used;
+        if (c == 0) break;
+        e->hi = lo; e->have_hi = 1; /* something lies below hi */
+        if (k > 24) return PR_ERR_EIGEN;
+        lo *= PHOTOROD_R(8);
+    }
+    e->sft = lo;
+    return PR_OK;
+}
+
+/* a fixed pseudo-random start on the rotations (deterministic runs); the
+ * seed's bits are below 2^23, so the conversion is exact in any precision */
+static void pr__eig_start(const pr_sim *s, pr_real *v)
+{
+    unsigned long seed = 12345u;
+    int k;
+    for (k = 0; k < s->N; k++) {
+        seed = (seed * 1103515245u + 12345u) & 0x7fffffffu;
+        v[k] = pr__var_kind(k) == 1 ? (pr_real)(long)(seed >> 8) / PHOTOROD_R(4194304) - PHOTOROD_R(1) : PHOTOROD_R(0);
+    }
+}
+
+/* one inverse iteration: y = K^-1 M v, rho, the residual, v = y / |y|_M */
+static int pr__eig_iteration(pr_sim *s, pr__eig_run *e, pr_stability *st)
+{
+    pr_real yMv, yMy, res = PHOTOROD_R(0), beta = PHOTOROD_R(0), nrm;
+    int k, rc = pr__eig_solve(s, e->v, e->y, e->u, e->z, e->bz);
+    if (rc != PR_OK) return rc;
+    yMv = e->mth * pr__eig_dot_th(s, e->y, e->v);
+    yMy = e->mth * pr__eig_dot_th(s, e->y, e->y);
+    if (!(yMy > PHOTOROD_R(0)) || !pr__finite(yMy)) return PR_ERR_SINGULAR;
+    e->rho = e->sft + yMv / yMy;
+    /* residual of (rho, y): M v - beta b - (rho - s) M y, in the M^-1 norm over |y|_M */
+    if (e->u) beta = e->mth * pr__eig_dot_th(s, e->u, e->y) / e->bz; /* 0 after the correction; kept for clarity */
+    for (k = 0; k < s->N; k++) {
+        pr_real r;
+        if (pr__var_kind(k) != 1) continue;
+        r = e->mth * (e->v[k] - (e->u ? beta * e->u[k] : PHOTOROD_R(0)) - (e->rho - e->sft) * e->y[k]);
+        res += r * r / e->mth;
+    }
+    st->residual = PHOTOROD_SQRT(res / yMy);
+    nrm = PHOTOROD_R(1) / PHOTOROD_SQRT(yMy);
+    for (k = 0; k < s->N; k++) e->v[k] = e->y[k] * nrm;
+    return PR_OK;
+}
+
+/* Slow convergence: move the shift up toward the upper bound min(rho, hi),
+ * keeping it certified (the first Rayleigh quotient of the random start is
+ * a poor bound: wait for the second, unless a count gave one). */
+static int pr__eig_move_shift(pr_sim *s, pr__eig_run *e, pr_stability *st, int it)
+{
+    const int maxmoves = 12;
+    pr_real t, used = PHOTOROD_R(0);
+    int k, c = 0, rc;
+    if (!e->have_hi || e->rho < e->hi) { e->hi = e->rho; e->have_hi = it >= 2 || e->have_hi; }
+    if (!(e->moves < maxmoves && e->have_hi && (it == 1 || e->d > PHOTOROD_R(0.02) * e->d_prev) && e->hi > e->sft))
+        return PR_OK;
+    t = e->sft + PHOTOROD_R(0.9) * (e->hi - e->sft);
+    for (k = 0; k < 4; k++) {
+        rc = pr__eig_count(s, t, e->u, &c, &used, &st->counts);
+        if (rc != PR_OK) return rc;
+        if (c == 0) break;
+        if (used < e->hi) e->hi = used;
+        t = e->sft + PHOTOROD_R(0.25) * (t - e->sft);
+    }
+    if (c == 0 && used > e->sft) {
+        e->sft = used;
+        e->moves++;
+        return pr__eig_refactor(s, e->sft, e->u, e->z, &e->bz, &st->factorizations);
+    }
+    return PR_OK;
+}
+
+/* the mode in the public layout (node displacements, then rotations), its
+ * sign such that its largest displacement component is positive */
+static void pr__eig_mode_out(const pr_sim *s, const pr_real *v, pr_real *mode)
+{
+    int n = s->n, i, k, big = 0, nx = 3 * (n + 1);
+    pr_real sign;
+    for (i = 0; i <= n; i++)
+        for (k = 0; k < 3; k++) mode[3 * i + k] = v[PHOTOROD__IX(i) + k];
+    for (i = 0; i < n; i++)
+        for (k = 0; k < 3; k++) mode[nx + 3 * i + k] = v[PHOTOROD__ITH(i) + k];
+    for (i = 1; i < PHOTOROD_MODE_SIZE(n); i++)
+        if (PHOTOROD_FABS(mode[i]) > PHOTOROD_FABS(mode[big]) * (PHOTOROD_R(1) + PHOTOROD_R(1e-3)) &&
+            (i < nx || PHOTOROD_FABS(mode[big]) == PHOTOROD_R(0) || big >= nx))
+            big = i;
+    sign = mode[big] < PHOTOROD_R(0) ? PHOTOROD_R(-1) : PHOTOROD_R(1);
+    for (i = 0; i < PHOTOROD_MODE_SIZE(n); i++) mode[i] *= sign;
 }
 
 /* Shifted inverse iteration from a certified lower bound. Each shift s is
@@ -4046,133 +4417,68 @@ static void pr__eig_restore(pr_sim *s, const pr__eig_saved *v)
  * the Rayleigh quotient rho >= sigma1 of every iterate is an upper bound, and
  * while convergence is slow the shift moves up to s + 0.9 (rho - s) (or less,
  * until a count certifies it). */
-static int pr__eig_iterate(pr_sim *s, pr_stability *st, pr_real *mode)
+static int pr__eig_iterate(pr_sim *s, const pr__eig *eg, pr_stability *st, pr_real *mode)
 {
-    const int maxit = 100, maxmoves = 12;
-    pr_real tol = PHOTOROD_EPS < PHOTOROD_R(1e-10) ? PHOTOROD_R(1e-12) : PHOTOROD_R(2e-5);
-    pr_real mth = s->h / s->sc.L, *v = s->ew, *y = s->ew + s->N, *z = s->ew + 2 * (size_t)s->N, *u = 0;
-    pr_real lo = PHOTOROD_R(-1), sft, rho = PHOTOROD_R(0), rho_prev = PHOTOROD_R(0), d = PHOTOROD_R(0),
-            d_prev = PHOTOROD_R(0), bz = PHOTOROD_R(1), noise, kmax = PHOTOROD_R(0), used, hi = PHOTOROD_R(0);
-    int c = 0, k, rc, it, moves = 0, converged = 0, have_hi = 0;
-    unsigned long seed = 12345u;
-    rc = pr__eig_setup(s, &u, &st->excluded_sigma);
+    const int maxit = 100;
+    const pr_real tol = PHOTOROD__TOL_EIGEN;
+    pr__eig_run e;
+    pr_real noise, kmax = PHOTOROD_R(0);
+    int c = 0, k, rc, it, converged = 0;
+    memset(&e, 0, sizeof e);
+    e.mth = s->h / s->sc.L; e.bz = PHOTOROD_R(1);
+    e.v = s->ew; e.y = s->ew + s->N; e.z = s->ew + 2 * (size_t)s->N;
+    rc = pr__eig_setup(s, eg, &e.u, &st->excluded_sigma);
     if (rc != PR_OK) return rc;
-    st->excluded = u != 0;
+    st->excluded = e.u != 0;
     /* rounding floor of a Rayleigh quotient: eps |Hs| / |M| */
     for (k = 0; k < s->N; k++)
         if (pr__var_kind(k) == 1 && PHOTOROD_FABS(pr__ek(s, k, k)) > kmax) kmax = PHOTOROD_FABS(pr__ek(s, k, k));
-    noise = PHOTOROD_R(64) * PHOTOROD_EPS * kmax / mth;
-    /* a certified lower bound: -1, -8, -64, ... until nothing lies below */
-    for (k = 0;; k++) {
-        rc = pr__eig_count(s, lo, u, &c, &used, &st->counts);
-        if (rc != PR_OK) return rc;
-        lo = used;
-        if (c == 0) break;
-        hi = lo; have_hi = 1; /* something lies below hi */
-        if (k > 24) return PR_ERR_EIGEN;
-        lo *= PHOTOROD_R(8);
-    }
-    sft = lo;
-    rc = pr__eig_refactor(s, sft, u, z, &bz, &st->factorizations);
+    noise = PHOTOROD_R(64) * PHOTOROD_EPS * kmax / e.mth;
+    rc = pr__eig_lower_bound(s, &e, st);
+    if (rc == PR_OK) rc = pr__eig_refactor(s, e.sft, e.u, e.z, &e.bz, &st->factorizations);
     if (rc != PR_OK) return rc;
-    /* a fixed pseudo-random start (deterministic runs) */
-    for (k = 0; k < s->N; k++) {
-        seed = (seed * 1103515245u + 12345u) & 0x7fffffffu;
-        v[k] = pr__var_kind(k) == 1 ? (pr_real)(long)(seed >> 8) / PHOTOROD_R(4194304) - PHOTOROD_R(1) : PHOTOROD_R(0);
-    }
+    pr__eig_start(s, e.v);
     for (it = 1; it <= maxit; it++) {
-        pr_real yMv, yMy, res = PHOTOROD_R(0), beta = PHOTOROD_R(0);
-        rc = pr__eig_solve(s, v, y, u, z, bz);
+        rc = pr__eig_iteration(s, &e, st);
         if (rc != PR_OK) return rc;
-        yMv = mth * pr__eig_dot_th(s, y, v);
-        yMy = mth * pr__eig_dot_th(s, y, y);
-        if (!(yMy > PHOTOROD_R(0)) || !pr__finite(yMy)) return PR_ERR_SINGULAR;
-        rho = sft + yMv / yMy;
-        /* residual of (rho, y): M v - beta b - (rho - s) M y, in the M^-1 norm over |y|_M */
-        if (u) beta = mth * pr__eig_dot_th(s, u, y) / bz; /* 0 after the correction; kept for clarity */
-        for (k = 0; k < s->N; k++) {
-            pr_real r;
-            if (pr__var_kind(k) != 1) continue;
-            r = mth * (v[k] - (u ? beta * u[k] : PHOTOROD_R(0)) - (rho - sft) * y[k]);
-            res += r * r / mth;
-        }
-        st->residual = PHOTOROD_SQRT(res / yMy);
-        {
-            pr_real nrm = PHOTOROD_R(1) / PHOTOROD_SQRT(yMy);
-            for (k = 0; k < s->N; k++) v[k] = y[k] * nrm;
-        }
-        d = PHOTOROD_FABS(rho - rho_prev);
-        if (it >= 2 && d <= tol * (PHOTOROD_R(1) + PHOTOROD_FABS(rho))) { converged = 1; break; }
+        e.d = PHOTOROD_FABS(e.rho - e.rho_prev);
+        if (it >= 2 && e.d <= tol * (PHOTOROD_R(1) + PHOTOROD_FABS(e.rho))) { converged = 1; break; }
         /* stalled at the rounding floor (eps |Hs| / |M| bounds it; the
          * Rayleigh quotient usually does much better) */
-        if (it >= 4 && d <= noise && d >= PHOTOROD_R(0.5) * d_prev) { converged = 1; break; }
-        /* slow convergence: move the shift up toward the upper bound
-         * min(rho, hi), keeping it certified (the first Rayleigh quotient of
-         * the random start is a poor bound: wait for the second, unless a
-         * count gave one) */
-        if (!have_hi || rho < hi) { hi = rho; have_hi = it >= 2 || have_hi; }
-        if (moves < maxmoves && have_hi && (it == 1 || d > PHOTOROD_R(0.02) * d_prev) && hi > sft) {
-            pr_real t = sft + PHOTOROD_R(0.9) * (hi - sft);
-            for (k = 0; k < 4; k++) {
-                rc = pr__eig_count(s, t, u, &c, &used, &st->counts);
-                if (rc != PR_OK) return rc;
-                if (c == 0) break;
-                if (used < hi) hi = used;
-                t = sft + PHOTOROD_R(0.25) * (t - sft);
-            }
-            if (c == 0 && used > sft) {
-                sft = used;
-                moves++;
-                rc = pr__eig_refactor(s, sft, u, z, &bz, &st->factorizations);
-                if (rc != PR_OK) return rc;
-            }
-        }
-        rho_prev = rho;
-        d_prev = d;
+        if (it >= 4 && e.d <= noise && e.d >= PHOTOROD_R(0.5) * e.d_prev) { converged = 1; break; }
+        rc = pr__eig_move_shift(s, &e, st, it);
+        if (rc != PR_OK) return rc;
+        e.rho_prev = e.rho;
+        e.d_prev = e.d;
     }
     st->iterations = it > maxit ? maxit : it;
-    st->sigma = rho;
-    st->sigma_N = rho * (s->B[0] < s->B[1] ? s->B[0] : s->B[1]) / (s->sc.L * s->sc.L);
-    if (rho - st->residual > PHOTOROD_R(0)) st->unstable_modes = 0;
-    else if (sft >= PHOTOROD_R(0)) st->unstable_modes = 0;
+    st->sigma = e.rho;
+    st->sigma_N = e.rho * (s->B[0] < s->B[1] ? s->B[0] : s->B[1]) / (s->sc.L * s->sc.L);
+    if (e.rho - st->residual > PHOTOROD_R(0) || e.sft >= PHOTOROD_R(0)) st->unstable_modes = 0;
     else {
-        rc = pr__eig_count(s, PHOTOROD_R(0), u, &c, 0, &st->counts);
+        rc = pr__eig_count(s, PHOTOROD_R(0), e.u, &c, 0, &st->counts);
         if (rc != PR_OK) return rc;
         st->unstable_modes = c;
     }
-    if (mode) {
-        int n = s->n, i, big = 0, nx = 3 * (n + 1);
-        pr_real sign;
-        for (i = 0; i <= n; i++)
-            for (k = 0; k < 3; k++) mode[3 * i + k] = v[PHOTOROD__IX(i) + k];
-        for (i = 0; i < n; i++)
-            for (k = 0; k < 3; k++) mode[nx + 3 * i + k] = v[PHOTOROD__ITH(i) + k];
-        for (i = 1; i < PR_MODE_SIZE(n); i++)
-            if (PHOTOROD_FABS(mode[i]) > PHOTOROD_FABS(mode[big]) * (PHOTOROD_R(1) + PHOTOROD_R(1e-3)) &&
-                (i < nx || PHOTOROD_FABS(mode[big]) == PHOTOROD_R(0) || big >= nx))
-                big = i;
-        sign = mode[big] < PHOTOROD_R(0) ? PHOTOROD_R(-1) : PHOTOROD_R(1);
-        for (i = 0; i < PR_MODE_SIZE(n); i++) mode[i] *= sign;
-    }
-    if (!converged && d > PHOTOROD_R(1e3) * (tol * (PHOTOROD_R(1) + PHOTOROD_FABS(rho)) + noise)) return PR_ERR_EIGEN;
+    if (mode) pr__eig_mode_out(s, e.v, mode);
+    if (!converged && e.d > PHOTOROD_R(1e3) * (tol * (PHOTOROD_R(1) + PHOTOROD_FABS(e.rho)) + noise)) return PR_ERR_EIGEN;
     return PR_OK;
 }
 
 PHOTOROD_DEF int pr_stability_analysis(pr_sim *s, const pr_stability_opts *opts, pr_stability *res, pr_real *mode)
 {
     pr_stability local;
-    pr__eig_saved saved;
+    pr__eig eg;
     int rc;
     if (!res) res = &local;
     memset(res, 0, sizeof *res);
     if (!s) return PR_ERR_ARG;
     if (!s->sc.stability)
         return pr__fail(s, PR_ERR_SCENE, "pr_stability_analysis: the scene was made with stability = 0");
-    if (s->sc.bc == PR_BC_FREE_FREE)
+    if (pr__unanchored(s))
         return pr__fail(s, PR_ERR_BC, "pr_stability_analysis: a free-free rod has rigid translations");
-    if (pr__eig_opts(s, opts, &saved) != PR_OK) return pr__fail(s, PR_ERR_ARG, "pr_stability_analysis: opts");
-    rc = pr__eig_iterate(s, res, mode);
-    pr__eig_restore(s, &saved);
+    if (pr__eig_begin(s, opts, &eg) != PR_OK) return pr__fail(s, PR_ERR_ARG, "pr_stability_analysis: opts");
+    rc = pr__eig_iterate(s, &eg, res, mode);
     if (rc != PR_OK) return pr__fail(s, rc, "pr_stability_analysis: the eigenvalue iteration failed");
     return PR_OK;
 }
@@ -4188,19 +4494,18 @@ PHOTOROD_DEF int pr_lowest_eigenvalue(pr_sim *s, pr_real *sigma, pr_real *mode, 
 
 PHOTOROD_DEF int pr_eigenvalues_below(pr_sim *s, const pr_stability_opts *opts, pr_real sigma_below, int *count)
 {
-    pr__eig_saved saved;
+    pr__eig eg;
     pr_real *u = 0;
     int rc, nc = 0, c = 0;
     if (count) *count = 0;
     if (!s || !count || !pr__finite(sigma_below)) return PR_ERR_ARG;
     if (!s->sc.stability)
         return pr__fail(s, PR_ERR_SCENE, "pr_eigenvalues_below: the scene was made with stability = 0");
-    if (s->sc.bc == PR_BC_FREE_FREE)
+    if (pr__unanchored(s))
         return pr__fail(s, PR_ERR_BC, "pr_eigenvalues_below: a free-free rod has rigid translations");
-    if (pr__eig_opts(s, opts, &saved) != PR_OK) return pr__fail(s, PR_ERR_ARG, "pr_eigenvalues_below: opts");
-    rc = pr__eig_setup(s, &u, 0);
+    if (pr__eig_begin(s, opts, &eg) != PR_OK) return pr__fail(s, PR_ERR_ARG, "pr_eigenvalues_below: opts");
+    rc = pr__eig_setup(s, &eg, &u, 0);
     if (rc == PR_OK) rc = pr__eig_count(s, sigma_below, u, &c, 0, &nc);
-    pr__eig_restore(s, &saved);
     if (rc != PR_OK) return pr__fail(s, rc, "pr_eigenvalues_below: inertia count failed");
     *count = c;
     return PR_OK;

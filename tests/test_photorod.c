@@ -1469,11 +1469,13 @@ static double tr_rnd(unsigned long long *seed)
     *seed = *seed * 6364136223846793005ULL + 1442695040888963407ULL;
     return (double)(*seed >> 11) / 9007199254740992.0;
 }
-static double tr_jacobian_error(int dynamic, int bc)
+static double tr_jacobian_error(int dynamic, int bc, int terms)
 {
     pr_scene sc = pr_scene_default();
     pr_sim *s;
-    pr__coef c;
+    pr__ctx cx;
+    pr_vec3 xc[2];
+    pr_quat qc[2];
     int i, k, N;
     double worst = 0, big = 0, eps = 1e-6;
     pr_real *rp, *rm, *J;
@@ -1482,6 +1484,10 @@ static double tr_jacobian_error(int dynamic, int bc)
     unsigned long long seed = 7;
 #define TR_RND() tr_rnd(&seed)
     sc.n = 6; sc.inertia = PR_INERTIA_TRANSLATIONAL; sc.bc = bc;
+    if (terms != PR__TERMS_ALL) { /* rotational inertia and the body forces on too */
+        sc.inertia = PR_INERTIA_FULL;
+        sc.gravity_x = PHOTOROD_R(1); sc.gravity_y = PHOTOROD_R(-9.81); sc.gravity_z = PHOTOROD_R(2);
+    }
     s = tr_make(&sc);
     if (!s) return 1;
     N = s->N;
@@ -1493,10 +1499,14 @@ static double tr_jacobian_error(int dynamic, int bc)
         s->Fnc[i] = pr_v3((pr_real)(1e-9 * TR_RND()), 0, 0);
     }
     for (i = 0; i < s->n; i++) s->lam[i] = pr_v3((pr_real)(1e-6 * TR_RND()), (pr_real)(1e-6 * TR_RND()), (pr_real)(2e-6 * TR_RND()));
-    s->xcu[0] = s->x[0]; s->xcu[1] = s->x[s->n];
-    s->qcu[0] = pr_q_update(s->q[0], pr_v3(PHOTOROD_R(0.1), 0, 0)); s->qcu[1] = s->q[s->n - 1];
-    if (dynamic) { c = pr__coef_dynamic(s, PHOTOROD_R(1e-3)); c.b1 = PHOTOROD_R(0.3); c.b2 = PHOTOROD_R(0.7); }
-    else c = pr__coef_static();
+    xc[0] = s->x[0]; xc[1] = s->x[s->n];
+    qc[0] = pr_q_update(s->q[0], pr_v3(PHOTOROD_R(0.1), 0, 0)); qc[1] = s->q[s->n - 1];
+    cx = pr__ctx_static(s, xc, qc);
+    /* the regularisations are in the Jacobian only, by design: leave them out */
+    cx.regularise = 0;
+    cx.terms = terms;
+    if (terms != PR__TERMS_ALL) cx.F_imp = PHOTOROD_R(1e-7);
+    if (dynamic) { cx.c = pr__coef_dynamic(s, PHOTOROD_R(1e-3)); cx.c.b1 = PHOTOROD_R(0.3); cx.c.b2 = PHOTOROD_R(0.7); }
     pr__trial_from_state(s);
     for (i = 0; i <= s->n; i++) s->xt[i] = pr_v3_add(s->xt[i], pr_v3(PHOTOROD_R(1e-5), PHOTOROD_R(2e-5), PHOTOROD_R(3e-5)));
     rp = (pr_real *)malloc(sizeof(pr_real) * (size_t)N);
@@ -1508,22 +1518,16 @@ static double tr_jacobian_error(int dynamic, int bc)
     memcpy(xs, s->xt, sizeof(pr_vec3) * (size_t)(s->n + 1));
     memcpy(ls, s->lt, sizeof(pr_vec3) * (size_t)s->n);
     memcpy(qs, s->qt, sizeof(pr_quat) * (size_t)s->n);
-    pr__assemble(s, &c, 1);
+    pr__assemble(s, &cx, 1);
     for (i = 0; i < N; i++)
-        for (k = 0; k < N; k++) J[i * N + k] = abs(i - k) <= 11 ? PHOTOROD__AB(s, i, k) : 0;
-    /* the regularisations are in the Jacobian only, by design: take them out */
-    for (i = 0; i < s->n; i++)
-        for (k = 0; k < 3; k++) {
-            J[(PHOTOROD__ILA(i) + k) * N + PHOTOROD__ILA(i) + k] += s->creg;
-            if (!dynamic) J[(PHOTOROD__ITH(i) + k) * N + PHOTOROD__ITH(i) + k] += s->sreg;
-        }
+        for (k = 0; k < N; k++) J[i * N + k] = abs(i - k) <= PR_BAND_WIDTH ? pr__jac_get(s, i, k) : 0;
     for (k = 0; k < N; k++) {
         memcpy(s->xt, xs, sizeof(pr_vec3) * (size_t)(s->n + 1)); memcpy(s->lt, ls, sizeof(pr_vec3) * (size_t)s->n);
         memcpy(s->qt, qs, sizeof(pr_quat) * (size_t)s->n);
-        tr_perturb(s, k, eps); pr__assemble(s, &c, 0); memcpy(rp, s->r, sizeof(pr_real) * (size_t)N);
+        tr_perturb(s, k, eps); pr__assemble(s, &cx, 0); memcpy(rp, s->r, sizeof(pr_real) * (size_t)N);
         memcpy(s->xt, xs, sizeof(pr_vec3) * (size_t)(s->n + 1)); memcpy(s->lt, ls, sizeof(pr_vec3) * (size_t)s->n);
         memcpy(s->qt, qs, sizeof(pr_quat) * (size_t)s->n);
-        tr_perturb(s, k, -eps); pr__assemble(s, &c, 0); memcpy(rm, s->r, sizeof(pr_real) * (size_t)N);
+        tr_perturb(s, k, -eps); pr__assemble(s, &cx, 0); memcpy(rm, s->r, sizeof(pr_real) * (size_t)N);
         for (i = 0; i < N; i++) {
             double fd = ((double)rp[i] - (double)rm[i]) / (2 * eps), an = (double)J[i * N + k];
             if (fabs(fd - an) > worst) worst = fabs(fd - an);
@@ -1533,19 +1537,43 @@ static double tr_jacobian_error(int dynamic, int bc)
     free(rp); free(rm); free(J); free(xs); free(ls); free(qs);
     pr_sim_destroy(s);
 #undef TR_RND
-    return worst / big;
+    return big > 0 ? worst / big : worst;
 }
 static void test_rod_jacobian_matches_finite_differences(void)
 {
     /* central differences with eps = 1e-6 are good to ~1e-10 in double; in
      * float the difference quotient itself is noise, so only double counts */
-    double e1 = tr_jacobian_error(0, PR_BC_CLAMPED_CLAMPED), e2 = tr_jacobian_error(1, PR_BC_CLAMPED_CLAMPED);
-    double e3 = tr_jacobian_error(1, PR_BC_CLAMPED_FREE);
+    double e1 = tr_jacobian_error(0, PR_BC_CLAMPED_CLAMPED, PR__TERMS_ALL);
+    double e2 = tr_jacobian_error(1, PR_BC_CLAMPED_CLAMPED, PR__TERMS_ALL);
+    double e3 = tr_jacobian_error(1, PR_BC_CLAMPED_FREE, PR__TERMS_ALL);
     if (TU_IS_FLOAT) return;
     printf("  Jacobian vs central differences (relative to the largest entry): static %.2e, dynamic %.2e, cantilever %.2e\n", e1, e2, e3);
     CHECK_NEAR(e1, 0, 1e-8);
     CHECK_NEAR(e2, 0, 1e-8);
     CHECK_NEAR(e3, 0, 1e-8);
+}
+
+/* The same check for every term of the residual on its own (each term's
+ * function adds its own rows and blocks: a wrong block cannot hide behind a
+ * larger one), dynamic and static, clamped-clamped and clamped-free. */
+static void test_rod_jacobian_of_each_term(void)
+{
+    static const struct { int term; const char *name; } terms[] = {
+        {PR__TERM_CONSTRAINTS, "constraints"}, {PR__TERM_DRAG, "drag"}, {PR__TERM_ROT_INERTIA, "rotational inertia"},
+        {PR__TERM_ELASTIC, "elastic"}, {PR__TERM_BODY_FORCES, "body forces"},
+        {PR__TERM_TRANS_INERTIA, "translational inertia"}, {PR__TERM_ENDS, "ends"}};
+    int t, dyn, bc;
+    for (t = 0; t < (int)(sizeof terms / sizeof terms[0]); t++) {
+        double worst = 0;
+        for (dyn = 0; dyn < 2; dyn++)
+            for (bc = 0; bc < 2; bc++) {
+                double e = tr_jacobian_error(dyn, bc == 0 ? PR_BC_CLAMPED_CLAMPED : PR_BC_CLAMPED_FREE, terms[t].term);
+                if (e > worst) worst = e;
+            }
+        if (TU_IS_FLOAT) continue;
+        printf("  %-22s Jacobian vs central differences: %.2e\n", terms[t].name, worst);
+        CHECK_NEAR(worst, 0, 1e-8);
+    }
 }
 
 /* PHYSICS.md section 10: as Lb -> 1 the clamped-clamped end force tends to
@@ -2820,12 +2848,11 @@ static int te_dense_build(pr_sim *s, const pr_stability_opts *opts, te_dense *D)
 {
     int N = s->N, i, j, k, m = 0, r, nrow, *pos;
     double *G, *Q, *B, *C, *A, mth = (double)s->h / (double)s->sc.L;
-    pr__eig_saved saved;
+    pr__eig eg;
     pr_real *u = 0, dummy;
     memset(D, 0, sizeof *D);
-    pr__eig_opts(s, opts, &saved);
-    pr__eig_setup(s, &u, &dummy); /* the library's matrix in ab, its turn mode in u */
-    pr__eig_restore(s, &saved);
+    pr__eig_begin(s, opts, &eg);
+    pr__eig_setup(s, &eg, &u, &dummy); /* the library's matrix in ab, its turn mode in u */
     D->excluded = u != 0;
     D->map = (int *)malloc(sizeof(int) * (size_t)N);
     pos = (int *)malloc(sizeof(int) * (size_t)N);
@@ -2843,13 +2870,13 @@ static int te_dense_build(pr_sim *s, const pr_stability_opts *opts, te_dense *D)
         D->M[i] = pr__var_kind(bi) == 1 ? mth : 0;
         for (j = 0; j < D->np; j++) {
             int bj = D->map[j];
-            if (abs(bi - bj) <= 11) D->H[i * D->np + j] = -0.5 * ((double)PHOTOROD__AB(s, bi, bj) + (double)PHOTOROD__AB(s, bj, bi));
+            if (abs(bi - bj) <= PR_BAND_WIDTH) D->H[i * D->np + j] = -0.5 * ((double)pr__jac_get(s, bi, bj) + (double)pr__jac_get(s, bj, bi));
         }
     }
     for (k = 0; k < N; k++) {
         if (pr__var_kind(k) != 2) continue;
         for (j = k - 11 < 0 ? 0 : k - 11; j <= k + 11 && j < N; j++)
-            if (pos[j] >= 0) G[m * D->np + pos[j]] = (double)PHOTOROD__AB(s, k, j);
+            if (pos[j] >= 0) G[m * D->np + pos[j]] = (double)pr__jac_get(s, k, j);
         m++;
     }
     if (u) { for (j = 0; j < D->np; j++) G[m * D->np + j] = D->M[j] * (double)u[D->map[j]]; m++; }
@@ -2946,7 +2973,7 @@ static int te_dense_build(pr_sim *s, const pr_stability_opts *opts, te_dense *D)
     return 1;
 }
 
-/* v^T H v / v^T M v and |G v| of a library mode (PR_MODE_SIZE values) under the dense matrices */
+/* v^T H v / v^T M v and |G v| of a library mode (PHOTOROD_MODE_SIZE values) under the dense matrices */
 static double te_mode_rayleigh(const pr_sim *s, const te_dense *D, const pr_real *mode)
 {
     double num = 0, den = 0, *v = (double *)calloc((size_t)D->np, sizeof(double));
@@ -3023,7 +3050,7 @@ static void test_eig_matches_dense(void)
         if (!s) return;
         o.exclude = cs[c].exclude; o.multipliers = cs[c].mult;
         if (cs[c].scramble) te_scramble(s, 1000 + (unsigned long long)c);
-        mode = (pr_real *)malloc(sizeof(pr_real) * (size_t)PR_MODE_SIZE(cs[c].n));
+        mode = (pr_real *)malloc(sizeof(pr_real) * (size_t)PHOTOROD_MODE_SIZE(cs[c].n));
         k = pr_stability_analysis(s, &o, &st, mode);
         if (k != PR_OK) printf("  case %d: %s\n", c, pr_error_string(k));
         CHECK(k == PR_OK);
@@ -3293,11 +3320,10 @@ static void test_eig_hessian_is_geodesic_second_derivative(void)
     if (!s) return;
     /* static multipliers at the equilibrium = its internal forces */
     {
-        pr__eig_saved sv;
-        pr__eig_opts(s, 0, &sv);
+        pr__eig eg;
+        pr__eig_begin(s, 0, &eg);
         pr__trial_from_state(s);
-        pr__eig_static_force(s);
-        pr__eig_restore(s, &sv);
+        pr__eig_static_force(s, &eg.cx);
         for (i = 0; i < s->n; i++) {
             double e = (double)pr_v3_norm(pr_v3_sub(s->lt[i], s->lam[i])) / (double)pr_v3_norm(s->lam[i]);
             if (e > worst) worst = e;
@@ -3305,7 +3331,7 @@ static void test_eig_hessian_is_geodesic_second_derivative(void)
     }
     te_scramble(s, 77);
     cur.exclude = PR_EXCLUDE_NULL; cur.multipliers = PR_MULTIPLIERS_CURRENT;
-    mode = (pr_real *)malloc(sizeof(pr_real) * (size_t)PR_MODE_SIZE(12));
+    mode = (pr_real *)malloc(sizeof(pr_real) * (size_t)PHOTOROD_MODE_SIZE(12));
     q0 = (pr_quat *)malloc(sizeof(pr_quat) * 12);
     CHECK(pr_stability_analysis(s, &cur, &st, mode) == PR_OK);
     memcpy(q0, s->q, sizeof(pr_quat) * 12);
@@ -3589,7 +3615,8 @@ static const tu_test tu_tests[] = {
     T(test_section_geometry_circle), T(test_section_geometry_rect), T(test_section_gamma_circle),
     T(test_section_gamma_rect), T(test_section_quad_polynomials), T(test_section_quad_moments),
     T(test_section_intensity_signs), T(test_section_args),
-    T(test_rod_jacobian_matches_finite_differences), T(test_rod_euler_load_clamped_clamped),
+    T(test_rod_jacobian_matches_finite_differences), T(test_rod_jacobian_of_each_term),
+    T(test_rod_euler_load_clamped_clamped),
     T(test_rod_straight_twist_torque), T(test_rod_cantilever_frequencies),
     T(test_rod_energy_conserved_trapezoid), T(test_rod_energy_never_rises_with_dissipation),
     T(test_rod_constraints_hold), T(test_rod_convergence_order_space), T(test_rod_convergence_order_time),
