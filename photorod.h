@@ -387,83 +387,114 @@ PHOTOROD_DEF int pr_section_intensity(const pr_section *sec, pr_real depth,
 /* ---- the scene: every parameter of a simulation ---------------------------
  * A plain struct, SI units, angles in radians. pr_scene_default() fills it
  * with PHYSICS.md section 8 values and the seed's Fig. 2 scene;
- * pr_scene_set() sets any field by name from text (angles in degrees there). */
+ * pr_scene_set() sets any field by name from text (angles in degrees there).
+ *
+ * ONE TABLE drives it: each row below is one field, and the struct, the
+ * defaults, pr_scene_set's keys, pr_scene_check's ranges, pr_scene_keys and
+ * pr_scene_field_info (the examples' --help) are all generated from it. A new
+ * parameter is one row. Columns:
+ *   X(kind, name, default, lo, hi, lo_open, value names, unit, meaning)
+ * kind REAL (pr_real), ANGLE (pr_real in radians; default and range in
+ * degrees, as the text keys take them), INT (int), ENUM (int: the index of its
+ * value name, 0 .. count - 1). The range is [lo, hi] (lo excluded if lo_open).
+ * A value out of range makes pr_scene_set return PR_ERR_VALUE and
+ * pr_scene_check PR_ERR_SCENE. */
 enum { PR_BC_CLAMPED_CLAMPED = 0, PR_BC_CLAMPED_FREE = 1, PR_BC_FREE_FREE = 2 };
 enum { PR_STEPPER_EULER = 0, PR_STEPPER_BDF2 = 1, PR_STEPPER_TRAPEZOID = 2 };
 enum { PR_INERTIA_FULL = 0, PR_INERTIA_TRANSLATIONAL = 1, PR_INERTIA_NONE = 2 };
 enum { PR_LIGHT_REDUCED = 0, PR_LIGHT_FULL = 1, PR_LIGHT_OFF = 2 };
 enum { PR_KINETICS_LINEAR = 0, PR_KINETICS_SATURATING = 1 };
 
+#define PHOTOROD_SCENE_FIELDS(X) \
+    X(INT, n, 32, 2, 100000, 0, 0, "-", "segments (joints at their ends)") \
+    X(REAL, L, 15e-3, 0, 1e3, 1, 0, "m", "fiber length") \
+    X(REAL, D, 15e-6, 0, 1, 1, 0, "m", "diameter of a circular section") \
+    X(ENUM, section, PR_SECTION_CIRCLE, 0, 0, 0, "circle|rect|square", "-", \
+      "cross-section: circle (D), rect (thickness x width) or square (side thickness)") \
+    X(REAL, width, 15e-6, 0, 1, 1, 0, "m", "rectangle width b along d2 (a square ignores it; valid all the same)") \
+    X(REAL, thickness, 15e-6, 0, 1, 1, 0, "m", "rectangle thickness h along d1, the square's side") \
+    X(REAL, E, 4e9, 0, 1e13, 1, 0, "Pa", "Young's modulus") \
+    X(REAL, nu, 0.5, -1, 0.5, 1, 0, "-", "Poisson ratio (G = E / (2 (1 + nu)))") \
+    X(REAL, rho, 1200, 0, 1e5, 0, 0, "kg/m^3", "density") \
+    X(REAL, Lb, 0.9, 0, 1, 1, 0, "-", "end-to-end distance / L after pre-stress") \
+    X(ANGLE, phi, 60, -36000, 36000, 0, 0, "deg", "pre-twist of the s = L end about +X") \
+    X(REAL, intensity, 300, 0, 1e9, 0, 0, "W/m^2", "light intensity Lambda") \
+    X(ANGLE, psi1, 30, -360, 360, 0, 0, "deg", "light angle to +X") \
+    X(ANGLE, psi2, 20, -360, 360, 0, 0, "deg", "light azimuth about X from the XY plane") \
+    X(REAL, alpha, 1e-3, 0, 1e6, 0, 0, "m^2/W", "cis production per intensity") \
+    X(REAL, tau, 0.1, 0, 1e9, 1, 0, "s", "cis lifetime") \
+    X(REAL, lambda, 0.05, -1e3, 1e3, 0, 0, "-", "cis strain per cis fraction") \
+    X(REAL, depth, 0.56e-6, 0, 1, 1, 0, "m", "Beer's-law penetration depth d") \
+    X(REAL, mu, 1e-3, 0, 1e6, 0, 0, "Pa s", "fluid viscosity (0 = vacuum; 1e-3 water)") \
+    X(REAL, bead_drag, 1, 0, 1e12, 1, 0, "N s/m", "bead drag C_b (identity times this; 1 is the seed's)") \
+    X(REAL, bead_radius, 0, 0, 1, 0, 0, "m", "if > 0, C_b = 6 pi mu a of a Stokes sphere instead") \
+    X(REAL, gravity_x, 0, -1e6, 1e6, 0, 0, "m/s^2", "uniform gravity g, X component (a body force rho A g)") \
+    X(REAL, gravity_y, 0, -1e6, 1e6, 0, 0, "m/s^2", "gravity, Y component") \
+    X(REAL, gravity_z, 0, -1e6, 1e6, 0, 0, "m/s^2", "gravity, Z component") \
+    X(ENUM, bc, PR_BC_CLAMPED_CLAMPED, 0, 0, 0, "clamped-clamped|clamped-free|free-free", "-", \
+      "end conditions at s = 0 and s = L") \
+    X(REAL, dt, 1e-3, 0, 1e6, 1, 0, "s", "time step of pr_advance and pr_run") \
+    X(REAL, t_end, 2, 0, 1e9, 0, 0, "s", "simulated time of pr_run") \
+    X(ENUM, stepper, PR_STEPPER_BDF2, 0, 0, 0, "euler|bdf2|trapezoid", "-", "time stepper") \
+    X(REAL, rho_inf, 0, 0, 1, 0, 0, "-", \
+      "bdf2 only: spectral radius at infinite stiffness, 0 (= BDF2, strongest damping of unresolved " \
+      "modes) .. 1 (= trapezoid, none); second order for every value") \
+    X(ENUM, inertia, PR_INERTIA_FULL, 0, 0, 0, "full|translational|none", "-", "inertia the model carries") \
+    X(ENUM, light_model, PR_LIGHT_REDUCED, 0, 0, 0, "reduced|full|off", "-", \
+      "photochemistry: kappa0 per joint, or the cis fraction over the section") \
+    X(ENUM, kinetics, PR_KINETICS_LINEAR, 0, 0, 0, "linear|saturating", "-", "cis kinetics of light_model full") \
+    X(INT, newton_max, 25, 1, 1000, 0, 0, "-", "Newton iterations per (sub-)step before it is split") \
+    X(REAL, newton_tol, 0, 0, 1, 0, 0, "-", \
+      "Newton stops when the scaled update is below this; 0 = automatic (1e-9 double, 1e-6 float)") \
+    X(INT, substep_max, 8, 0, 30, 0, 0, "-", "halvings of a failing step before PR_ERR_NEWTON") \
+    X(REAL, light_t_on, 0, -1e9, 1e9, 0, 0, "s", "the light switches on at this time") \
+    X(REAL, light_duration, 0, 0, 1e9, 0, 0, "s", "and stays on this long; 0 = for ever") \
+    X(REAL, light_ramp, 0, 0, 1e9, 0, 0, "s", "linear ramp from 0 to full after switching on") \
+    X(REAL, pulse_period, 0, 0, 1e9, 0, 0, "s", "square pulses of this period; 0 = steady") \
+    X(REAL, pulse_duty, 0.5, 0, 1, 1, 0, "-", "fraction of each period the light is on") \
+    X(REAL, spot_center, 0.5, -1, 2, 0, 0, "-", "centre of a lit spot along s, as s/L") \
+    X(REAL, spot_width, 0, 0, 10, 0, 0, "-", "its width as a fraction of L; 0 = the whole fiber") \
+    X(INT, quad_skin, 6, 1, 32, 0, 0, "-", "light_model full: Gauss points per skin panel (pr_section_quad_opts)") \
+    X(INT, quad_core, 6, 1, 32, 0, 0, "-", "light_model full: Gauss points in the core panel") \
+    X(INT, quad_theta, 16, 4, 4096, 0, 0, "-", "light_model full: angular points of a circle (even)") \
+    X(INT, stability, 0, 0, 1, 0, 0, "-", \
+      "1: memory for pr_stability_analysis, 16 (9 n + 3) reals more (a scene that does not ask does not pay)")
+
+#define PHOTOROD__TYPE_REAL pr_real
+#define PHOTOROD__TYPE_ANGLE pr_real
+#define PHOTOROD__TYPE_INT int
+#define PHOTOROD__TYPE_ENUM int
+#define PHOTOROD__SCENE_MEMBER(kind, name, def, lo, hi, lo_open, names, unit, meaning) PHOTOROD__TYPE_##kind name;
 typedef struct pr_scene {
-    int n;              /* segments (joints at their ends), 32; 2 .. 100000 */
-    pr_real L;          /* [m] fiber length, 15e-3 */
-    pr_real D;          /* [m] diameter of a circular section, 15e-6 */
-    int section;        /* PR_SECTION_CIRCLE, _RECT or _SQUARE, circle */
-    pr_real width;      /* [m] rectangle width b along d2, 15e-6 (a square ignores it; valid all the same) */
-    pr_real thickness;  /* [m] rectangle thickness h along d1, the square's side, 15e-6 */
-    pr_real E;          /* [Pa] Young's modulus, 4e9 */
-    pr_real nu;         /* [-] Poisson ratio (G = E / (2 (1 + nu))), 0.5 */
-    pr_real rho;        /* [kg/m^3] density, 1200 */
-    pr_real Lb;         /* [-] end-to-end distance / L after pre-stress, 0.9 */
-    pr_real phi;        /* [rad] pre-twist of the s = L end about +X, 60 deg */
-    pr_real intensity;  /* [W/m^2] light intensity Lambda, 300 */
-    pr_real psi1;       /* [rad] light angle to +X, 30 deg */
-    pr_real psi2;       /* [rad] light azimuth about X from the XY plane, 20 deg */
-    pr_real alpha;      /* [m^2/W] cis production per intensity, 1e-3 */
-    pr_real tau;        /* [s] cis lifetime, 0.1 */
-    pr_real lambda;     /* [-] cis strain per cis fraction, 0.05 */
-    pr_real depth;      /* [m] Beer's-law penetration depth d, 0.56e-6 */
-    pr_real mu;         /* [Pa s] fluid viscosity (0 = vacuum), 1e-3 (water) */
-    pr_real bead_drag;  /* [N s/m] bead drag C_b (identity times this), 1 (the seed's) */
-    pr_real bead_radius;/* [m] if > 0, C_b = 6 pi mu a of a Stokes sphere instead, 0 */
-    pr_real gravity_x, gravity_y, gravity_z; /* [m/s^2] uniform gravity (a body force), 0 */
-    int bc;             /* PR_BC_*, clamped-clamped */
-    pr_real dt;         /* [s] time step the examples use, 1e-3 */
-    pr_real t_end;      /* [s] simulated time the examples run, 2 */
-    int stepper;        /* PR_STEPPER_*, bdf2 */
-    pr_real rho_inf;    /* [-] bdf2 only: spectral radius at infinite stiffness, 0
-                           (= BDF2, strongest damping of unresolved modes) .. 1
-                           (= trapezoid, none); second order for every value */
-    int inertia;        /* PR_INERTIA_*, full */
-    int light_model;    /* PR_LIGHT_*, reduced */
-    int kinetics;       /* PR_KINETICS_*, linear */
-    int newton_max;     /* Newton iterations per (sub-)step before it is split, 25 */
-    pr_real newton_tol; /* [-] Newton stops when the scaled update is below this;
-                           0 = automatic (1e-9 double, 1e-6 float) */
-    int substep_max;    /* halvings of a failing step before PR_ERR_NEWTON, 8 */
-    /* the light's time profile and mask (PHYSICS.md section 4 gives steady,
-     * uniform light: these default to that) */
-    pr_real light_t_on;     /* [s] the light switches on at this time, 0 */
-    pr_real light_duration; /* [s] and stays on this long; 0 = for ever */
-    pr_real light_ramp;     /* [s] linear ramp from 0 to full after switching on, 0 */
-    pr_real pulse_period;   /* [s] square pulses of this period; 0 = steady */
-    pr_real pulse_duty;     /* [-] fraction of each period the light is on, 0.5 */
-    pr_real spot_center;    /* [-] centre of a lit spot along s, as s/L, 0.5 */
-    pr_real spot_width;     /* [-] its width as a fraction of L; 0 = the whole fiber */
-    /* resolution of the cross-section rule of light_model full (see
-     * pr_section_quad_opts): Gauss points per skin panel, in the core, and
-     * angular points of a circle (even) */
-    int quad_skin;          /* 6 */
-    int quad_core;          /* 6 */
-    int quad_theta;         /* 16 */
-    /* memory for the stability analysis (pr_stability_analysis): 16 (9n + 3)
-     * reals more; a scene that does not ask for it does not pay for it */
-    int stability;          /* 0 (off) or 1 */
+    PHOTOROD_SCENE_FIELDS(PHOTOROD__SCENE_MEMBER)
 } pr_scene;
+#undef PHOTOROD__SCENE_MEMBER
+
+/* One row of the table, for help texts and tools: pr_scene_field_info(i)
+ * for i = 0, 1, ... until it returns NULL. */
+typedef struct pr_scene_field {
+    const char *name;     /* the key of pr_scene_set */
+    const char *unit;     /* SI unit ("deg" for angles, "-" for none) */
+    const char *meaning;  /* one line */
+    const char *names;    /* an enum's value names, '|'-separated; NULL otherwise */
+    double def;           /* the default (an enum: its index; an angle: degrees) */
+    double lo, hi;        /* the range (the same units) */
+    int lo_open;          /* 1: lo itself is not allowed */
+} pr_scene_field;
 
 PHOTOROD_DEF pr_scene pr_scene_default(void);
-/* Set one parameter from text: `key` as listed above (plus `bc` names
- * clamped-clamped | clamped-free | free-free, `section` circle | square | rect,
- * `stepper` euler | bdf2 | trapezoid, `inertia` full | translational | none,
- * `light_model` reduced | full | off, `kinetics` linear | saturating); angles in
- * degrees. Returns PR_OK, PR_ERR_KEY (unknown key), PR_ERR_VALUE (malformed,
- * not finite, or out of range; the scene is left unchanged) or PR_ERR_ARG. */
+/* Set one parameter from text: `key` as in the table above, angles in
+ * degrees, an enum by its value name. Returns PR_OK, PR_ERR_KEY (unknown
+ * key), PR_ERR_VALUE (malformed, not finite, or out of range; the scene is
+ * left unchanged) or PR_ERR_ARG. */
 PHOTOROD_DEF int pr_scene_set(pr_scene *sc, const char *key, const char *value);
 /* Check the whole scene: PR_OK or PR_ERR_SCENE; *field (if not NULL) names
  * the first offending field. */
 PHOTOROD_DEF int pr_scene_check(const pr_scene *sc, const char **field);
 /* The names pr_scene_set knows, NULL-terminated, for help texts. */
 PHOTOROD_DEF const char *const *pr_scene_keys(void);
+/* Row i of the scene table (NULL past the last). */
+PHOTOROD_DEF const pr_scene_field *pr_scene_field_info(int i);
 PHOTOROD_DEF const char *pr_error_string(int err);
 
 /* ---- the simulation ------------------------------------------------------
@@ -1717,128 +1748,50 @@ PHOTOROD_DEF const char *pr_error_string(int err)
 /* ==== the scene =========================================================== */
 #define PHOTOROD__DEG (PHOTOROD_PI / PHOTOROD_R(180))
 
+/* The scene table (PHOTOROD_SCENE_FIELDS) as data: one pr__key per field,
+ * with its offset in pr_scene. Parsing needs no libc beyond string.h:
+ * pr__parse_number reads decimal text into a double. */
+enum { PR__K_REAL, PR__K_ANGLE, PR__K_INT, PR__K_ENUM };
+typedef struct pr__key {
+    pr_scene_field f;     /* the public row */
+    int kind;             /* PR__K_* */
+    size_t offset;        /* of the field in pr_scene */
+} pr__key;
+
+#define PHOTOROD__KEY_ROW(kind, name, def, lo, hi, lo_open, names, unit, meaning) \
+    {{#name, unit, meaning, names, (double)(def), lo, hi, lo_open}, PR__K_##kind, offsetof(pr_scene, name)},
+static const pr__key pr__keys[] = {PHOTOROD_SCENE_FIELDS(PHOTOROD__KEY_ROW)};
+#undef PHOTOROD__KEY_ROW
+#define PHOTOROD__NKEYS ((int)(sizeof pr__keys / sizeof pr__keys[0]))
+
+/* a field's default in the working precision: angles from degrees */
+#define PHOTOROD__DEFAULT_REAL(def) PHOTOROD_R(def)
+#define PHOTOROD__DEFAULT_ANGLE(def) PHOTOROD_R(def) * PHOTOROD__DEG
+#define PHOTOROD__DEFAULT_INT(def) def
+#define PHOTOROD__DEFAULT_ENUM(def) def
+#define PHOTOROD__DEFAULT_ROW(kind, name, def, lo, hi, lo_open, names, unit, meaning) \
+    s.name = PHOTOROD__DEFAULT_##kind(def);
+
 PHOTOROD_DEF pr_scene pr_scene_default(void)
 {
     pr_scene s;
     memset(&s, 0, sizeof s);
-    s.n = 32;
-    s.L = PHOTOROD_R(15e-3);
-    s.D = PHOTOROD_R(15e-6);
-    s.section = PR_SECTION_CIRCLE;
-    s.width = PHOTOROD_R(15e-6);
-    s.thickness = PHOTOROD_R(15e-6);
-    s.E = PHOTOROD_R(4e9);
-    s.nu = PHOTOROD_R(0.5);
-    s.rho = PHOTOROD_R(1200);
-    s.Lb = PHOTOROD_R(0.9);
-    s.phi = PHOTOROD_R(60) * PHOTOROD__DEG;
-    s.intensity = PHOTOROD_R(300);
-    s.psi1 = PHOTOROD_R(30) * PHOTOROD__DEG;
-    s.psi2 = PHOTOROD_R(20) * PHOTOROD__DEG;
-    s.alpha = PHOTOROD_R(1e-3);
-    s.tau = PHOTOROD_R(0.1);
-    s.lambda = PHOTOROD_R(0.05);
-    s.depth = PHOTOROD_R(0.56e-6);
-    s.mu = PHOTOROD_R(1e-3);
-    s.bead_drag = PHOTOROD_R(1);
-    s.bead_radius = PHOTOROD_R(0);
-    s.bc = PR_BC_CLAMPED_CLAMPED;
-    s.dt = PHOTOROD_R(1e-3);
-    s.t_end = PHOTOROD_R(2);
-    s.stepper = PR_STEPPER_BDF2;
-    s.rho_inf = PHOTOROD_R(0);
-    s.inertia = PR_INERTIA_FULL;
-    s.light_model = PR_LIGHT_REDUCED;
-    s.kinetics = PR_KINETICS_LINEAR;
-    s.newton_max = 25;
-    s.newton_tol = PHOTOROD_R(0);
-    s.substep_max = 8;
-    s.light_t_on = PHOTOROD_R(0);
-    s.light_duration = PHOTOROD_R(0);
-    s.light_ramp = PHOTOROD_R(0);
-    s.pulse_period = PHOTOROD_R(0);
-    s.pulse_duty = PHOTOROD_R(0.5);
-    s.spot_center = PHOTOROD_R(0.5);
-    s.spot_width = PHOTOROD_R(0);
-    s.quad_skin = 6;
-    s.quad_core = 6;
-    s.quad_theta = 16;
-    s.stability = 0;
+    PHOTOROD_SCENE_FIELDS(PHOTOROD__DEFAULT_ROW)
     return s;
 }
-
-/* Keys: a table of name, kind, field offset, range. Parsing needs no libc
- * beyond string.h: pr__parse_number reads decimal text into a double. */
-enum { PR__K_REAL, PR__K_ANGLE, PR__K_INT, PR__K_ENUM };
-typedef struct pr__key {
-    const char *name;
-    int kind;
-    size_t offset;
-    double lo, hi;        /* allowed range (inclusive unless noted) */
-    int lo_open;          /* 1: lo itself is not allowed */
-    const char *names;    /* PR__K_ENUM: the value names, '|'-separated, in enum order */
-} pr__key;
-
-#define PHOTOROD__OFF(f) offsetof(pr_scene, f)
-static const pr__key pr__keys[] = {
-    {"n", PR__K_INT, PHOTOROD__OFF(n), 2, 100000, 0, 0},
-    {"L", PR__K_REAL, PHOTOROD__OFF(L), 0, 1e3, 1, 0},
-    {"D", PR__K_REAL, PHOTOROD__OFF(D), 0, 1, 1, 0},
-    {"section", PR__K_ENUM, PHOTOROD__OFF(section), 0, 0, 0, "circle|rect|square"},
-    {"width", PR__K_REAL, PHOTOROD__OFF(width), 0, 1, 1, 0},
-    {"thickness", PR__K_REAL, PHOTOROD__OFF(thickness), 0, 1, 1, 0},
-    {"E", PR__K_REAL, PHOTOROD__OFF(E), 0, 1e13, 1, 0},
-    {"nu", PR__K_REAL, PHOTOROD__OFF(nu), -1, 0.5, 1, 0},
-    {"rho", PR__K_REAL, PHOTOROD__OFF(rho), 0, 1e5, 0, 0},
-    {"Lb", PR__K_REAL, PHOTOROD__OFF(Lb), 0, 1, 1, 0},
-    {"phi", PR__K_ANGLE, PHOTOROD__OFF(phi), -36000, 36000, 0, 0},
-    {"intensity", PR__K_REAL, PHOTOROD__OFF(intensity), 0, 1e9, 0, 0},
-    {"psi1", PR__K_ANGLE, PHOTOROD__OFF(psi1), -360, 360, 0, 0},
-    {"psi2", PR__K_ANGLE, PHOTOROD__OFF(psi2), -360, 360, 0, 0},
-    {"alpha", PR__K_REAL, PHOTOROD__OFF(alpha), 0, 1e6, 0, 0},
-    {"tau", PR__K_REAL, PHOTOROD__OFF(tau), 0, 1e9, 1, 0},
-    {"lambda", PR__K_REAL, PHOTOROD__OFF(lambda), -1e3, 1e3, 0, 0},
-    {"depth", PR__K_REAL, PHOTOROD__OFF(depth), 0, 1, 1, 0},
-    {"mu", PR__K_REAL, PHOTOROD__OFF(mu), 0, 1e6, 0, 0},
-    {"bead_drag", PR__K_REAL, PHOTOROD__OFF(bead_drag), 0, 1e12, 1, 0},
-    {"bead_radius", PR__K_REAL, PHOTOROD__OFF(bead_radius), 0, 1, 0, 0},
-    {"gravity_x", PR__K_REAL, PHOTOROD__OFF(gravity_x), -1e6, 1e6, 0, 0},
-    {"gravity_y", PR__K_REAL, PHOTOROD__OFF(gravity_y), -1e6, 1e6, 0, 0},
-    {"gravity_z", PR__K_REAL, PHOTOROD__OFF(gravity_z), -1e6, 1e6, 0, 0},
-    {"bc", PR__K_ENUM, PHOTOROD__OFF(bc), 0, 0, 0, "clamped-clamped|clamped-free|free-free"},
-    {"dt", PR__K_REAL, PHOTOROD__OFF(dt), 0, 1e6, 1, 0},
-    {"t_end", PR__K_REAL, PHOTOROD__OFF(t_end), 0, 1e9, 0, 0},
-    {"stepper", PR__K_ENUM, PHOTOROD__OFF(stepper), 0, 0, 0, "euler|bdf2|trapezoid"},
-    {"rho_inf", PR__K_REAL, PHOTOROD__OFF(rho_inf), 0, 1, 0, 0},
-    {"inertia", PR__K_ENUM, PHOTOROD__OFF(inertia), 0, 0, 0, "full|translational|none"},
-    {"light_model", PR__K_ENUM, PHOTOROD__OFF(light_model), 0, 0, 0, "reduced|full|off"},
-    {"kinetics", PR__K_ENUM, PHOTOROD__OFF(kinetics), 0, 0, 0, "linear|saturating"},
-    {"newton_max", PR__K_INT, PHOTOROD__OFF(newton_max), 1, 1000, 0, 0},
-    {"newton_tol", PR__K_REAL, PHOTOROD__OFF(newton_tol), 0, 1, 0, 0},
-    {"substep_max", PR__K_INT, PHOTOROD__OFF(substep_max), 0, 30, 0, 0},
-    {"light_t_on", PR__K_REAL, PHOTOROD__OFF(light_t_on), -1e9, 1e9, 0, 0},
-    {"light_duration", PR__K_REAL, PHOTOROD__OFF(light_duration), 0, 1e9, 0, 0},
-    {"light_ramp", PR__K_REAL, PHOTOROD__OFF(light_ramp), 0, 1e9, 0, 0},
-    {"pulse_period", PR__K_REAL, PHOTOROD__OFF(pulse_period), 0, 1e9, 0, 0},
-    {"pulse_duty", PR__K_REAL, PHOTOROD__OFF(pulse_duty), 0, 1, 1, 0},
-    {"spot_center", PR__K_REAL, PHOTOROD__OFF(spot_center), -1, 2, 0, 0},
-    {"spot_width", PR__K_REAL, PHOTOROD__OFF(spot_width), 0, 10, 0, 0},
-    {"quad_skin", PR__K_INT, PHOTOROD__OFF(quad_skin), 1, 32, 0, 0},
-    {"quad_core", PR__K_INT, PHOTOROD__OFF(quad_core), 1, 32, 0, 0},
-    {"quad_theta", PR__K_INT, PHOTOROD__OFF(quad_theta), 4, 4096, 0, 0},
-    {"stability", PR__K_INT, PHOTOROD__OFF(stability), 0, 1, 0, 0},
-};
-#define PHOTOROD__NKEYS ((int)(sizeof pr__keys / sizeof pr__keys[0]))
+#undef PHOTOROD__DEFAULT_ROW
 
 PHOTOROD_DEF const char *const *pr_scene_keys(void)
 {
-    static const char *const names[] = {
-        "n", "L", "D", "section", "width", "thickness", "E", "nu", "rho", "Lb", "phi",
-        "intensity", "psi1", "psi2", "alpha", "tau", "lambda", "depth", "mu", "bead_drag", "bead_radius",
-        "gravity_x", "gravity_y", "gravity_z", "bc", "dt", "t_end", "stepper", "rho_inf", "inertia", "light_model", "kinetics",
-        "newton_max", "newton_tol", "substep_max", "light_t_on", "light_duration", "light_ramp",
-        "pulse_period", "pulse_duty", "spot_center", "spot_width", "quad_skin", "quad_core", "quad_theta", "stability", 0};
+#define PHOTOROD__NAME_ROW(kind, name, def, lo, hi, lo_open, names, unit, meaning) #name,
+    static const char *const names[] = {PHOTOROD_SCENE_FIELDS(PHOTOROD__NAME_ROW) 0};
+#undef PHOTOROD__NAME_ROW
     return names;
+}
+
+PHOTOROD_DEF const pr_scene_field *pr_scene_field_info(int i)
+{
+    return i >= 0 && i < PHOTOROD__NKEYS ? &pr__keys[i].f : 0;
 }
 
 /* Decimal text to double: [space][sign]digits[.digits][(e|E)[sign]digits],
@@ -1880,6 +1833,14 @@ static int pr__parse_number(const char *s, double *out)
     return 1;
 }
 
+/* the number of value names of an enum field */
+static int pr__enum_count(const char *names)
+{
+    int count = 1;
+    for (; *names; names++) count += *names == '|';
+    return count;
+}
+
 static int pr__enum_index(const char *names, const char *value)
 {
     int idx = 0;
@@ -1896,37 +1857,74 @@ static int pr__enum_index(const char *names, const char *value)
     return -1;
 }
 
+/* the field k of sc from the text value: PR_OK or PR_ERR_VALUE (sc untouched) */
+static int pr__key_set(const pr__key *k, pr_scene *sc, const char *value)
+{
+    char *field = (char *)sc + k->offset;
+    double x;
+    if (k->kind == PR__K_ENUM) {
+        int e = pr__enum_index(k->f.names, value);
+        if (e < 0) return PR_ERR_VALUE;
+        memcpy(field, &e, sizeof e);
+        return PR_OK;
+    }
+    if (!pr__parse_number(value, &x)) return PR_ERR_VALUE;
+    if (x < k->f.lo || x > k->f.hi || (k->f.lo_open && x == k->f.lo)) return PR_ERR_VALUE;
+    if (k->kind == PR__K_INT) {
+        int v = (int)x;
+        if ((double)v != x) return PR_ERR_VALUE;
+        memcpy(field, &v, sizeof v);
+    } else {
+        pr_real v = (pr_real)x;
+        if (k->kind == PR__K_ANGLE) v *= PHOTOROD__DEG;
+        if (!pr__finite(v) || (k->f.lo_open && !(v > PHOTOROD_R(0)) && k->f.lo == 0)) return PR_ERR_VALUE;
+        memcpy(field, &v, sizeof v);
+    }
+    return PR_OK;
+}
+
 PHOTOROD_DEF int pr_scene_set(pr_scene *sc, const char *key, const char *value)
 {
     int i;
-    double x;
     if (!sc || !key || !value) return PR_ERR_ARG;
     for (i = 0; i < PHOTOROD__NKEYS; i++)
-        if (strcmp(pr__keys[i].name, key) == 0) break;
-    if (i == PHOTOROD__NKEYS) return PR_ERR_KEY;
-    {
-        const pr__key *k = &pr__keys[i];
-        char *field = (char *)sc + k->offset;
-        if (k->kind == PR__K_ENUM) {
-            int e = pr__enum_index(k->names, value);
-            if (e < 0) return PR_ERR_VALUE;
-            memcpy(field, &e, sizeof e);
-            return PR_OK;
-        }
-        if (!pr__parse_number(value, &x)) return PR_ERR_VALUE;
-        if (x < k->lo || x > k->hi || (k->lo_open && x == k->lo)) return PR_ERR_VALUE;
-        if (k->kind == PR__K_INT) {
-            int v = (int)x;
-            if ((double)v != x) return PR_ERR_VALUE;
-            memcpy(field, &v, sizeof v);
-        } else {
-            pr_real v = (pr_real)x;
-            if (k->kind == PR__K_ANGLE) v *= PHOTOROD__DEG;
-            if (!pr__finite(v) || (k->lo_open && !(v > PHOTOROD_R(0)) && k->lo == 0)) return PR_ERR_VALUE;
-            memcpy(field, &v, sizeof v);
-        }
+        if (strcmp(pr__keys[i].f.name, key) == 0) return pr__key_set(&pr__keys[i], sc, value);
+    return PR_ERR_KEY;
+}
+
+/* is the field k of sc in its range? (reals: finite, and the bounds with a
+ * relative slack of 1e-7 so that a float build's rounding of a bound passes) */
+static int pr__key_ok(const pr__key *k, const pr_scene *sc)
+{
+    const char *f = (const char *)sc + k->offset;
+    if (k->kind == PR__K_INT || k->kind == PR__K_ENUM) {
+        int v;
+        memcpy(&v, f, sizeof v);
+        if (k->kind == PR__K_ENUM) return v >= 0 && v < pr__enum_count(k->f.names);
+        return v >= k->f.lo && v <= k->f.hi;
+    } else {
+        pr_real v;
+        double d;
+        memcpy(&v, f, sizeof v);
+        d = (double)v;
+        if (k->kind == PR__K_ANGLE) d /= (double)PHOTOROD__DEG;
+        return pr__finite(v) && !(d < k->f.lo * 1.0000001 - 1e-300) && !(d > k->f.hi * 1.0000001) &&
+               !(k->f.lo_open && !(d > k->f.lo));
     }
-    return PR_OK;
+}
+
+/* the checks that involve more than one field; NULL or the field to blame */
+static const char *pr__scene_cross_check(const pr_scene *sc)
+{
+    if (sc->section == PR_SECTION_CIRCLE && sc->quad_theta % 2) return "quad_theta";
+    /* the drag law needs L > D (PHYSICS.md section 6: ln(L/D) - 0.2 > 0) */
+    if (sc->mu > PHOTOROD_R(0)) {
+        pr_real b = sc->section == PR_SECTION_SQUARE ? sc->thickness : sc->width;
+        pr_real dd = sc->section == PR_SECTION_CIRCLE ? sc->D
+                     : PHOTOROD_SQRT(PHOTOROD_R(4) * b * sc->thickness / PHOTOROD_PI);
+        if (!(PHOTOROD_LOG(sc->L / dd) > PHOTOROD_R(0.25))) return "D";
+    }
+    return 0;
 }
 
 PHOTOROD_DEF int pr_scene_check(const pr_scene *sc, const char **field)
@@ -1935,39 +1933,9 @@ PHOTOROD_DEF int pr_scene_check(const pr_scene *sc, const char **field)
     const char *bad = 0;
     if (field) *field = 0;
     if (!sc) return PR_ERR_ARG;
-    for (i = 0; i < PHOTOROD__NKEYS && !bad; i++) {
-        const pr__key *k = &pr__keys[i];
-        const char *f = (const char *)sc + k->offset;
-        if (k->kind == PR__K_INT || k->kind == PR__K_ENUM) {
-            int v;
-            memcpy(&v, f, sizeof v);
-            if (k->kind == PR__K_INT && (v < k->lo || v > k->hi)) bad = k->name;
-        } else {
-            pr_real v;
-            double d;
-            memcpy(&v, f, sizeof v);
-            d = (double)v;
-            if (k->kind == PR__K_ANGLE) d /= (double)PHOTOROD__DEG;
-            if (!pr__finite(v) || d < k->lo * 1.0000001 - 1e-300 || d > k->hi * 1.0000001 ||
-                (k->lo_open && !(d > k->lo)))
-                bad = k->name;
-        }
-    }
-    if (!bad && sc->section != PR_SECTION_CIRCLE && sc->section != PR_SECTION_RECT && sc->section != PR_SECTION_SQUARE)
-        bad = "section";
-    if (!bad && (sc->bc < 0 || sc->bc > 2)) bad = "bc";
-    if (!bad && (sc->stepper < 0 || sc->stepper > 2)) bad = "stepper";
-    if (!bad && (sc->inertia < 0 || sc->inertia > 2)) bad = "inertia";
-    if (!bad && (sc->light_model < 0 || sc->light_model > 2)) bad = "light_model";
-    if (!bad && (sc->kinetics < 0 || sc->kinetics > 1)) bad = "kinetics";
-    if (!bad && sc->section == PR_SECTION_CIRCLE && sc->quad_theta % 2) bad = "quad_theta";
-    /* the drag law needs L > D (PHYSICS.md section 6: ln(L/D) - 0.2 > 0) */
-    if (!bad && sc->mu > PHOTOROD_R(0)) {
-        pr_real b = sc->section == PR_SECTION_SQUARE ? sc->thickness : sc->width;
-        pr_real dd = sc->section == PR_SECTION_CIRCLE ? sc->D
-                     : PHOTOROD_SQRT(PHOTOROD_R(4) * b * sc->thickness / PHOTOROD_PI);
-        if (!(PHOTOROD_LOG(sc->L / dd) > PHOTOROD_R(0.25))) bad = "D";
-    }
+    for (i = 0; i < PHOTOROD__NKEYS && !bad; i++)
+        if (!pr__key_ok(&pr__keys[i], sc)) bad = pr__keys[i].f.name;
+    if (!bad) bad = pr__scene_cross_check(sc);
     if (field) *field = bad;
     return bad ? PR_ERR_SCENE : PR_OK;
 }

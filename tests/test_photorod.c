@@ -1576,6 +1576,48 @@ static void test_rod_jacobian_of_each_term(void)
     }
 }
 
+/* PHYSICS.md sections 10, 15: a horizontal cantilever (clamped at s = 0 on
+ * +X, free at s = L) sags under its weight q = rho A g per length. For a
+ * small load the tip deflects by q L^4 / (8 E I) along g (the next order is
+ * (deflection / L)^2 relative, here 1e-4), the clamp carries the whole
+ * weight, F0 = -rho A L g, and the moment q L^2 / 2. Halving g halves the
+ * deflection (linearity), and the sag follows g's direction. */
+static double tr_cantilever_tip(pr_real gy, pr_real gz, int n, pr_vec3 *F0, pr_vec3 *M0)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    double tip;
+    sc.n = n; sc.bc = PR_BC_CLAMPED_FREE; sc.Lb = 1; sc.phi = 0; sc.intensity = 0;
+    sc.gravity_y = gy; sc.gravity_z = gz;
+    s = tr_make(&sc);
+    if (!s) return 0;
+    CHECK(pr_prestress(s) == PR_OK); /* Lb = 1, phi = 0: nothing to do for a cantilever */
+    CHECK(pr_equilibrium(s) == PR_OK);
+    pr_end_reactions(s, F0, M0, 0, 0);
+    tip = gz != 0 ? (double)s->x[s->n].z : (double)s->x[s->n].y;
+    CHECK_NEAR(tr_max_constraint(s), 0, TOL(1e-10, 1e-4));
+    pr_sim_destroy(s);
+    return tip;
+}
+static void test_rod_gravity_cantilever_sags(void)
+{
+    pr_scene sc = pr_scene_default();
+    double g = 0.981, A = M_PI * pow((double)sc.D / 2, 2), I = A * pow((double)sc.D / 2, 2) / 4;
+    double q = (double)sc.rho * A * g, L = (double)sc.L, want = -q * pow(L, 4) / (8 * (double)sc.E * I);
+    pr_vec3 F0, M0, F0h, M0h, F0z, M0z;
+    double tip = tr_cantilever_tip(-PHOTOROD_R(0.981), 0, 64, &F0, &M0);
+    double half = tr_cantilever_tip(-PHOTOROD_R(0.4905), 0, 64, &F0h, &M0h);
+    double tipz = tr_cantilever_tip(0, -PHOTOROD_R(0.981), 64, &F0z, &M0z);
+    printf("  cantilever under gravity: tip %.6e m, q L^4/(8 EI) %.6e m (rel %.2e); half load ratio %.6f\n",
+           tip, want, tip / want - 1, tip / half);
+    CHECK_REL(tip, want, 2e-3);     /* O(h^2) at n = 64 and the (tip/L)^2 = 8e-5 nonlinearity */
+    CHECK_REL(tip / half, 2, TOL(1e-3, 2e-3));
+    CHECK_REL(tipz, tip, TOL(1e-9, 1e-4)); /* a round fiber: the same sag along -Z */
+    CHECK_REL(F0.y, q * L, TOL(1e-9, 1e-4)); /* the clamp holds the weight up */
+    CHECK_NEAR(F0.x, 0, TOL(1e-9, 1e-4) * q * L);
+    CHECK_REL(M0.z, q * L * L / 2, 2e-3); /* counter-clockwise about +Z holds a load along -Y */
+}
+
 /* PHYSICS.md section 10: as Lb -> 1 the clamped-clamped end force tends to
  * 4 pi^2 E I / L^2 (0.5% at n = 64, the issue's bound); the two end
  * reactions balance (force and moment about the origin). */
@@ -3615,7 +3657,7 @@ static const tu_test tu_tests[] = {
     T(test_section_geometry_circle), T(test_section_geometry_rect), T(test_section_gamma_circle),
     T(test_section_gamma_rect), T(test_section_quad_polynomials), T(test_section_quad_moments),
     T(test_section_intensity_signs), T(test_section_args),
-    T(test_rod_jacobian_matches_finite_differences), T(test_rod_jacobian_of_each_term),
+    T(test_rod_jacobian_matches_finite_differences), T(test_rod_jacobian_of_each_term), T(test_rod_gravity_cantilever_sags),
     T(test_rod_euler_load_clamped_clamped),
     T(test_rod_straight_twist_torque), T(test_rod_cantilever_frequencies),
     T(test_rod_energy_conserved_trapezoid), T(test_rod_energy_never_rises_with_dissipation),
