@@ -3937,33 +3937,13 @@ typedef struct pr__eig { pr__ctx cx; int exclude, multipliers; } pr__eig;
  * not determine (the tension of a straight rod) is kept from the mean of
  * the current internal forces. A free end carries no force: F = 0. Into lt;
  * needs the trial state. */
-static void pr__eig_static_force(pr_sim *s, const pr__ctx *cx)
+/* x = A^+ b for a symmetric 3x3 A (destroyed): the pseudo-inverse by a
+ * Jacobi eigen-decomposition A = V diag(d) V^T, eigenvalues below
+ * sqrt(eps) max(d) treated as zero (the directions b does not determine) */
+static void pr__sym3_pinv_solve(pr_real A[3][3], const pr_real b[3], pr_real x[3])
 {
-    pr_real A[3][3], V[3][3], b[3], x[3], d[3], lmax = PHOTOROD_R(0), h = s->h, cut;
-    pr_vec3 Fm = pr_v3(0, 0, 0), r;
-    int i, j, k, sweep;
-    for (i = 0; i < s->n; i++) Fm = pr_v3_add(Fm, s->lt[i]);
-    Fm = pr_v3_scale(Fm, PHOTOROD_R(1) / (pr_real)s->n);
-    if (!(s->end[0].pos_fixed && s->end[1].pos_fixed)) Fm = pr_v3(0, 0, 0);
-    for (i = 0; i < s->n; i++) s->lt[i] = Fm;
-    if (!(s->end[0].pos_fixed && s->end[1].pos_fixed)) return;
-    /* the torque residuals at F = Fm: normal equations for the correction */
-    pr__assemble(s, cx, 0);
-    for (j = 0; j < 3; j++) { b[j] = PHOTOROD_R(0); for (k = 0; k < 3; k++) A[j][k] = PHOTOROD_R(0); }
-    for (i = 0; i < s->n; i++) {
-        pr__m3 R = pr__m3_rot(s->qt[i]);
-        pr_vec3 d3 = pr_v3(R.a[0][2], R.a[1][2], R.a[2][2]), ct;
-        pr_real dd[3];
-        r = pr_v3_scale(pr_v3(s->r[PHOTOROD__ITH(i)], s->r[PHOTOROD__ITH(i) + 1], s->r[PHOTOROD__ITH(i) + 2]),
-                        PHOTOROD_R(1) / s->sT);
-        /* C_i = h [e3]x R^T: C^T C = h^2 (I - d3 d3^T), C^T r = -h R (e3 x r) */
-        ct = pr_q_rotate(s->qt[i], pr_v3_cross(pr_v3(0, 0, 1), r));
-        b[0] += h * ct.x; b[1] += h * ct.y; b[2] += h * ct.z;
-        dd[0] = d3.x; dd[1] = d3.y; dd[2] = d3.z;
-        for (j = 0; j < 3; j++)
-            for (k = 0; k < 3; k++) A[j][k] += h * h * ((j == k ? PHOTOROD_R(1) : PHOTOROD_R(0)) - dd[j] * dd[k]);
-    }
-    /* pseudo-inverse by a 3x3 Jacobi eigen-decomposition A = V diag(d) V^T */
+    pr_real V[3][3], d[3], lmax = PHOTOROD_R(0), cut;
+    int j, k, sweep;
     for (j = 0; j < 3; j++) for (k = 0; k < 3; k++) V[j][k] = j == k ? PHOTOROD_R(1) : PHOTOROD_R(0);
     for (sweep = 0; sweep < 30; sweep++) {
         pr_real off = PHOTOROD_FABS(A[0][1]) + PHOTOROD_FABS(A[0][2]) + PHOTOROD_FABS(A[1][2]);
@@ -4001,8 +3981,55 @@ static void pr__eig_static_force(pr_sim *s, const pr__ctx *cx)
         if (!(d[k] > cut)) continue;
         for (j = 0; j < 3; j++) x[j] += V[j][k] * vb / d[k];
     }
-    Fm = pr_v3_add(Fm, pr_v3(x[0], x[1], x[2]));
+}
+
+/* Under gravity the static internal force changes along the rod by the
+ * weights passed (PHYSICS.md section 15.1): lambda_i = F + G_i with
+ * G_i = sum of the weights of the free nodes k > i. Adds G_i to lt, less
+ * its mean when F came from the mean of the current forces. */
+static void pr__eig_add_weights(pr_sim *s, int less_mean)
+{
+    pr_vec3 Gsum = pr_v3(0, 0, 0), G = pr_v3(0, 0, 0);
+    int i;
+    if (!s->has_gravity) return;
+    for (i = s->n - 1; i >= 0; i--) { /* s->Fnew[i] as scratch for G_i */
+        if (!pr__node_held(s, i + 1)) G = pr_v3_add(G, pr_v3_scale(s->gravity, s->wline * pr__node_length(s, i + 1)));
+        s->Fnew[i] = G;
+        Gsum = pr_v3_add(Gsum, G);
+    }
+    Gsum = less_mean ? pr_v3_scale(Gsum, PHOTOROD_R(1) / (pr_real)s->n) : pr_v3(0, 0, 0);
+    for (i = 0; i < s->n; i++) s->lt[i] = pr_v3_add(s->lt[i], pr_v3_sub(s->Fnew[i], Gsum));
+}
+
+static void pr__eig_static_force(pr_sim *s, const pr__ctx *cx)
+{
+    pr_real A[3][3], b[3], x[3], h = s->h;
+    pr_vec3 Fm = pr_v3(0, 0, 0), r;
+    int i, j, k;
+    for (i = 0; i < s->n; i++) Fm = pr_v3_add(Fm, s->lt[i]);
+    Fm = pr_v3_scale(Fm, PHOTOROD_R(1) / (pr_real)s->n);
+    if (!(s->end[0].pos_fixed && s->end[1].pos_fixed)) Fm = pr_v3(0, 0, 0);
     for (i = 0; i < s->n; i++) s->lt[i] = Fm;
+    pr__eig_add_weights(s, s->end[0].pos_fixed && s->end[1].pos_fixed);
+    if (!(s->end[0].pos_fixed && s->end[1].pos_fixed)) return;
+    /* the torque residuals at F = Fm: normal equations for the correction */
+    pr__assemble(s, cx, 0);
+    for (j = 0; j < 3; j++) { b[j] = PHOTOROD_R(0); for (k = 0; k < 3; k++) A[j][k] = PHOTOROD_R(0); }
+    for (i = 0; i < s->n; i++) {
+        pr__m3 R = pr__m3_rot(s->qt[i]);
+        pr_vec3 d3 = pr_v3(R.a[0][2], R.a[1][2], R.a[2][2]), ct;
+        pr_real dd[3];
+        r = pr_v3_scale(pr_v3(s->r[PHOTOROD__ITH(i)], s->r[PHOTOROD__ITH(i) + 1], s->r[PHOTOROD__ITH(i) + 2]),
+                        PHOTOROD_R(1) / s->sT);
+        /* C_i = h [e3]x R^T: C^T C = h^2 (I - d3 d3^T), C^T r = -h R (e3 x r) */
+        ct = pr_q_rotate(s->qt[i], pr_v3_cross(pr_v3(0, 0, 1), r));
+        b[0] += h * ct.x; b[1] += h * ct.y; b[2] += h * ct.z;
+        dd[0] = d3.x; dd[1] = d3.y; dd[2] = d3.z;
+        for (j = 0; j < 3; j++)
+            for (k = 0; k < 3; k++) A[j][k] += h * h * ((j == k ? PHOTOROD_R(1) : PHOTOROD_R(0)) - dd[j] * dd[k]);
+    }
+    pr__sym3_pinv_solve(A, b, x);
+    for (i = 0; i < s->n; i++) s->lt[i] = pr_v3_add(s->lt[i], pr_v3(x[0], x[1], x[2]));
 }
 
 /* Assemble the static Newton matrix at the current state without the

@@ -1586,8 +1586,11 @@ static double tr_cantilever_tip(pr_real gy, pr_real gz, int n, pr_vec3 *F0, pr_v
 {
     pr_scene sc = pr_scene_default();
     pr_sim *s;
-    double tip;
-    sc.n = n; sc.bc = PR_BC_CLAMPED_FREE; sc.Lb = 1; sc.phi = 0; sc.intensity = 0;
+    pr__eig eg;
+    pr_stability st;
+    double tip, worst = 0;
+    int i;
+    sc.n = n; sc.bc = PR_BC_CLAMPED_FREE; sc.Lb = 1; sc.phi = 0; sc.intensity = 0; sc.stability = 1;
     sc.gravity_y = gy; sc.gravity_z = gz;
     s = tr_make(&sc);
     if (!s) return 0;
@@ -1596,6 +1599,20 @@ static double tr_cantilever_tip(pr_real gy, pr_real gz, int n, pr_vec3 *F0, pr_v
     pr_end_reactions(s, F0, M0, 0, 0);
     tip = gz != 0 ? (double)s->x[s->n].z : (double)s->x[s->n].y;
     CHECK_NEAR(tr_max_constraint(s), 0, TOL(1e-10, 1e-4));
+    /* the stability analysis' static multipliers carry the weights passed
+     * (PHYSICS.md section 15.1): at the equilibrium they are its internal
+     * forces, to rounding of the total weight; a cantilever sagging a little
+     * is a stable equilibrium (lowest eigenvalue > 0) */
+    pr__eig_begin(s, 0, &eg);
+    pr__trial_from_state(s);
+    pr__eig_static_force(s, &eg.cx);
+    for (i = 0; i < s->n; i++) {
+        double e = (double)pr_v3_norm(pr_v3_sub(s->lt[i], s->lam[i])) / (double)(s->wline * s->sc.L * pr_v3_norm(s->gravity));
+        if (e > worst) worst = e;
+    }
+    CHECK_NEAR(worst, 0, TOL(1e-9, 1e-4));
+    CHECK(pr_stability_analysis(s, 0, &st, 0) == PR_OK);
+    CHECK(st.sigma > 0 && st.unstable_modes == 0);
     pr_sim_destroy(s);
     return tip;
 }
