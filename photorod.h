@@ -5,31 +5,59 @@
  * whose spontaneous curvature is driven by light through trans-cis
  * photochemistry: pre-stressed liquid-crystal-elastomer fibers that flap,
  * whirl and swim under steady light (Maghsoodi & Bhattacharya, "Light-induced
- * swirling and locomotion"). The model, with every sign fixed, is PHYSICS.md;
- * section numbers in the comments below refer to it.
+ * swirling and locomotion"). The model, with every sign fixed, is PHYSICS.md
+ * (top level of this repository); section numbers in the comments below
+ * refer to it.
  *
  * Do this:
  *     #define PHOTOROD_IMPLEMENTATION
  * before you include this file in ONE C or C++ file to create the
  * implementation; every other file just includes it.
  *
- * QUICK START (compiles as is; link with -lm)
+ * QUICK START (compiles as is; link with -lm; make check builds and runs it)
  *
  *     #define PHOTOROD_IMPLEMENTATION
  *     #include "photorod.h"
  *     #include <stdio.h>
  *     int main(void) {
  *         pr_scene sc = pr_scene_default();           // the seed's Fig. 2 scene
- *         int err, k;
- *         pr_scene_set(&sc, "Lb", "0.95");             // text keys, angles in degrees
+ *         pr_motion m;                                 // the motion tracker
+ *         pr_motion_result res;
+ *         int err;
+ *         pr_scene_set(&sc, "t_end", "3");             // text keys, angles in degrees
  *         pr_sim *sim = pr_sim_create(&sc, &err);      // or pr_sim_init on your memory
- *         if (!sim || pr_prestress(sim) != PR_OK) return 1;
- *         for (k = 0; k < 100; k++)
+ *         if (!sim || pr_prestress(sim) != PR_OK) return 1;  // buckle, twist, clamp
+ *         pr_motion_init(&m, sim, -1, 1);              // the midpoint, after 1 s
+ *         while (pr_time(sim) < sc.t_end) {            // light on at t = 0
  *             if ((err = pr_step(sim, sc.dt)) != PR_OK) { puts(pr_error_string(err)); break; }
- *         printf("t = %g s\n", (double)pr_time(sim));
+ *             pr_motion_update(&m, sim, NULL);
+ *         }
+ *         pr_motion_get(&m, &res);
+ *         printf("%s at %.3f Hz, bulge radius %.2f mm\n", pr_motion_name(res.motion),
+ *                (double)res.frequency, 1e3 * (double)res.bulge_radius_max);
  *         pr_sim_destroy(sim);
- *         return 0;
+ *         return err != PR_OK;
  *     }
+ *
+ * API BY TASK
+ *     describe  pr_scene_default, pr_scene_set (text keys), pr_scene_check,
+ *               pr_scene_keys, pr_scene_field_info (the scene table), pr_error_string
+ *     create    pr_sim_size + pr_sim_init (your memory), or pr_sim_create /
+ *               pr_sim_destroy; pr_prestress (buckle, twist, clamp), pr_set_state,
+ *               pr_set_kappa0, pr_set_clamp (move an end)
+ *     step      pr_step (one step of dt), pr_advance (to a time, steps of scene.dt),
+ *               pr_run (to scene.t_end), pr_equilibrium (static), pr_get_stats,
+ *               pr_last_error
+ *     read      pr_time, pr_segments, pr_nodes, pr_velocities, pr_frames,
+ *               pr_angular_velocities, pr_curvatures (kappa, kappa0),
+ *               pr_internal_forces, pr_end_reactions, pr_energies, pr_cis_points,
+ *               pr_cis_fraction, pr_sim_section (A, I, B), pr_photo_gamma, pr_sim_scene
+ *     analyse   pr_motion_init / _update / _get (motion class, frequency, turns,
+ *               bulge), pr_radial_distance, pr_propulsive_force, pr_drag_force,
+ *               pr_bead, pr_stability_analysis, pr_lowest_eigenvalue,
+ *               pr_eigenvalues_below
+ *     parts     pr_v3_*, pr_q_* (unit quaternions), pr_band_* (band LU),
+ *               pr_section_* (properties, quadrature, local intensity), pr_light_*
  *
  * CONFIGURATION (define before including)
  *     macro                    default          meaning
@@ -40,8 +68,9 @@
  *     PHOTOROD_MALLOC(size)    malloc(size)     allocator of pr_sim_create; define
  *     PHOTOROD_FREE(ptr)       free(ptr)          both or neither; pr_sim_init on
  *                                               caller memory needs no heap at all
- *     PHOTOROD_ASSERT(cond)    nothing          checks of the library's own logic
  *     PHOTOROD_TRACE_NEWTON(it, r, rmag, tol)   a debugging hook per Newton iteration
+ *     PHOTOROD_SQRT(x) ...     sqrt or sqrtf    the libm calls; define all eight or none
+ *                                               (SQRT EXP LOG SIN COS ATAN2 FABS EXPM1)
  *
  * UNITS AND CONVENTIONS
  *     SI units; angles in radians everywhere except the text keys of
@@ -160,10 +189,7 @@ PHOTOROD_DEF pr_quat pr_q_update(pr_quat q, pr_vec3 theta);
  * O(ds^2) at the midpoint s + ds/2 (PHYSICS.md section 2). */
 PHOTOROD_DEF pr_vec3 pr_q_curvature(pr_quat qa, pr_quat qb, pr_real ds);
 
-/* ---- banded linear solver: declarations ----------------------------------
- * (to be pasted into the declaration part of photorod.h, after the error
- * enum)
- *
+/* ---- banded linear solver ------------------------------------------------
  * LU factorization with partial pivoting of a general n x n band matrix with
  * kl sub-diagonals and ku super-diagonals, in the layout of LAPACK's
  * dgbtrf/dgbtrs, so that data can be exchanged with LAPACK directly:
@@ -399,7 +425,9 @@ PHOTOROD_DEF int pr_section_intensity(const pr_section *sec, pr_real depth,
  * value name, 0 .. count - 1). The range is [lo, hi] (lo excluded if lo_open).
  * A value out of range makes pr_scene_set return PR_ERR_VALUE and
  * pr_scene_check PR_ERR_SCENE. */
-enum { PR_BC_CLAMPED_CLAMPED = 0, PR_BC_CLAMPED_FREE = 1, PR_BC_FREE_FREE = 2 };
+/* end conditions at s = 0 and s = L: clamped holds position and frame,
+ * pinned the position only (no moment), free nothing */
+enum { PR_BC_CLAMPED_CLAMPED = 0, PR_BC_CLAMPED_FREE = 1, PR_BC_FREE_FREE = 2, PR_BC_CLAMPED_PINNED = 3 };
 enum { PR_STEPPER_EULER = 0, PR_STEPPER_BDF2 = 1, PR_STEPPER_TRAPEZOID = 2 };
 enum { PR_INERTIA_FULL = 0, PR_INERTIA_TRANSLATIONAL = 1, PR_INERTIA_NONE = 2 };
 enum { PR_LIGHT_REDUCED = 0, PR_LIGHT_FULL = 1, PR_LIGHT_OFF = 2 };
@@ -431,7 +459,7 @@ enum { PR_KINETICS_LINEAR = 0, PR_KINETICS_SATURATING = 1 };
     X(REAL, gravity_x, 0, -1e6, 1e6, 0, 0, "m/s^2", "uniform gravity g, X component (a body force rho A g)") \
     X(REAL, gravity_y, 0, -1e6, 1e6, 0, 0, "m/s^2", "gravity, Y component") \
     X(REAL, gravity_z, 0, -1e6, 1e6, 0, 0, "m/s^2", "gravity, Z component") \
-    X(ENUM, bc, PR_BC_CLAMPED_CLAMPED, 0, 0, 0, "clamped-clamped|clamped-free|free-free", "-", \
+    X(ENUM, bc, PR_BC_CLAMPED_CLAMPED, 0, 0, 0, "clamped-clamped|clamped-free|free-free|clamped-pinned", "-", \
       "end conditions at s = 0 and s = L") \
     X(REAL, dt, 1e-3, 0, 1e6, 1, 0, "s", "time step of pr_advance and pr_run") \
     X(REAL, t_end, 2, 0, 1e9, 0, 0, "s", "simulated time of pr_run") \
@@ -524,13 +552,23 @@ PHOTOROD_DEF void pr_sim_destroy(pr_sim *sim);
 
 /* Pre-stress (PHYSICS.md section 5): quasi-static continuation from straight
  * to end-to-end distance Lb L and twist phi, the s = L end moving, with an
- * imperfection toward +Y; leaves the rod clamped at rest, t = 0. Needs
- * clamped-clamped (PR_ERR_BC otherwise). On failure the sim is straight. */
+ * imperfection toward +Y; leaves the rod clamped at rest, t = 0. Needs both
+ * end positions held, and both frames for phi != 0 (PR_ERR_BC otherwise,
+ * the state untouched). With Lb = 1 and phi = 0 there is nothing to do for
+ * any ends: the straight rod at rest. On failure the sim is straight. */
 PHOTOROD_DEF int pr_prestress(pr_sim *sim);
 /* Advance by dt [s] (Newton on the banded system; a failing step is split
  * into halves up to scene.substep_max times). On error the state is exactly
  * as before the call. */
 PHOTOROD_DEF int pr_step(pr_sim *sim, pr_real dt);
+/* Advance to time t [s] in steps of scene.dt, the last one shortened to land
+ * on t (a remainder within 1e-6 dt of a whole step is a whole step, one
+ * below 1e-6 dt is dropped: no sliver steps). On an error
+ * the sim stays at the last step that succeeded; t not after pr_time is
+ * PR_OK with nothing done, t not finite is PR_ERR_DT. pr_run advances to
+ * scene.t_end. */
+PHOTOROD_DEF int pr_advance(pr_sim *sim, pr_real t);
+PHOTOROD_DEF int pr_run(pr_sim *sim);
 /* Static equilibrium with the current kappa0 and clamps (Newton from the
  * current shape); velocities are zeroed. */
 PHOTOROD_DEF int pr_equilibrium(pr_sim *sim);
@@ -584,6 +622,10 @@ PHOTOROD_DEF pr_vec3 pr_light_direction(const pr_scene *sc);
 PHOTOROD_DEF pr_real pr_light_factor(const pr_scene *sc, pr_real t, pr_real s);
 /* photo-curvature coefficients gamma1, gamma2 [m/W] of the sim's section */
 PHOTOROD_DEF int pr_photo_gamma(const pr_sim *sim, pr_real *gamma1, pr_real *gamma2);
+/* The sim's cross-section (the scene's as a pr_section: a square is a
+ * rectangle), its properties (A, I1, I2, J, gamma1, gamma2) and its
+ * stiffnesses B = (E I1, E I2, G J) [N m^2]; any pointer may be NULL. */
+PHOTOROD_DEF int pr_sim_section(const pr_sim *sim, pr_section *sec, pr_section_props *props, pr_vec3 *stiffness);
 /* the full model's cis fraction at the quadrature points of joint slot j
  * (count values, count = pr_cis_points(sim)); PR_ERR_ARG if light_model is
  * not full */
@@ -784,12 +826,37 @@ PHOTOROD_DEF int pr_eigenvalues_below(pr_sim *sim, const pr_stability_opts *opts
 #include <math.h>
 #include <string.h>
 
-/* Is pr_real float? Paste the type name onto a stem: only
+/* ==== integration with your codebase ======================================
+ * Every hook the implementation uses, here at its top; define any of them
+ * before including the file to replace it. */
+
+/* the allocator of pr_sim_create (nothing else allocates): both or neither */
+#if defined(PHOTOROD_MALLOC) != defined(PHOTOROD_FREE)
+#error "photorod: define both PHOTOROD_MALLOC and PHOTOROD_FREE, or neither"
+#endif
+#ifndef PHOTOROD_MALLOC
+#include <stdlib.h> /* only for the default allocator */
+#define PHOTOROD_MALLOC(size) malloc(size)
+#define PHOTOROD_FREE(ptr) free(ptr)
+#endif
+
+/* a debugging hook: called with (iteration, max scaled residual, largest
+ * residual term, step tolerance) at each Newton iteration; nothing by default */
+#ifndef PHOTOROD_TRACE_NEWTON
+#define PHOTOROD_TRACE_NEWTON(it, rmax, rmag, tol) ((void)0)
+#endif
+
+/* The libm calls, in the working precision: a float build calls sqrtf and
+ * so on (no hidden double arithmetic). Define PHOTOROD_SQRT to supply all
+ * eight yourself (a fixed set: SQRT EXP LOG SIN COS ATAN2 FABS EXPM1). Is
+ * pr_real float? Paste the type name onto a stem: only
  * PHOTOROD__IS_FLOAT_float is defined, so the #if is 1 for float. */
 #define PHOTOROD__IS_FLOAT_float 1
 #define PHOTOROD__CAT2(a, b) a##b
 #define PHOTOROD__CAT(a, b) PHOTOROD__CAT2(a, b)
 #if PHOTOROD__CAT(PHOTOROD__IS_FLOAT_, PHOTOROD_REAL)
+#define PHOTOROD_EPS PHOTOROD_R(1.1920929e-7)
+#ifndef PHOTOROD_SQRT
 #define PHOTOROD_SQRT(x) sqrtf(x)
 #define PHOTOROD_EXP(x) expf(x)
 #define PHOTOROD_LOG(x) logf(x)
@@ -797,10 +864,11 @@ PHOTOROD_DEF int pr_eigenvalues_below(pr_sim *sim, const pr_stability_opts *opts
 #define PHOTOROD_COS(x) cosf(x)
 #define PHOTOROD_ATAN2(y, x) atan2f(y, x)
 #define PHOTOROD_FABS(x) fabsf(x)
-#define PHOTOROD_TANH(x) tanhf(x)
 #define PHOTOROD_EXPM1(x) expm1f(x)
-#define PHOTOROD_EPS PHOTOROD_R(1.1920929e-7)
+#endif
 #else
+#define PHOTOROD_EPS PHOTOROD_R(2.220446049250313e-16)
+#ifndef PHOTOROD_SQRT
 #define PHOTOROD_SQRT(x) sqrt(x)
 #define PHOTOROD_EXP(x) exp(x)
 #define PHOTOROD_LOG(x) log(x)
@@ -808,9 +876,8 @@ PHOTOROD_DEF int pr_eigenvalues_below(pr_sim *sim, const pr_stability_opts *opts
 #define PHOTOROD_COS(x) cos(x)
 #define PHOTOROD_ATAN2(y, x) atan2(y, x)
 #define PHOTOROD_FABS(x) fabs(x)
-#define PHOTOROD_TANH(x) tanh(x)
 #define PHOTOROD_EXPM1(x) expm1(x)
-#define PHOTOROD_EPS PHOTOROD_R(2.220446049250313e-16)
+#endif
 #endif
 #define PHOTOROD_PI PHOTOROD_R(3.14159265358979323846)
 
@@ -930,10 +997,7 @@ PHOTOROD_DEF pr_vec3 pr_q_curvature(pr_quat qa, pr_quat qb, pr_real ds)
     return pr_v3(s * p.x, s * p.y, s * p.z);
 }
 
-/* ---- banded linear solver: implementation --------------------------------
- * (to be pasted inside the PHOTOROD_IMPLEMENTATION block, after the math
- * macros)
- *
+/* ==== banded linear solver =================================================
  * Gaussian elimination with partial pivoting on band storage, the unblocked
  * algorithm of LAPACK's dgbtf2 followed by dgbtrs.  With kv = kl + ku,
  * A(i,j) sits at ab[kv + i - j + j*ldab]: column j of the matrix is a
@@ -1244,13 +1308,16 @@ static int pr__section_positive(pr_real x)
 }
 static int pr__section_finite(pr_real x) { return (x - x) == PHOTOROD_R(0); }
 
+/* Every function below that depends on the shape has one switch over it,
+ * with an error default: a new shape is a case in each. */
 static int pr__section_valid(const pr_section *sec)
 {
     if (!sec) return 0;
-    if (sec->shape == PR_SECTION_CIRCLE) return pr__section_positive(sec->R);
-    if (sec->shape == PR_SECTION_RECT)
-        return pr__section_positive(sec->h) && pr__section_positive(sec->b);
-    return 0;
+    switch (sec->shape) {
+    case PR_SECTION_CIRCLE: return pr__section_positive(sec->R);
+    case PR_SECTION_RECT: return pr__section_positive(sec->h) && pr__section_positive(sec->b);
+    default: return 0;
+    }
 }
 
 /* Legendre polynomial P_n(z) and its derivative, by the three-term recurrence
@@ -1424,6 +1491,29 @@ static pr_real pr__section_rect_torsion(pr_real h, pr_real b)
           * q * (PHOTOROD_R(1.0045237627951396161) - tail));
 }
 
+static void pr__section_props_circle(pr_real R, pr_real depth, pr_real al, pr_section_props *p)
+{
+    pr_real R2 = R * R;
+    p->area = PHOTOROD_PI * R2;
+    p->I1 = p->I2 = PHOTOROD_R(0.25) * PHOTOROD_PI * R2 * R2;
+    p->J = PHOTOROD_R(0.5) * PHOTOROD_PI * R2 * R2;
+    /* gamma = -(alpha lambda / I) int f y dA = (alpha lambda / I)(pi/2) K,
+     * the same about both axes by symmetry */
+    p->gamma1 = p->gamma2 = al * PHOTOROD_R(0.5) * PHOTOROD_PI * pr__section_circle_radial(R, depth) / p->I1;
+}
+
+static void pr__section_props_rect(pr_real h, pr_real b, pr_real depth, pr_real al, pr_section_props *p)
+{
+    p->area = h * b;
+    p->I1 = h * b * b * b / PHOTOROD_R(12);
+    p->I2 = b * h * h * h / PHOTOROD_R(12);
+    p->J = pr__section_rect_torsion(h, b);
+    /* light along d1 varies across h only: int f_1 y1 dA = b M(h);
+     * light along d2 across b: int f_2 y2 dA = h M(b) */
+    p->gamma2 = -al * b * pr__section_rect_moment(h, depth) / p->I2;
+    p->gamma1 = -al * h * pr__section_rect_moment(b, depth) / p->I1;
+}
+
 PHOTOROD_DEF int pr_section_properties(const pr_section *sec, pr_real depth,
                                        pr_real alpha, pr_real lambda,
                                        pr_section_props *out)
@@ -1434,25 +1524,10 @@ PHOTOROD_DEF int pr_section_properties(const pr_section *sec, pr_real depth,
         || !pr__section_finite(alpha) || !pr__section_finite(lambda))
         return PR_ERR_ARG;
     al = alpha * lambda;
-    if (sec->shape == PR_SECTION_CIRCLE) {
-        pr_real R = sec->R, R2 = R * R;
-        p.area = PHOTOROD_PI * R2;
-        p.I1 = p.I2 = PHOTOROD_R(0.25) * PHOTOROD_PI * R2 * R2;
-        p.J = PHOTOROD_R(0.5) * PHOTOROD_PI * R2 * R2;
-        /* gamma = -(alpha lambda / I) int f y dA = (alpha lambda / I)(pi/2) K,
-         * the same about both axes by symmetry */
-        p.gamma1 = p.gamma2 = al * PHOTOROD_R(0.5) * PHOTOROD_PI
-                              * pr__section_circle_radial(R, depth) / p.I1;
-    } else {
-        pr_real h = sec->h, b = sec->b;
-        p.area = h * b;
-        p.I1 = h * b * b * b / PHOTOROD_R(12);
-        p.I2 = b * h * h * h / PHOTOROD_R(12);
-        p.J = pr__section_rect_torsion(h, b);
-        /* light along d1 varies across h only: int f_1 y1 dA = b M(h);
-         * light along d2 across b: int f_2 y2 dA = h M(b) */
-        p.gamma2 = -al * b * pr__section_rect_moment(h, depth) / p.I2;
-        p.gamma1 = -al * h * pr__section_rect_moment(b, depth) / p.I1;
+    switch (sec->shape) {
+    case PR_SECTION_CIRCLE: pr__section_props_circle(sec->R, depth, al, &p); break;
+    case PR_SECTION_RECT: pr__section_props_rect(sec->h, sec->b, depth, al, &p); break;
+    default: return PR_ERR_ARG;
     }
     *out = p;
     return PR_OK;
@@ -1481,12 +1556,16 @@ static int pr__section_quad_setup(const pr_section *sec, pr_real depth,
         || o->n_core < 1 || o->n_core > PR_SECTION_GL_MAX
         || o->n_theta < 4 || o->n_theta > PR_SECTION_THETA_MAX || o->n_theta % 2)
         return PR_ERR_ARG;
-    if (sec->shape == PR_SECTION_CIRCLE)
+    switch (sec->shape) {
+    case PR_SECTION_CIRCLE:
         *count = pr__section_half_count(sec->R, depth, o->n_skin, o->n_core) * o->n_theta;
-    else
+        return PR_OK;
+    case PR_SECTION_RECT:
         *count = 4 * pr__section_half_count(PHOTOROD_R(0.5) * sec->h, depth, o->n_skin, o->n_core)
                    * pr__section_half_count(PHOTOROD_R(0.5) * sec->b, depth, o->n_skin, o->n_core);
-    return PR_OK;
+        return PR_OK;
+    default: return PR_ERR_ARG;
+    }
 }
 
 PHOTOROD_DEF int pr_section_quad_count(const pr_section *sec, pr_real depth,
@@ -1516,68 +1595,79 @@ static int pr__section_two_face_rule(pr_real H, pr_real depth, int n_skin, int n
     return 2 * n;
 }
 
+/* rectangle: tensor product, light from any direction is a sum of two face
+ * profiles, each varying along one axis only (PHYSICS.md section 4) */
+static void pr__quad_rect(const pr_section *sec, pr_real depth, const pr_section_quad_opts *o,
+                          pr_real *y1, pr_real *y2, pr_real *w)
+{
+    pr_real a[2 * PR__SECTION_HALF_MAX], wa[2 * PR__SECTION_HALF_MAX];
+    pr_real c[2 * PR__SECTION_HALF_MAX], wc[2 * PR__SECTION_HALF_MAX];
+    int na = pr__section_two_face_rule(PHOTOROD_R(0.5) * sec->h, depth, o->n_skin, o->n_core, a, wa);
+    int nc = pr__section_two_face_rule(PHOTOROD_R(0.5) * sec->b, depth, o->n_skin, o->n_core, c, wc);
+    int i, j;
+    for (i = 0; i < na; i++)
+        for (j = 0; j < nc; j++) {
+            y1[i * nc + j] = a[i];
+            y2[i * nc + j] = c[j];
+            w[i * nc + j] = wa[i] * wc[j];
+        }
+}
+
+/* Circle: polar grid, r = R - s from the half rule in the depth s, times the
+ * trapezoid rule in theta, which is spectrally accurate for smooth periodic
+ * integrands; the area element is r dr dtheta.
+ * The circle's Lambda(y) has a kink at the shadow boundary, which moves with
+ * the light, and a kink costs the trapezoid rule its spectral accuracy
+ * (O(1/n^2) for odd n_theta, measured). But with n_theta even the grid is
+ * symmetric under y -> -y (the second half of the angles stored as exact
+ * negatives of the first), so a first moment sums pairs
+ * w (Lambda(y) - Lambda(-y)) y, and since max(0, x) - max(0, -x) = x,
+ *   Lambda(y) - Lambda(-y) = -(y1 Lambda1 + y2 Lambda2)/r e^{-(R-r)/d},
+ * a smooth function: the linear-law kappa0 is exact in theta for any even
+ * n_theta >= 4. A nonlinear n_c (the saturating law) keeps a kink and
+ * converges like 1/n_theta^3. */
+static void pr__quad_circle(const pr_section *sec, pr_real depth, const pr_section_quad_opts *o,
+                            pr_real *y1, pr_real *y2, pr_real *w)
+{
+    pr_real s[PR__SECTION_HALF_MAX], ws[PR__SECTION_HALF_MAX];
+    int nr = pr__section_half_rule(sec->R, depth, o->n_skin, o->n_core, s, ws);
+    int nt = o->n_theta, half = nt / 2, i, j;
+    pr_real dtheta = PHOTOROD_R(2) * PHOTOROD_PI / (pr_real)nt;
+    /* unit circle in row 0 first, then each row i >= 1 scaled from it,
+     * row 0 last */
+    for (j = 0; j < half; j++) {
+        pr_real t = dtheta * (pr_real)j;
+        y1[j] = PHOTOROD_COS(t);
+        y2[j] = PHOTOROD_SIN(t);
+        y1[j + half] = -y1[j];
+        y2[j + half] = -y2[j];
+    }
+    for (i = nr - 1; i >= 0; i--) {
+        pr_real r = sec->R - s[i], wi = ws[i] * r * dtheta;
+        for (j = 0; j < nt; j++) {
+            y1[i * nt + j] = r * y1[j];
+            y2[i * nt + j] = r * y2[j];
+            w[i * nt + j] = wi;
+        }
+    }
+}
+
 PHOTOROD_DEF int pr_section_quad_points(const pr_section *sec, pr_real depth,
                                         const pr_section_quad_opts *opts,
                                         pr_real *y1, pr_real *y2, pr_real *w,
                                         int capacity, int *count)
 {
     pr_section_quad_opts o;
-    int n = 0, err, i, j;
+    int n = 0, err;
     if (count) *count = 0;
     if (!y1 || !y2 || !w) return PR_ERR_ARG;
     err = pr__section_quad_setup(sec, depth, opts, &o, &n);
     if (err != PR_OK) return err;
     if (capacity < n) return PR_ERR_ARG;
-
-    if (sec->shape == PR_SECTION_RECT) {
-        /* tensor product: light from any direction is a sum of two face
-         * profiles, each varying along one axis only (PHYSICS.md section 4) */
-        pr_real a[2 * PR__SECTION_HALF_MAX], wa[2 * PR__SECTION_HALF_MAX];
-        pr_real c[2 * PR__SECTION_HALF_MAX], wc[2 * PR__SECTION_HALF_MAX];
-        int na = pr__section_two_face_rule(PHOTOROD_R(0.5) * sec->h, depth, o.n_skin, o.n_core, a, wa);
-        int nc = pr__section_two_face_rule(PHOTOROD_R(0.5) * sec->b, depth, o.n_skin, o.n_core, c, wc);
-        for (i = 0; i < na; i++)
-            for (j = 0; j < nc; j++) {
-                y1[i * nc + j] = a[i];
-                y2[i * nc + j] = c[j];
-                w[i * nc + j] = wa[i] * wc[j];
-            }
-    } else {
-        /* polar grid: r = R - s from the half rule in the depth s, times the
-         * trapezoid rule in theta, which is spectrally accurate for smooth
-         * periodic integrands; the area element is r dr dtheta.
-         * The circle's Lambda(y) has a kink at the shadow boundary, which
-         * moves with the light, and a kink costs the trapezoid rule its
-         * spectral accuracy (O(1/n^2) for odd n_theta, measured). But with
-         * n_theta even the grid is symmetric under y -> -y (the second half
-         * of the angles stored as exact negatives of the first), so a first
-         * moment sums pairs w (Lambda(y) - Lambda(-y)) y, and since
-         * max(0, x) - max(0, -x) = x,
-         *   Lambda(y) - Lambda(-y) = -(y1 Lambda1 + y2 Lambda2)/r e^{-(R-r)/d},
-         * a smooth function: the linear-law kappa0 is exact in theta for any
-         * even n_theta >= 4. A nonlinear n_c (the saturating law) keeps a
-         * kink and converges like 1/n_theta^3. */
-        pr_real s[PR__SECTION_HALF_MAX], ws[PR__SECTION_HALF_MAX];
-        int nr = pr__section_half_rule(sec->R, depth, o.n_skin, o.n_core, s, ws);
-        int nt = o.n_theta, half = nt / 2;
-        pr_real dtheta = PHOTOROD_R(2) * PHOTOROD_PI / (pr_real)nt;
-        /* unit circle in row 0 first, then each row i >= 1 scaled from it,
-         * row 0 last */
-        for (j = 0; j < half; j++) {
-            pr_real t = dtheta * (pr_real)j;
-            y1[j] = PHOTOROD_COS(t);
-            y2[j] = PHOTOROD_SIN(t);
-            y1[j + half] = -y1[j];
-            y2[j + half] = -y2[j];
-        }
-        for (i = nr - 1; i >= 0; i--) {
-            pr_real r = sec->R - s[i], wi = ws[i] * r * dtheta;
-            for (j = 0; j < nt; j++) {
-                y1[i * nt + j] = r * y1[j];
-                y2[i * nt + j] = r * y2[j];
-                w[i * nt + j] = wi;
-            }
-        }
+    switch (sec->shape) {
+    case PR_SECTION_RECT: pr__quad_rect(sec, depth, &o, y1, y2, w); break;
+    case PR_SECTION_CIRCLE: pr__quad_circle(sec, depth, &o, y1, y2, w); break;
+    default: return PR_ERR_ARG;
     }
     if (count) *count = n;
     return PR_OK;
@@ -1590,37 +1680,56 @@ static pr_real pr__section_beer(pr_real s, pr_real depth)
     return PHOTOROD_EXP(-(s > PHOTOROD_R(0) ? s : PHOTOROD_R(0)) / depth);
 }
 
+/* PHYSICS.md section 4: sum_j |Lambda_j| f_j; light along +d_j (Lambda_j > 0)
+ * enters through the face at -h/2 (or -b/2) */
+static pr_real pr__intensity_rect(const pr_section *sec, pr_real depth, pr_real y1, pr_real y2,
+                                  pr_real Lambda1, pr_real Lambda2)
+{
+    pr_real L = PHOTOROD_R(0), H = PHOTOROD_R(0.5) * sec->h, B = PHOTOROD_R(0.5) * sec->b;
+    if (Lambda1 > PHOTOROD_R(0)) L += Lambda1 * pr__section_beer(y1 + H, depth);
+    else if (Lambda1 < PHOTOROD_R(0)) L -= Lambda1 * pr__section_beer(H - y1, depth);
+    if (Lambda2 > PHOTOROD_R(0)) L += Lambda2 * pr__section_beer(y2 + B, depth);
+    else if (Lambda2 < PHOTOROD_R(0)) L -= Lambda2 * pr__section_beer(B - y2, depth);
+    return L;
+}
+
+/* PHYSICS.md section 4: Lambda_perp sin(theta) exp(-(R - r)/d) on the lit
+ * half. With e = (Lambda1, Lambda2)/Lambda_perp the in-plane light direction,
+ * the lit half is y . e < 0 and sin(theta) = -(y . e)/r, so
+ * Lambda_perp sin(theta) = -(y1 Lambda1 + y2 Lambda2)/r: no angle, no
+ * normalisation needed. At r = 0 the angle is undefined; return 0. */
+static pr_real pr__intensity_circle(const pr_section *sec, pr_real depth, pr_real y1, pr_real y2,
+                                    pr_real Lambda1, pr_real Lambda2)
+{
+    pr_real r = PHOTOROD_SQRT(y1 * y1 + y2 * y2);
+    pr_real proj = -(y1 * Lambda1 + y2 * Lambda2);
+    if (proj > PHOTOROD_R(0) && r > PHOTOROD_R(0)) return proj / r * pr__section_beer(sec->R - r, depth);
+    return PHOTOROD_R(0);
+}
+
+/* the local intensity of a valid section, no checks (the full model's hot
+ * path; pr_section_intensity validates) */
+static pr_real pr__section_intensity_at(const pr_section *sec, pr_real depth, pr_real y1, pr_real y2,
+                                        pr_real Lambda1, pr_real Lambda2)
+{
+    switch (sec->shape) {
+    case PR_SECTION_RECT: return pr__intensity_rect(sec, depth, y1, y2, Lambda1, Lambda2);
+    case PR_SECTION_CIRCLE: return pr__intensity_circle(sec, depth, y1, y2, Lambda1, Lambda2);
+    default: return PHOTOROD_R(0);
+    }
+}
+
 PHOTOROD_DEF int pr_section_intensity(const pr_section *sec, pr_real depth,
                                       pr_real y1, pr_real y2,
                                       pr_real Lambda1, pr_real Lambda2,
                                       pr_real *out)
 {
-    pr_real L = PHOTOROD_R(0);
     if (out) *out = PHOTOROD_R(0);
     if (!out || !pr__section_valid(sec) || !pr__section_positive(depth)
         || !pr__section_finite(y1) || !pr__section_finite(y2)
         || !pr__section_finite(Lambda1) || !pr__section_finite(Lambda2))
         return PR_ERR_ARG;
-    if (sec->shape == PR_SECTION_RECT) {
-        /* PHYSICS.md section 4: sum_j |Lambda_j| f_j; light along +d_j
-         * (Lambda_j > 0) enters through the face at -h/2 (or -b/2) */
-        pr_real H = PHOTOROD_R(0.5) * sec->h, B = PHOTOROD_R(0.5) * sec->b;
-        if (Lambda1 > PHOTOROD_R(0)) L += Lambda1 * pr__section_beer(y1 + H, depth);
-        else if (Lambda1 < PHOTOROD_R(0)) L -= Lambda1 * pr__section_beer(H - y1, depth);
-        if (Lambda2 > PHOTOROD_R(0)) L += Lambda2 * pr__section_beer(y2 + B, depth);
-        else if (Lambda2 < PHOTOROD_R(0)) L -= Lambda2 * pr__section_beer(B - y2, depth);
-    } else {
-        /* PHYSICS.md section 4: Lambda_perp sin(theta) exp(-(R - r)/d) on the
-         * lit half. With e = (Lambda1, Lambda2)/Lambda_perp the in-plane light
-         * direction, the lit half is y . e < 0 and sin(theta) = -(y . e)/r, so
-         * Lambda_perp sin(theta) = -(y1 Lambda1 + y2 Lambda2)/r: no angle, no
-         * normalisation needed. At r = 0 the angle is undefined; return 0. */
-        pr_real r = PHOTOROD_SQRT(y1 * y1 + y2 * y2);
-        pr_real proj = -(y1 * Lambda1 + y2 * Lambda2);
-        if (proj > PHOTOROD_R(0) && r > PHOTOROD_R(0))
-            L = proj / r * pr__section_beer(sec->R - r, depth);
-    }
-    *out = L;
+    *out = pr__section_intensity_at(sec, depth, y1, y2, Lambda1, Lambda2);
     return PR_OK;
 }
 
@@ -1706,24 +1815,6 @@ static pr__m3 pr__m3_rot(pr_quat q)
 static pr_vec3 pr__v3_mulc(pr_vec3 a, const pr_real *b) { return pr_v3(a.x * b[0], a.y * b[1], a.z * b[2]); }
 static int pr__finite(pr_real x) { return x == x && x - x == PHOTOROD_R(0); }
 static int pr__v3_finite(pr_vec3 v) { return pr__finite(v.x) && pr__finite(v.y) && pr__finite(v.z); }
-
-/* ==== memory hooks ========================================================= */
-#if defined(PHOTOROD_MALLOC) != defined(PHOTOROD_FREE)
-#error "photorod: define both PHOTOROD_MALLOC and PHOTOROD_FREE, or neither"
-#endif
-#ifndef PHOTOROD_MALLOC
-#include <stdlib.h> /* only for the default allocator */
-#define PHOTOROD_MALLOC(size) malloc(size)
-#define PHOTOROD_FREE(ptr) free(ptr)
-#endif
-/* a debugging hook: called with (iteration, max scaled residual, largest
- * residual term, step tolerance) at each Newton iteration; nothing by default */
-#ifndef PHOTOROD_TRACE_NEWTON
-#define PHOTOROD_TRACE_NEWTON(it, rmax, rmag, tol) ((void)0)
-#endif
-#ifndef PHOTOROD_ASSERT
-#define PHOTOROD_ASSERT(c) ((void)0)
-#endif
 
 /* ==== errors ============================================================== */
 PHOTOROD_DEF const char *pr_error_string(int err)
@@ -1975,6 +2066,7 @@ struct pr_sim {
     pr_vec3 gravity;     /* [m/s^2] scene.gravity_x, _y, _z */
     int has_gravity;     /* gravity != 0: the term is assembled */
     pr_section sec;      /* the cross-section, cached at creation */
+    pr_section_props props; /* its properties */
     pr_real jline[3];    /* [kg m] rho (I1, I2, I1 + I2) (0 unless inertia full) */
     pr_real Cn, Ct;      /* [Pa s] resistive-force coefficients */
     pr_real gamma1, gamma2; /* [m/W] photo-curvature coefficients */
@@ -2076,9 +2168,12 @@ static pr_section pr__scene_section(const pr_scene *sc)
 {
     pr_section sec;
     memset(&sec, 0, sizeof sec);
-    sec.shape = sc->section == PR_SECTION_CIRCLE ? PR_SECTION_CIRCLE : PR_SECTION_RECT;
-    if (sc->section == PR_SECTION_CIRCLE) sec.R = sc->D / PHOTOROD_R(2);
-    else { sec.h = sc->thickness; sec.b = sc->section == PR_SECTION_SQUARE ? sc->thickness : sc->width; }
+    switch (sc->section) {
+    case PR_SECTION_CIRCLE: sec = pr_section_circle(sc->D / PHOTOROD_R(2)); break;
+    case PR_SECTION_RECT: sec = pr_section_rect(sc->thickness, sc->width); break;
+    case PR_SECTION_SQUARE: sec = pr_section_rect(sc->thickness, sc->thickness); break;
+    default: sec.shape = -1; break; /* invalid: every pr_section_* call refuses it */
+    }
     return sec;
 }
 static pr_section_quad_opts pr__scene_quad_opts(const pr_scene *sc)
@@ -2108,11 +2203,12 @@ PHOTOROD_DEF size_t pr_sim_size(const pr_scene *sc)
  * condition is a PR_BC_* value, its name in the scene table and a case here. */
 static int pr__ends_of_bc(int bc, pr__end end[2])
 {
-    const pr__end clamped = {1, 1}, free_end = {0, 0};
+    const pr__end clamped = {1, 1}, pinned = {1, 0}, free_end = {0, 0};
     switch (bc) {
     case PR_BC_CLAMPED_CLAMPED: end[0] = clamped; end[1] = clamped; return PR_OK;
     case PR_BC_CLAMPED_FREE: end[0] = clamped; end[1] = free_end; return PR_OK;
     case PR_BC_FREE_FREE: end[0] = free_end; end[1] = free_end; return PR_OK;
+    case PR_BC_CLAMPED_PINNED: end[0] = clamped; end[1] = pinned; return PR_OK;
     default: return PR_ERR_SCENE;
     }
 }
@@ -2125,6 +2221,7 @@ static int pr__derive(pr_sim *s)
     pr_section_props pp;
     pr_real G = sc->E / (PHOTOROD_R(2) * (PHOTOROD_R(1) + sc->nu)), deq, lnr, Bref;
     if (pr_section_properties(&sec, sc->depth, sc->alpha, sc->lambda, &pp) != PR_OK) return PR_ERR_SCENE;
+    s->props = pp;
     s->area = pp.area; s->I1 = pp.I1; s->I2 = pp.I2; s->J = pp.J;
     s->gamma1 = pp.gamma1; s->gamma2 = pp.gamma2;
     s->B[0] = sc->E * s->I1; s->B[1] = sc->E * s->I2; s->B[2] = G * s->J;
@@ -2231,10 +2328,9 @@ PHOTOROD_DEF pr_sim *pr_sim_init(void *mem, size_t bytes, const pr_scene *sc, in
     s->qw = PHOTOROD__AT(pr_real, L.qw);
     s->npts = pr__cis_count(sc);
     if (s->npts > 0) {
-        pr_section sec = pr__scene_section(sc);
         pr_section_quad_opts o = pr__scene_quad_opts(sc);
         int cnt = 0;
-        if (pr_section_quad_points(&sec, sc->depth, &o, s->qy1, s->qy2, s->qw, s->npts, &cnt) != PR_OK ||
+        if (pr_section_quad_points(&s->sec, sc->depth, &o, s->qy1, s->qy2, s->qw, s->npts, &cnt) != PR_OK ||
             cnt != s->npts) { *err = PR_ERR_SCENE; return 0; }
     }
     s->r = PHOTOROD__AT(pr_real, L.r);
@@ -2879,6 +2975,15 @@ PHOTOROD_DEF pr_real pr_light_factor(const pr_scene *sc, pr_real t, pr_real s)
     return g;
 }
 
+PHOTOROD_DEF int pr_sim_section(const pr_sim *s, pr_section *sec, pr_section_props *props, pr_vec3 *stiffness)
+{
+    if (!s) return PR_ERR_ARG;
+    if (sec) *sec = s->sec;
+    if (props) *props = s->props;
+    if (stiffness) *stiffness = pr_v3(s->B[0], s->B[1], s->B[2]);
+    return PR_OK;
+}
+
 PHOTOROD_DEF int pr_photo_gamma(const pr_sim *s, pr_real *gamma1, pr_real *gamma2)
 {
     if (!s) return PR_ERR_ARG;
@@ -2933,6 +3038,62 @@ static pr_vec3 pr__kappa0_from_cis(const pr_sim *s, const pr_real *n)
     return pr_v3(-s->sc.lambda / s->I1 * m1, s->sc.lambda / s->I2 * m2, 0);
 }
 
+/* The light a joint sees over the step (PHYSICS.md section 4.2): per unit
+ * intensity l0 = (e_L . d1, e_L . d2) in its body frame at t, l1 the same
+ * extrapolated to t + dt from the last step, and g the intensity at the
+ * step's midpoint (time profile and spot). Returns 0 for a slot without a
+ * joint (an end that holds no frame: nothing to bend). */
+typedef struct pr__body_light { pr_vec3 l0, l1; pr_real g; } pr__body_light;
+
+static int pr__joint_light(const pr_sim *s, int j, pr_vec3 eL, pr_real tmid, pr_real dt, pr__body_light *bl)
+{
+    pr_quat qa, qb;
+    int ia, ib;
+    pr_real ell;
+    pr_vec3 eb;
+    if (!pr__joint_slot(s, s->q, s->hd->qc, j, &qa, &qb, &ia, &ib, &ell)) return 0;
+    eb = pr_q_rotate_T(pr__joint_frame(qa, qb), eL);
+    bl->g = pr_light_factor(&s->sc, tmid, pr__joint_s(s, j)) * s->sc.intensity;
+    bl->l0 = pr_v3(eb.x, eb.y, 0);
+    bl->l1 = bl->l0;
+    if (s->hd->have_light && s->hd->dt_prev > PHOTOROD_R(0))
+        bl->l1 = pr_v3_add(bl->l0, pr_v3_scale(pr_v3_sub(bl->l0, s->lb_prev[j]), dt / s->hd->dt_prev));
+    return 1;
+}
+
+/* Reduced model, one joint: the exact step of
+ * tau kappa0' = -(kappa0 - kappa_in) + F, F = Gamma c Lambda linear over
+ * the step, c = (e_L.d2, -e_L.d1, 0) (kappa_in = 0; the twist is kept) */
+static pr_vec3 pr__photo_reduced(const pr_sim *s, int j, const pr__body_light *bl, pr_real dt, pr_real E,
+                                 pr_real one_m_E)
+{
+    pr_vec3 F0 = pr_v3(s->gamma1 * bl->g * bl->l0.y, -s->gamma2 * bl->g * bl->l0.x, 0);
+    pr_vec3 F1 = pr_v3(s->gamma1 * bl->g * bl->l1.y, -s->gamma2 * bl->g * bl->l1.x, 0);
+    pr_vec3 k = pr_v3_scale(s->kappa0[j], E);
+    k = pr_v3_add(k, pr_v3_scale(F0, one_m_E));
+    k = pr_v3_add(k, pr_v3_scale(pr_v3_sub(F1, F0), (dt - s->sc.tau * one_m_E) / dt));
+    k.z = s->kappa0[j].z;
+    return k;
+}
+
+/* Full model, one joint: the cis fraction at every quadrature point from its
+ * local intensity at both ends of the step, then kappa0 by quadrature */
+static pr_vec3 pr__photo_full(pr_sim *s, int j, const pr__body_light *bl, pr_real dt)
+{
+    const pr_real *n0 = s->nc + (size_t)j * (size_t)s->npts;
+    pr_real *n1 = s->nct + (size_t)j * (size_t)s->npts, d = s->sc.depth;
+    pr_vec3 k0;
+    int k;
+    for (k = 0; k < s->npts; k++) {
+        pr_real L0 = pr__section_intensity_at(&s->sec, d, s->qy1[k], s->qy2[k], bl->g * bl->l0.x, bl->g * bl->l0.y);
+        pr_real L1 = pr__section_intensity_at(&s->sec, d, s->qy1[k], s->qy2[k], bl->g * bl->l1.x, bl->g * bl->l1.y);
+        n1[k] = pr__cis_relax(s, n0[k], L0, L1, dt);
+    }
+    k0 = pr__kappa0_from_cis(s, n1);
+    k0.z = s->kappa0[j].z;
+    return k0;
+}
+
 /* the explicit half of the splitting: kt (and nct) at t + dt from the
  * committed state at t; lb_now gets the body light l(t) of each joint */
 static void pr__photo_predict(pr_sim *s, pr_real dt)
@@ -2941,47 +3102,17 @@ static void pr__photo_predict(pr_sim *s, pr_real dt)
     pr_vec3 eL = pr_light_direction(sc);
     pr_real tmid = s->hd->t + PHOTOROD_R(0.5) * dt;
     pr_real E = PHOTOROD_EXP(-dt / sc->tau), one_m_E = -PHOTOROD_EXPM1(-dt / sc->tau);
-    int j, k;
+    int j;
     for (j = 0; j <= s->n; j++) {
-        pr_quat qa, qb, qj;
-        int ia, ib;
-        pr_real ell, g;
-        pr_vec3 l0, l1, eb;
-        if (sc->light_model == PR_LIGHT_OFF) { s->kt[j] = s->kappa0[j]; continue; }
-        if (!pr__joint_slot(s, s->q, s->hd->qc, j, &qa, &qb, &ia, &ib, &ell)) {
-            /* a free end: no joint, nothing to bend */
-            s->kt[j] = s->kappa0[j]; s->lb_now[j] = pr_v3(0, 0, 0);
-            continue;
-        }
-        qj = pr__joint_frame(qa, qb);
-        eb = pr_q_rotate_T(qj, eL);
-        g = pr_light_factor(sc, tmid, pr__joint_s(s, j)) * sc->intensity;
-        l0 = pr_v3(eb.x, eb.y, 0);                     /* per unit intensity */
-        l1 = l0;
-        if (s->hd->have_light && s->hd->dt_prev > PHOTOROD_R(0))
-            l1 = pr_v3_add(l0, pr_v3_scale(pr_v3_sub(l0, s->lb_prev[j]), dt / s->hd->dt_prev));
-        s->lb_now[j] = l0;
-        if (sc->light_model == PR_LIGHT_REDUCED) {
-            /* F = Gamma c Lambda with c = (e_L.d2, -e_L.d1, 0) */
-            pr_vec3 F0 = pr_v3(s->gamma1 * g * l0.y, -s->gamma2 * g * l0.x, 0);
-            pr_vec3 F1 = pr_v3(s->gamma1 * g * l1.y, -s->gamma2 * g * l1.x, 0);
-            pr_vec3 k = pr_v3_scale(s->kappa0[j], E);  /* kappa_in = 0 */
-            k = pr_v3_add(k, pr_v3_scale(F0, one_m_E));
-            k = pr_v3_add(k, pr_v3_scale(pr_v3_sub(F1, F0), (dt - sc->tau * one_m_E) / dt));
-            k.z = s->kappa0[j].z;
-            s->kt[j] = k;
-        } else {
-            pr_section sec = pr__scene_section(sc);
-            const pr_real *n0 = s->nc + (size_t)j * (size_t)s->npts;
-            pr_real *n1 = s->nct + (size_t)j * (size_t)s->npts;
-            for (k = 0; k < s->npts; k++) {
-                pr_real L0 = PHOTOROD_R(0), L1 = PHOTOROD_R(0);
-                pr_section_intensity(&sec, sc->depth, s->qy1[k], s->qy2[k], g * l0.x, g * l0.y, &L0);
-                pr_section_intensity(&sec, sc->depth, s->qy1[k], s->qy2[k], g * l1.x, g * l1.y, &L1);
-                n1[k] = pr__cis_relax(s, n0[k], L0, L1, dt);
-            }
-            s->kt[j] = pr__kappa0_from_cis(s, n1);
-            s->kt[j].z = s->kappa0[j].z;
+        pr__body_light bl;
+        s->kt[j] = s->kappa0[j];
+        if (sc->light_model == PR_LIGHT_OFF) continue;
+        if (!pr__joint_light(s, j, eL, tmid, dt, &bl)) { s->lb_now[j] = pr_v3(0, 0, 0); continue; }
+        s->lb_now[j] = bl.l0;
+        switch (sc->light_model) {
+        case PR_LIGHT_REDUCED: s->kt[j] = pr__photo_reduced(s, j, &bl, dt, E, one_m_E); break;
+        case PR_LIGHT_FULL: s->kt[j] = pr__photo_full(s, j, &bl, dt); break;
+        default: break; /* unreachable: pr_scene_check allows no other value */
         }
     }
 }
@@ -3329,6 +3460,23 @@ PHOTOROD_DEF int pr_step(pr_sim *s, pr_real dt)
     return PR_OK;
 }
 
+PHOTOROD_DEF int pr_advance(pr_sim *s, pr_real t)
+{
+    int rc;
+    if (!s) return PR_ERR_ARG;
+    if (!pr__finite(t)) return pr__fail(s, PR_ERR_DT, "pr_advance: t");
+    while (t - s->hd->t > PHOTOROD_R(1e-6) * s->sc.dt) {
+        pr_real left = t - s->hd->t;
+        /* whole steps of dt while they fit (to 1e-6 dt: a target k dt away
+         * takes k steps of exactly dt), then the rest */
+        rc = pr_step(s, left > s->sc.dt * (PHOTOROD_R(1) - PHOTOROD_R(1e-6)) ? s->sc.dt : left);
+        if (rc != PR_OK) return rc;
+    }
+    return PR_OK;
+}
+
+PHOTOROD_DEF int pr_run(pr_sim *s) { return s ? pr_advance(s, s->sc.t_end) : PR_ERR_ARG; }
+
 /* static equilibrium of the context cx (its ends, kappa0, loads) from the
  * committed shape */
 static int pr__static_solve(pr_sim *s, pr__ctx *cx, int *iters)
@@ -3440,8 +3588,10 @@ PHOTOROD_DEF int pr_prestress(pr_sim *s)
         s->err = PR_OK;
         return PR_OK;
     }
-    if (s->sc.bc != PR_BC_CLAMPED_CLAMPED)
-        return pr__fail(s, PR_ERR_BC, "pr_prestress: Lb < 1 or phi != 0 needs bc clamped-clamped");
+    if (!s->end[0].pos_fixed || !s->end[1].pos_fixed)
+        return pr__fail(s, PR_ERR_BC, "pr_prestress: needs both end positions held (Lb < 1 or phi != 0)");
+    if (s->sc.phi != PHOTOROD_R(0) && (!s->end[0].rot_fixed || !s->end[1].rot_fixed))
+        return pr__fail(s, PR_ERR_BC, "pr_prestress: phi != 0 needs both end frames held");
     pr__set_straight(s);
     s->st.newton_iters = 0;
     pr__buckled_guess(s, PHOTOROD_R(1) / PHOTOROD_R(16));
@@ -3650,27 +3800,6 @@ PHOTOROD_DEF int pr_last_error(const pr_sim *s, const char **detail)
     return s->err;
 }
 
-/* ==== motion analysis (PHYSICS.md section 7) ============================== */
-PHOTOROD_DEF const char *pr_motion_name(int motion)
-{
-    switch (motion) {
-    case PR_MOTION_STATIONARY: return "photo-stationary";
-    case PR_MOTION_FLAPPING: return "flapping";
-    case PR_MOTION_WHIRLING: return "whirling";
-    case PR_MOTION_COUPLED: return "coupled-flapping-whirling";
-    case PR_MOTION_IRREGULAR: return "irregular";
-    default: return "unknown";
-    }
-}
-
-PHOTOROD_DEF int pr_radial_distance(const pr_sim *s, pr_real *r)
-{
-    int i;
-    if (!s || !r) return PR_ERR_ARG;
-    for (i = 0; i <= s->n; i++) r[i] = PHOTOROD_SQRT(s->x[i].y * s->x[i].y + s->x[i].z * s->x[i].z);
-    return PR_OK;
-}
-
 /* ==== propulsion (PHYSICS.md section 6) =================================== */
 PHOTOROD_DEF int pr_propulsive_force(const pr_sim *s, pr_vec3 *F)
 {
@@ -3710,6 +3839,27 @@ PHOTOROD_DEF int pr_bead(const pr_sim *s, pr_vec3 *position, pr_vec3 *velocity)
     return PR_OK;
 }
 
+/* ==== the motion tracker (PHYSICS.md section 7) =========================== */
+PHOTOROD_DEF const char *pr_motion_name(int motion)
+{
+    switch (motion) {
+    case PR_MOTION_STATIONARY: return "photo-stationary";
+    case PR_MOTION_FLAPPING: return "flapping";
+    case PR_MOTION_WHIRLING: return "whirling";
+    case PR_MOTION_COUPLED: return "coupled-flapping-whirling";
+    case PR_MOTION_IRREGULAR: return "irregular";
+    default: return "unknown";
+    }
+}
+
+PHOTOROD_DEF int pr_radial_distance(const pr_sim *s, pr_real *r)
+{
+    int i;
+    if (!s || !r) return PR_ERR_ARG;
+    for (i = 0; i <= s->n; i++) r[i] = PHOTOROD_SQRT(s->x[i].y * s->x[i].y + s->x[i].z * s->x[i].z);
+    return PR_OK;
+}
+
 PHOTOROD_DEF int pr_motion_init(pr_motion *m, const pr_sim *s, int node, pr_real t_transient)
 {
     if (!m || !s || node > s->n || !pr__finite(t_transient)) return PR_ERR_ARG;
@@ -3729,20 +3879,80 @@ static void pr__motion_event(pr_motion_events *e, pr_real t, pr_vec3 integral)
     e->count++;
 }
 
-PHOTOROD_DEF int pr_motion_update(pr_motion *m, const pr_sim *s, const pr_vec3 *quantity)
+/* the largest node speed, and the bulge: the node farthest from X (its
+ * radius and its X) */
+static void pr__motion_scan(const pr_sim *s, pr_real *speed, pr_real *rb, pr_real *xb)
 {
-    pr_vec3 p;
-    pr_real t, r, a_prev, da, speed = PHOTOROD_R(0), ymean, rb = PHOTOROD_R(-1), xb = PHOTOROD_R(0);
     int i;
-    if (!m || !s || m->node > s->n) return PR_ERR_ARG;
-    p = s->x[m->node];
-    t = s->hd->t;
+    *speed = PHOTOROD_R(0); *rb = PHOTOROD_R(-1); *xb = PHOTOROD_R(0);
     for (i = 0; i <= s->n; i++) {
         pr_real v = pr_v3_norm(s->v[i]);
         pr_real ri = PHOTOROD_SQRT(s->x[i].y * s->x[i].y + s->x[i].z * s->x[i].z);
-        if (v > speed) speed = v;
-        if (ri > rb) { rb = ri; xb = s->x[i].x; } /* the bulge: the node farthest from X */
+        if (v > *speed) *speed = v;
+        if (ri > *rb) { *rb = ri; *xb = s->x[i].x; }
     }
+}
+
+/* The turn between the two radial vectors, in (-pi, pi]; when they are
+ * antiparallel to rounding (a planar motion crossing the axis in one step)
+ * the sign of +-pi is noise: take the one back toward the last full turn,
+ * so that flapping through the axis adds no turns. */
+static pr_real pr__motion_turn(const pr_motion *m, pr_vec3 p)
+{
+    pr_real cr = m->p_prev.y * p.z - m->p_prev.z * p.y, dt_ = m->p_prev.y * p.y + m->p_prev.z * p.z;
+    pr_real da = PHOTOROD_ATAN2(cr, dt_);
+    if (dt_ < PHOTOROD_R(0) && PHOTOROD_FABS(cr) <= PHOTOROD_R(1e-3) * PHOTOROD_FABS(dt_))
+        da = (m->angle > m->angle_last_turn ? PHOTOROD_R(-1) : PHOTOROD_R(1)) * PHOTOROD_FABS(da);
+    return da;
+}
+
+/* restart the extremes at this sample (before and at the end of the transient) */
+static void pr__motion_reset_extremes(pr_motion *m, pr_real r, pr_real rb, pr_real xb)
+{
+    m->turns_at_transient = m->angle;
+    m->angle_last_turn = m->angle;
+    m->r_min = m->r_max = r;
+    m->rb_min = m->rb_max = rb;
+    m->xb_min = m->xb_max = xb;
+}
+
+static void pr__motion_extremes(pr_motion *m, pr_real r, pr_real rb, pr_real xb)
+{
+    if (r < m->r_min) m->r_min = r;
+    if (r > m->r_max) m->r_max = r;
+    if (rb < m->rb_min) m->rb_min = rb;
+    if (rb > m->rb_max) m->rb_max = rb;
+    if (xb < m->xb_min) m->xb_min = xb;
+    if (xb > m->xb_max) m->xb_max = xb;
+}
+
+/* the events of the sample (t, p) after (m->t, previous p): a full turn in
+ * either sense since the last one, and y crossing its mean upward, each at
+ * its interpolated time */
+static void pr__motion_record(pr_motion *m, pr_real t, pr_vec3 p, pr_real a_prev, pr_real ymean)
+{
+    pr_real turn = PHOTOROD_R(2) * PHOTOROD_PI;
+    if (PHOTOROD_FABS(m->angle - m->angle_last_turn) >= turn) {
+        pr_real sgn = m->angle > m->angle_last_turn ? PHOTOROD_R(1) : PHOTOROD_R(-1);
+        pr_real target = m->angle_last_turn + sgn * turn;
+        pr_real f = (target - a_prev) / (m->angle - a_prev);
+        pr__motion_event(&m->turns, m->t + f * (t - m->t), m->integral);
+        m->angle_last_turn = target;
+    }
+    if (m->y_prev < ymean && p.y >= ymean) {
+        pr_real f = (ymean - m->y_prev) / (p.y - m->y_prev);
+        pr__motion_event(&m->flaps, m->t + f * (t - m->t), m->integral);
+    }
+}
+
+PHOTOROD_DEF int pr_motion_update(pr_motion *m, const pr_sim *s, const pr_vec3 *quantity)
+{
+    pr_vec3 p;
+    pr_real t, r, a_prev, speed, ymean, rb, xb;
+    if (!m || !s || m->node > s->n) return PR_ERR_ARG;
+    p = s->x[m->node];
+    t = s->hd->t;
+    pr__motion_scan(s, &speed, &rb, &xb);
     m->speed_last = speed;
     r = PHOTOROD_SQRT(p.y * p.y + p.z * p.z);
     if (!m->started) {
@@ -3754,18 +3964,8 @@ PHOTOROD_DEF int pr_motion_update(pr_motion *m, const pr_sim *s, const pr_vec3 *
         m->xb_min = m->xb_max = xb;
         return PR_OK;
     }
-    /* the turn between the two radial vectors, in (-pi, pi]; when they are
-     * antiparallel to rounding (a planar motion crossing the axis in one
-     * step) the sign of +-pi is noise: take the one back toward the last
-     * full turn, so that flapping through the axis adds no turns */
-    {
-        pr_real cr = m->p_prev.y * p.z - m->p_prev.z * p.y, dt_ = m->p_prev.y * p.y + m->p_prev.z * p.z;
-        da = PHOTOROD_ATAN2(cr, dt_);
-        if (dt_ < PHOTOROD_R(0) && PHOTOROD_FABS(cr) <= PHOTOROD_R(1e-3) * PHOTOROD_FABS(dt_))
-            da = (m->angle > m->angle_last_turn ? PHOTOROD_R(-1) : PHOTOROD_R(1)) * PHOTOROD_FABS(da);
-    }
     a_prev = m->angle;
-    m->angle += da;
+    m->angle += pr__motion_turn(m, p);
     /* trapezoidal integral of the quantity */
     if (quantity) {
         m->integral = pr_v3_add(m->integral, pr_v3_scale(pr_v3_add(*quantity, m->q_prev), PHOTOROD_R(0.5) * (t - m->t)));
@@ -3776,41 +3976,10 @@ PHOTOROD_DEF int pr_motion_update(pr_motion *m, const pr_sim *s, const pr_vec3 *
     m->y_mean_t += t - m->t;
     ymean = m->y_mean_t > PHOTOROD_R(0) ? m->y_mean_sum / m->y_mean_t : PHOTOROD_R(0);
     if (t >= m->t_transient) {
-        pr_real turn = PHOTOROD_R(2) * PHOTOROD_PI;
-        if (!m->measuring) { /* the first update past the transient */
-            m->measuring = 1;
-            m->turns_at_transient = m->angle;
-            m->angle_last_turn = m->angle;
-            m->r_min = m->r_max = r;
-            m->rb_min = m->rb_max = rb;
-            m->xb_min = m->xb_max = xb;
-        }
-        if (r < m->r_min) m->r_min = r;
-        if (r > m->r_max) m->r_max = r;
-        if (rb < m->rb_min) m->rb_min = rb;
-        if (rb > m->rb_max) m->rb_max = rb;
-        if (xb < m->xb_min) m->xb_min = xb;
-        if (xb > m->xb_max) m->xb_max = xb;
-        /* a full turn in either sense since the last one */
-        if (PHOTOROD_FABS(m->angle - m->angle_last_turn) >= turn) {
-            pr_real sgn = m->angle > m->angle_last_turn ? PHOTOROD_R(1) : PHOTOROD_R(-1);
-            pr_real target = m->angle_last_turn + sgn * turn;
-            pr_real f = (target - a_prev) / (m->angle - a_prev);
-            pr__motion_event(&m->turns, m->t + f * (t - m->t), m->integral);
-            m->angle_last_turn = target;
-        }
-        /* y crossing its mean upward */
-        if (m->y_prev < ymean && p.y >= ymean) {
-            pr_real f = (ymean - m->y_prev) / (p.y - m->y_prev);
-            pr__motion_event(&m->flaps, m->t + f * (t - m->t), m->integral);
-        }
-    } else {
-        m->turns_at_transient = m->angle;
-        m->angle_last_turn = m->angle;
-        m->r_min = m->r_max = r;
-        m->rb_min = m->rb_max = rb;
-        m->xb_min = m->xb_max = xb;
-    }
+        if (!m->measuring) { m->measuring = 1; pr__motion_reset_extremes(m, r, rb, xb); }
+        pr__motion_extremes(m, r, rb, xb);
+        pr__motion_record(m, t, p, a_prev, ymean);
+    } else pr__motion_reset_extremes(m, r, rb, xb);
     m->y_prev = p.y;
     m->p_prev = p;
     m->t = t;
@@ -4106,82 +4275,106 @@ static void pr__front_eliminate(pr_real F[PHOTOROD__FRONT][PHOTOROD__FRONT], con
     }
 }
 
+/* The front of the frontal LDL^T: slots holding the live unknowns (g = the
+ * unknown in a slot, -1 for the border), the active slots act[0..na). */
+typedef struct pr__front {
+    pr_real F[PHOTOROD__FRONT][PHOTOROD__FRONT];
+    int g[PHOTOROD__FRONT], used[PHOTOROD__FRONT], act[PHOTOROD__FRONT], na;
+} pr__front;
+
+/* load unknowns lo..hi-1 of K(shift) (bordered by M u) into free slots;
+ * returns 1 if an entry is not finite (no count can be trusted then) */
+static int pr__front_load(const pr_sim *s, pr__front *fr, int lo, int hi, pr_real shift, const pr_real *u)
+{
+    pr_real mth = s->h / s->sc.L;
+    int k, a, bad = 0;
+    for (k = lo; k < hi; k++) {
+        int t = 0;
+        while (fr->used[t]) t++;
+        fr->used[t] = 1; fr->g[t] = k;
+        for (a = 0; a < fr->na; a++) {
+            int m = fr->act[a];
+            pr_real v;
+            if (fr->g[m] < 0) v = (u && pr__var_kind(k) == 1) ? mth * u[k] : PHOTOROD_R(0);
+            else v = k - fr->g[m] < PHOTOROD__EKW ? pr__ek(s, k, fr->g[m]) : PHOTOROD_R(0);
+            fr->F[t][m] = fr->F[m][t] = v;
+            bad |= !pr__finite(v);
+        }
+        fr->F[t][t] = pr__ek_shift(s, k, k, shift);
+        bad |= !pr__finite(fr->F[t][t]);
+        fr->act[fr->na++] = t;
+    }
+    return bad;
+}
+
+/* One Bunch-Parlett pivot among the candidate slots cl[0..*nc): a 1x1 pivot
+ * if the largest diagonal is at least alpha times the largest off-diagonal,
+ * else the 2x2 block of that off-diagonal; its negative eigenvalues join
+ * *count. Only an exact zero (or a NaN) stops the count (returns 1): the
+ * scaled system has legitimately tiny pivots (a multiplier behind a stiff
+ * block), and Sylvester's count survives rounding unless the matrix is
+ * itself within rounding of a singular one. */
+static int pr__front_pivot(pr__front *fr, int *cl, int *nc, int *count)
+{
+    static const pr_real alpha = PHOTOROD_R(0.6403882032022076); /* Bunch-Parlett: (1 + sqrt 17) / 8 */
+    pr_real dmax = -PHOTOROD_R(1), omax = PHOTOROD_R(0);
+    int pd = 0, po = 0, qo = 1, p, q, i, j, a;
+    for (i = 0; i < *nc; i++) {
+        if (PHOTOROD_FABS(fr->F[cl[i]][cl[i]]) > dmax) { dmax = PHOTOROD_FABS(fr->F[cl[i]][cl[i]]); pd = i; }
+        for (j = i + 1; j < *nc; j++)
+            if (PHOTOROD_FABS(fr->F[cl[i]][cl[j]]) > omax) { omax = PHOTOROD_FABS(fr->F[cl[i]][cl[j]]); po = i; qo = j; }
+    }
+    if (dmax >= alpha * omax) {
+        if (!(dmax > PHOTOROD_R(0))) return 1;
+        p = cl[pd]; q = -1;
+        if (fr->F[p][p] < PHOTOROD_R(0)) (*count)++;
+        cl[pd] = cl[--*nc];
+    } else {
+        pr_real det;
+        if (!(omax > PHOTOROD_R(0))) return 1;
+        p = cl[po]; q = cl[qo];
+        det = fr->F[p][p] * fr->F[q][q] - fr->F[p][q] * fr->F[p][q];
+        if (det < PHOTOROD_R(0)) (*count)++;
+        else if (fr->F[p][p] + fr->F[q][q] < PHOTOROD_R(0)) *count += 2;
+        /* remove qo first (the larger index), then po */
+        cl[qo] = cl[--*nc];
+        cl[po] = cl[--*nc];
+    }
+    /* the live slots without the pivots */
+    for (a = 0, i = 0; a < fr->na; a++)
+        if (fr->act[a] != p && fr->act[a] != q) fr->act[i++] = fr->act[a];
+    fr->na = i;
+    fr->used[p] = 0;
+    if (q >= 0) fr->used[q] = 0;
+    pr__front_eliminate(fr->F, fr->act, fr->na, p, q);
+    return 0;
+}
+
 /* Negative eigenvalues of K(shift), bordered by b = M u if u: *neg. Returns
  * 0, or 1 if a pivot was at rounding level (the count is not to be trusted:
  * try a slightly different shift). The front holds the unknowns of the block
  * being eliminated and of the next one (and the border) in reusable slots. */
 static int pr__eig_inertia(const pr_sim *s, pr_real shift, const pr_real *u, int *neg)
 {
-    static const pr_real alpha = PHOTOROD_R(0.6403882032022076); /* Bunch-Parlett: (1 + sqrt 17) / 8 */
-    pr_real F[PHOTOROD__FRONT][PHOTOROD__FRONT], mth = s->h / s->sc.L;
-    int g[PHOTOROD__FRONT], used[PHOTOROD__FRONT], act[PHOTOROD__FRONT], cl[PHOTOROD__FRONT];
-    int na = 0, blk, nb = s->n, i, j, count = 0;
-    for (i = 0; i < PHOTOROD__FRONT; i++) used[i] = 0;
-    if (u) { g[0] = -1; F[0][0] = PHOTOROD_R(0); used[0] = 1; act[na++] = 0; }
+    pr__front fr;
+    int cl[PHOTOROD__FRONT];
+    int blk, nb = s->n, i, count = 0;
+    fr.na = 0;
+    for (i = 0; i < PHOTOROD__FRONT; i++) fr.used[i] = 0;
+    if (u) { fr.g[0] = -1; fr.F[0][0] = PHOTOROD_R(0); fr.used[0] = 1; fr.act[fr.na++] = 0; }
     for (blk = 0; blk <= nb; blk++) {
-        /* load the unknowns of block blk (none after the last) */
-        int lo = blk == 0 ? 0 : 9 * blk + 3, hi = blk == 0 ? 12 : 9 * blk + 12, k, a, nc = 0;
-        pr_real fmax = PHOTOROD_R(0), thresh;
+        /* load the unknowns of block blk (none after the last): [x0 th0 la0
+         * x1], then [th_i la_i x_{i+1}] */
+        int lo = blk == 0 ? 0 : PR_SEGMENT_UNKNOWNS * blk + 3, hi = blk == 0 ? 12 : PR_SEGMENT_UNKNOWNS * blk + 12;
+        int a, nc = 0;
         if (blk == nb) lo = hi = 0;
-        for (k = lo; k < hi; k++) {
-            int t = 0;
-            while (used[t]) t++;
-            used[t] = 1; g[t] = k;
-            for (a = 0; a < na; a++) {
-                int m = act[a];
-                pr_real v;
-                if (g[m] < 0) v = (u && pr__var_kind(k) == 1) ? mth * u[k] : PHOTOROD_R(0);
-                else v = k - g[m] < PHOTOROD__EKW ? pr__ek(s, k, g[m]) : PHOTOROD_R(0);
-                F[t][m] = F[m][t] = v;
-            }
-            F[t][t] = pr__ek_shift(s, k, k, shift);
-            act[na++] = t;
-        }
+        if (pr__front_load(s, &fr, lo, hi, shift, u)) return 1;
         if (blk == 0) continue; /* block 0 goes once block 1 is in */
         /* eliminate the unknowns below lo (after the last block: all, and the border) */
-        for (a = 0; a < na; a++) {
-            int m = act[a];
-            if (blk == nb || (g[m] >= 0 && g[m] < lo)) cl[nc++] = m;
-            for (i = 0; i <= a; i++)
-                if (PHOTOROD_FABS(F[m][act[i]]) > fmax) fmax = PHOTOROD_FABS(F[m][act[i]]);
-        }
-        /* only an exact zero (or a NaN) stops the count: the scaled system
-         * has legitimately tiny pivots (a multiplier behind a stiff block),
-         * and Sylvester's count survives rounding unless the matrix is
-         * itself within rounding of a singular one */
-        thresh = PHOTOROD_R(0) * fmax;
-        while (nc > 0) {
-            pr_real dmax = -PHOTOROD_R(1), omax = PHOTOROD_R(0);
-            int pd = 0, po = 0, qo = 1, p, q;
-            for (i = 0; i < nc; i++) {
-                if (PHOTOROD_FABS(F[cl[i]][cl[i]]) > dmax) { dmax = PHOTOROD_FABS(F[cl[i]][cl[i]]); pd = i; }
-                for (j = i + 1; j < nc; j++)
-                    if (PHOTOROD_FABS(F[cl[i]][cl[j]]) > omax) { omax = PHOTOROD_FABS(F[cl[i]][cl[j]]); po = i; qo = j; }
-            }
-            if (dmax >= alpha * omax) {
-                if (!(dmax > thresh)) return 1;
-                p = cl[pd]; q = -1;
-                if (F[p][p] < PHOTOROD_R(0)) count++;
-                cl[pd] = cl[--nc];
-            } else {
-                pr_real det;
-                if (!(omax > thresh)) return 1;
-                p = cl[po]; q = cl[qo];
-                det = F[p][p] * F[q][q] - F[p][q] * F[p][q];
-                if (det < PHOTOROD_R(0)) count++;
-                else if (F[p][p] + F[q][q] < PHOTOROD_R(0)) count += 2;
-                /* remove qo first (the larger index), then po */
-                cl[qo] = cl[--nc];
-                cl[po] = cl[--nc];
-            }
-            /* the live slots without the pivots */
-            for (a = 0, i = 0; a < na; a++)
-                if (act[a] != p && act[a] != q) act[i++] = act[a];
-            na = i;
-            used[p] = 0;
-            if (q >= 0) used[q] = 0;
-            pr__front_eliminate(F, act, na, p, q);
-        }
+        for (a = 0; a < fr.na; a++)
+            if (blk == nb || (fr.g[fr.act[a]] >= 0 && fr.g[fr.act[a]] < lo)) cl[nc++] = fr.act[a];
+        while (nc > 0)
+            if (pr__front_pivot(&fr, cl, &nc, &count)) return 1;
     }
     *neg = count;
     return 0;

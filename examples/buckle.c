@@ -53,20 +53,15 @@ int main(int argc, char **argv)
 
     int n = sc.n;        /* [-] segments; nodes 0..n at s = i L / n */
     double L = sc.L;     /* [m] fiber length */
-    double E = sc.E;     /* [Pa] Young's modulus */
-    double I;            /* [m^4] the smaller second moment of area of the section */
-    if (sc.section == PR_SECTION_CIRCLE) {
-        I = EX_PI * pow(sc.D, 4) / 64;
-    } else { /* rectangle: width b, thickness h; it buckles about its weaker axis */
-        double h = sc.thickness, b = sc.section == PR_SECTION_SQUARE ? h : sc.width, Ib = b * h * h * h / 12, Ih = h * b * b * b / 12;
-        I = Ib < Ih ? Ib : Ih;
-    }
-    double euler_load = 4 * EX_PI * EX_PI * E * I / (L * L); /* [N] clamped-clamped Euler load */
 
     /* ---- the run: one quasi-static continuation from straight ---- */
     int err;
     pr_sim *sim = pr_sim_create(&sc, &err);
     ex_check(sim, err, "pr_sim_create");
+    pr_vec3 B = {0, 0, 0}; /* [N m^2] bending stiffnesses E I1, E I2 and twist G J of the section */
+    ex_check(sim, pr_sim_section(sim, NULL, NULL, &B), "pr_sim_section");
+    double EI = B.x < B.y ? B.x : B.y; /* it buckles about its weaker axis */
+    double euler_load = 4 * EX_PI * EX_PI * EI / (L * L); /* [N] clamped-clamped Euler load */
     ex_check(sim, pr_prestress(sim), "pr_prestress");
 
     /* ---- results ---- */

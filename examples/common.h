@@ -96,20 +96,25 @@ typedef struct ex_opt {
     double lo, hi;     /* allowed range (inclusive) when lo < hi */
 } ex_opt;
 
-/* Print the usage text (about, the example's options, the scene keys) on stdout. */
+/* Print the usage text (about, the example's options, the scene table) on stdout. */
 EX_FN void ex_usage(const char *about, const ex_opt *opts)
 {
-    const char *const *k = pr_scene_keys();
-    int col = 0;
+    const pr_scene_field *f;
+    int i;
     printf("usage: %s [--KEY VALUE]...\n%s\n\noptions of this example:\n", ex__prog, about ? about : "");
     for (; opts && opts->name; opts++) printf("  --%-12s %s\n", opts->name, opts->help ? opts->help : "");
-    printf("  --%-12s %s\n\nscene parameters (SI units, angles in degrees; see pr_scene in photorod.h\n"
-           "for each one's meaning and default):\n ", "help", "print this text");
-    for (; *k; k++) {
-        if (col > 60) { printf("\n "); col = 0; }
-        col += printf(" --%s", *k);
+    printf("  --%-12s %s\n\nscene parameters (the library's scene table; SI units, angles in degrees):\n",
+           "help", "print this text");
+    for (i = 0; (f = pr_scene_field_info(i)) != NULL; i++) {
+        if (f->names) {
+            const char *p = f->names;
+            int k;
+            for (k = 0; k < (int)f->def && strchr(p, '|'); k++) p = strchr(p, '|') + 1; /* the default's name */
+            printf("  --%-15s %s (%s; %.*s)\n", f->name, f->meaning, f->names,
+                   (int)(strchr(p, '|') ? (size_t)(strchr(p, '|') - p) : strlen(p)), p);
+        }
+        else printf("  --%-15s [%s] %s (%g)\n", f->name, f->unit, f->meaning, f->def);
     }
-    printf("\n");
 }
 
 /* Parse one example option's value text into its destination; 0 if malformed or out of range. */

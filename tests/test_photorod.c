@@ -1576,6 +1576,38 @@ static void test_rod_jacobian_of_each_term(void)
     }
 }
 
+/* A new end condition (pinned: position held, frame free) is a PR_BC_*
+ * value, a name and one case of pr__ends_of_bc. Clamped at s = 0, pinned at
+ * s = L, the Euler load is (beta L)^2 E I / L^2 with tan(beta L) = beta L,
+ * beta L = 4.4934094579 (20.19 E I / L^2, PHYSICS.md section 10); the pinned
+ * end carries no moment, the clamp does; twisting a pinned end is refused. */
+static void test_rod_euler_load_clamped_pinned(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    pr_vec3 F0, M0, FL, ML;
+    double bl = 4.493409457909064, PE, P;
+    CHECK(pr_scene_set(&sc, "bc", "clamped-pinned") == PR_OK && sc.bc == PR_BC_CLAMPED_PINNED);
+    sc.n = 64; sc.Lb = PHOTOROD_R(0.9999); sc.phi = 0;
+    s = tr_make(&sc);
+    if (!s) return;
+    CHECK(pr_prestress(s) == PR_OK);
+    pr_end_reactions(s, &F0, &M0, &FL, &ML);
+    PE = bl * bl * (double)sc.E * M_PI * pow((double)sc.D / 2, 4) / 4 / pow((double)sc.L, 2);
+    P = -(double)FL.x;
+    printf("  clamped-pinned Euler load: P = %.6e N, 20.19 EI/L^2 = %.6e N, P/P_E - 1 = %.2e\n", P, PE, P / PE - 1);
+    CHECK_REL(P, PE, 5e-3);
+    CHECK(pr_v3_norm(ML) == 0 && pr_v3_norm(M0) > 0);
+    CHECK(s->x[s->n / 2].y > 0);
+    CHECK_NEAR(tr_max_constraint(s), 0, TOL(1e-10, 1e-4));
+    pr_sim_destroy(s);
+    sc.phi = PHOTOROD_R(0.5);
+    s = tr_make(&sc);
+    if (!s) return;
+    CHECK(pr_prestress(s) == PR_ERR_BC);
+    pr_sim_destroy(s);
+}
+
 /* PHYSICS.md sections 10, 15: a horizontal cantilever (clamped at s = 0 on
  * +X, free at s = L) sags under its weight q = rho A g per length. For a
  * small load the tip deflects by q L^4 / (8 E I) along g (the next order is
@@ -2563,6 +2595,39 @@ static void test_photo_splitting_order(void)
 
 
 /* ---- the public API: scene keys, memory, errors ---------------------------- */
+
+/* pr_advance steps of scene.dt exactly as a loop of pr_step would (the same
+ * bytes), shortens the last step to land on the target, drops a sliver
+ * below 1e-6 dt, refuses a non-finite target, and pr_run stops at t_end. */
+static void test_api_advance_and_run(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *a, *b;
+    pr_real *xa, *xb;
+    int k, same = 1;
+    sc.n = 8; sc.t_end = PHOTOROD_R(0.0125);
+    a = tr_make(&sc); b = tr_make(&sc);
+    if (!a || !b) return;
+    CHECK(pr_prestress(a) == PR_OK && pr_prestress(b) == PR_OK);
+    for (k = 0; k < 10; k++) CHECK(pr_step(a, sc.dt) == PR_OK);
+    CHECK(pr_advance(b, pr_time(a)) == PR_OK);
+    xa = (pr_real *)malloc(sizeof(pr_real) * 27); xb = (pr_real *)malloc(sizeof(pr_real) * 27);
+    pr_nodes(a, xa); pr_nodes(b, xb);
+    for (k = 0; k < 27; k++) same &= xa[k] == xb[k];
+    CHECK(same);
+    CHECK(pr_time(b) == pr_time(a));
+    /* to 12.5 steps: two more whole steps and a half one */
+    CHECK(pr_run(b) == PR_OK);
+    CHECK_NEAR(pr_time(b), sc.t_end, TOL(1e-15, 1e-9));
+    /* a target already passed, or a sliver away: nothing happens */
+    CHECK(pr_advance(b, pr_time(b) - sc.dt) == PR_OK);
+    CHECK(pr_advance(b, pr_time(b) + PHOTOROD_R(1e-7) * sc.dt) == PR_OK);
+    CHECK_NEAR(pr_time(b), sc.t_end, TOL(1e-15, 1e-9));
+    CHECK(pr_advance(b, (pr_real)NAN) == PR_ERR_DT);
+    CHECK(pr_advance(0, 1) == PR_ERR_ARG && pr_run(0) == PR_ERR_ARG);
+    free(xa); free(xb);
+    pr_sim_destroy(a); pr_sim_destroy(b);
+}
 
 /* pr_scene_set: every listed key parses; angles are degrees; bad keys and
  * values give the named error and leave the scene as it was. */
@@ -3674,7 +3739,7 @@ static const tu_test tu_tests[] = {
     T(test_section_geometry_circle), T(test_section_geometry_rect), T(test_section_gamma_circle),
     T(test_section_gamma_rect), T(test_section_quad_polynomials), T(test_section_quad_moments),
     T(test_section_intensity_signs), T(test_section_args),
-    T(test_rod_jacobian_matches_finite_differences), T(test_rod_jacobian_of_each_term), T(test_rod_gravity_cantilever_sags),
+    T(test_rod_jacobian_matches_finite_differences), T(test_rod_jacobian_of_each_term), T(test_rod_gravity_cantilever_sags), T(test_rod_euler_load_clamped_pinned),
     T(test_rod_euler_load_clamped_clamped),
     T(test_rod_straight_twist_torque), T(test_rod_cantilever_frequencies),
     T(test_rod_energy_conserved_trapezoid), T(test_rod_energy_never_rises_with_dissipation),
@@ -3690,7 +3755,7 @@ static const tu_test tu_tests[] = {
     T(test_prop_thrust_grows_with_intensity_and_frequency),
     T(test_extremes_finite_or_clean_error), T(test_extremes_fuzz_scene_and_dt), T(test_extremes_bad_struct_fields),
     T(test_model_switches_agree_in_their_regime), T(test_model_drag_off_and_light_off_in_their_regime),
-    T(test_api_scene_set), T(test_api_sim_init_in_caller_memory), T(test_rod_moving_clamp_translates_rigidly),
+    T(test_api_scene_set), T(test_api_advance_and_run), T(test_api_sim_init_in_caller_memory), T(test_rod_moving_clamp_translates_rigidly),
     T(test_eig_matches_dense), T(test_eig_euler_crossing), T(test_eig_buckled_equilibrium_positive),
     T(test_eig_flapping_negative_at_each_snap), T(test_eig_whirling_positive_without_the_turn),
     T(test_eig_hessian_is_geodesic_second_derivative), T(test_eig_leaves_state_and_errors),
