@@ -727,8 +727,8 @@ PHOTOROD_DEF int pr_bead(const pr_sim *sim, pr_vec3 *position, pr_vec3 *velocity
  * U the elastic energy with the current kappa0 and lambda_i the sim's
  * current internal forces (pr_internal_forces: the reactions at an
  * equilibrium; during a motion they also carry the inertia and the drag), in
- * the chart (dx, dtheta) -> (x + dx, q_i exp(dtheta_i)), dtheta_i a BODY
- * rotation vector: v^T H v = d^2/dt^2 W(x + t dx, q exp(t dtheta)) at t = 0,
+ * the chart (dx, dtheta) -> (x + dx, q_i exp(dtheta_i / 2)), dtheta_i a BODY
+ * rotation vector: v^T H v = d^2/dt^2 W(x + t dx, q exp(t dtheta / 2)) at t = 0,
  * the second derivative along geodesics. It is the symmetric part of the
  * static Newton matrix; away from an equilibrium that matrix is not
  * symmetric (its antisymmetric part is 1/2 [g]x of the torque residual g),
@@ -2063,8 +2063,7 @@ struct pr_sim {
     pr_real B[3];        /* [N m^2] E I1, E I2, G J */
     pr_real mline;       /* [kg/m] rho A (0 with inertia none) */
     pr_real wline;       /* [kg/m] rho A, the mass that gravity pulls (whatever the inertia) */
-    pr_vec3 gravity;     /* [m/s^2] scene.gravity_x, _y, _z */
-    int has_gravity;     /* gravity != 0: the term is assembled */
+    int has_body_forces; /* the scene has body forces (pr__node_body_force is not 0) */
     pr_section sec;      /* the cross-section, cached at creation */
     pr_section_props props; /* its properties */
     pr_real jline[3];    /* [kg m] rho (I1, I2, I1 + I2) (0 unless inertia full) */
@@ -2251,8 +2250,7 @@ static int pr__derive(pr_sim *s)
     s->sreg = PHOTOROD__SREG;
     s->rtol = PHOTOROD_R(8) * PHOTOROD_EPS;
     s->wline = sc->rho * s->area;
-    s->gravity = pr_v3(sc->gravity_x, sc->gravity_y, sc->gravity_z);
-    s->has_gravity = sc->gravity_x != PHOTOROD_R(0) || sc->gravity_y != PHOTOROD_R(0) || sc->gravity_z != PHOTOROD_R(0);
+    s->has_body_forces = sc->gravity_x != PHOTOROD_R(0) || sc->gravity_y != PHOTOROD_R(0) || sc->gravity_z != PHOTOROD_R(0);
     s->sec = sec;
     return pr__ends_of_bc(sc->bc, s->end);
 }
@@ -2838,18 +2836,27 @@ static void pr__torque_rows(pr_sim *s, const pr__ctx *cx)
     }
 }
 
-/* Body forces on the nodes (PHYSICS.md section 15): uniform gravity g, lumped
- * like the mass (rho A h, half at the ends), constant in time, so the method
- * weights it by b2 + b1 = 1; and in pre-stress the imperfection F_imp along
- * +Y at the middle node (static solves only). */
+/* The scene's body force on node i [N], the one home of every body force:
+ * the node rows, the end reactions and the stability analysis' static
+ * multipliers all read it. Uniform gravity g (PHYSICS.md section 15), lumped
+ * like the mass: rho A g h, half at the ends. A new body force is a term
+ * here (and its flag in pr__derive's has_body_forces). */
+static pr_vec3 pr__node_body_force(const pr_sim *s, int i)
+{
+    pr_vec3 g = pr_v3(s->sc.gravity_x, s->sc.gravity_y, s->sc.gravity_z);
+    return pr_v3_scale(g, s->wline * pr__node_length(s, i));
+}
+
+/* Body forces on the free nodes: the scene's, constant in time, so the
+ * method weights them by b2 + b1 = 1; and in pre-stress the imperfection
+ * F_imp along +Y at the middle node (static solves only). */
 static void pr__term_body_forces(pr_sim *s, const pr__ctx *cx)
 {
     int i;
-    if (s->has_gravity)
+    if (s->has_body_forces)
         for (i = 0; i <= s->n; i++)
             if (!pr__node_held(s, i))
-                pr__radd(s, PHOTOROD__IX(i), pr_v3_scale(s->gravity, s->wline * pr__node_length(s, i)),
-                         s->sF * (cx->c.b2 + cx->c.b1));
+                pr__radd(s, PHOTOROD__IX(i), pr__node_body_force(s, i), s->sF * (cx->c.b2 + cx->c.b1));
     if (!cx->c.dynamic && cx->F_imp != PHOTOROD_R(0))
         pr__radd(s, PHOTOROD__IX(s->n / 2), pr_v3(0, cx->F_imp, 0), s->sF);
 }
@@ -3243,7 +3250,7 @@ static int pr__newton(pr_sim *s, const pr__ctx *cx, int *iters)
         for (k = 0; k < s->N; k++) {
             pr_real a = PHOTOROD_FABS(s->r[k]);
             if (!pr__finite(a)) return PR_ERR_NONFINITE;
-            if (a > rmax[(k % 9) / 3]) rmax[(k % 9) / 3] = a;
+            if (a > rmax[(k % PR_SEGMENT_UNKNOWNS) / 3]) rmax[(k % PR_SEGMENT_UNKNOWNS) / 3] = a;
             if (a > worst) worst = a;
         }
         /* Converged at rounding level: each kind of row is a sum of terms no
@@ -3692,7 +3699,7 @@ static pr_vec3 pr__end_force(const pr_sim *s, int e)
     if (!s->end[e].pos_fixed) return pr_v3(0, 0, 0);
     /* the internal force pulls node 0 along +lambda_0, node n along -lambda_{n-1} */
     f = e == 0 ? pr_v3_scale(pr_v3_add(s->lam[0], s->Fnc[0]), -1) : pr_v3_sub(s->lam[s->n - 1], s->Fnc[i]);
-    if (s->has_gravity) f = pr_v3_sub(f, pr_v3_scale(s->gravity, s->wline * pr__node_length(s, i)));
+    if (s->has_body_forces) f = pr_v3_sub(f, pr__node_body_force(s, i));
     return f;
 }
 
@@ -4074,10 +4081,10 @@ PHOTOROD_DEF int pr_motion_get(const pr_motion *m, pr_motion_result *res)
  * eigenvalues below s. The factorisation is frontal in blocks [x0 th0 la0 x1],
  * [th1 la1 x2], ..., [th_{n-1} la_{n-1} x_n], which couple only to their
  * neighbours, with Bunch-Parlett 1x1 / 2x2 pivots inside each block. */
-#define PHOTOROD__EKW 12 /* stored diagonals of the symmetric matrix: kl + 1 */
-#define PHOTOROD__FRONT 22 /* largest front: 12 + 9 unknowns and the border */
+#define PHOTOROD__EKW (PR_BAND_WIDTH + 1) /* stored diagonals of the symmetric matrix: kl + 1 */
+#define PHOTOROD__FRONT (12 + PR_SEGMENT_UNKNOWNS + 1) /* largest front: block 0's 12 unknowns, the next block's 9, the border */
 
-static int pr__var_kind(int k) { return (k % 9) / 3; } /* 0 position, 1 rotation, 2 multiplier */
+static int pr__var_kind(int k) { return (k % PR_SEGMENT_UNKNOWNS) / 3; } /* 0 position, 1 rotation, 2 multiplier */
 
 /* the symmetric matrix K0 = K(0), K0(i, j) for any i, j (0 outside the band) */
 static pr_real pr__ek(const pr_sim *s, int i, int j)
@@ -4152,17 +4159,17 @@ static void pr__sym3_pinv_solve(pr_real A[3][3], const pr_real b[3], pr_real x[3
     }
 }
 
-/* Under gravity the static internal force changes along the rod by the
- * weights passed (PHYSICS.md section 15.1): lambda_i = F + G_i with
- * G_i = sum of the weights of the free nodes k > i. Adds G_i to lt, less
- * its mean when F came from the mean of the current forces. */
+/* Under body forces the static internal force changes along the rod by the
+ * loads passed (PHYSICS.md section 15.1): lambda_i = F + G_i with
+ * G_i = sum of the body forces on the free nodes k > i. Adds G_i to lt,
+ * less its mean when F came from the mean of the current forces. */
 static void pr__eig_add_weights(pr_sim *s, int less_mean)
 {
     pr_vec3 Gsum = pr_v3(0, 0, 0), G = pr_v3(0, 0, 0);
     int i;
-    if (!s->has_gravity) return;
+    if (!s->has_body_forces) return;
     for (i = s->n - 1; i >= 0; i--) { /* s->Fnew[i] as scratch for G_i */
-        if (!pr__node_held(s, i + 1)) G = pr_v3_add(G, pr_v3_scale(s->gravity, s->wline * pr__node_length(s, i + 1)));
+        if (!pr__node_held(s, i + 1)) G = pr_v3_add(G, pr__node_body_force(s, i + 1));
         s->Fnew[i] = G;
         Gsum = pr_v3_add(Gsum, G);
     }

@@ -1639,7 +1639,7 @@ static double tr_cantilever_tip(pr_real gy, pr_real gz, int n, pr_vec3 *F0, pr_v
     pr__trial_from_state(s);
     pr__eig_static_force(s, &eg.cx);
     for (i = 0; i < s->n; i++) {
-        double e = (double)pr_v3_norm(pr_v3_sub(s->lt[i], s->lam[i])) / (double)(s->wline * s->sc.L * pr_v3_norm(s->gravity));
+        double e = (double)pr_v3_norm(pr_v3_sub(s->lt[i], s->lam[i])) / (double)(s->wline * s->sc.L * PHOTOROD_FABS(gy + gz));
         if (e > worst) worst = e;
     }
     CHECK_NEAR(worst, 0, TOL(1e-9, 1e-4));
