@@ -1665,6 +1665,26 @@ static void test_rod_gravity_cantilever_sags(void)
     CHECK_REL(F0.y, q * L, TOL(1e-9, 1e-4)); /* the clamp holds the weight up */
     CHECK_NEAR(F0.x, 0, TOL(1e-9, 1e-4) * q * L);
     CHECK_REL(M0.z, q * L * L / 2, 2e-3); /* counter-clockwise about +Z holds a load along -Y */
+    /* Earth's gravity: delta_lin / L = 0.088, where the elastica's next order
+     * shows (PHYSICS.md section 15.2): tip = delta_lin (1 - (4/5)(delta_lin/L)^2),
+     * retraction (4/7) delta_lin^2 / L, each up to O((delta_lin/L)^2) relative
+     * (~1%) and the O(h^2) of n = 128 (~2%) */
+    {
+        pr_scene sc2 = pr_scene_default();
+        pr_sim *s;
+        double dl = 10 * want, tipx, tipy, corr = -0.8 * (dl / L) * (dl / L);
+        sc2.n = 128; sc2.bc = PR_BC_CLAMPED_FREE; sc2.Lb = 1; sc2.phi = 0; sc2.intensity = 0;
+        sc2.gravity_y = -PHOTOROD_R(9.81);
+        s = tr_make(&sc2);
+        if (!s) return;
+        CHECK(pr_prestress(s) == PR_OK && pr_equilibrium(s) == PR_OK);
+        tipx = (double)s->x[s->n].x; tipy = (double)s->x[s->n].y;
+        printf("  Earth gravity: tip / delta_lin - 1 = %.4e (elastica %.4e), retraction / (delta_lin^2/L) = %.4f (4/7)\n",
+               tipy / dl - 1, corr, (L - tipx) / (dl * dl / L));
+        CHECK_REL(tipy / dl - 1, corr, 0.05);
+        CHECK_REL((L - tipx) / (dl * dl / L), 4.0 / 7, 0.03);
+        pr_sim_destroy(s);
+    }
 }
 
 /* PHYSICS.md section 10: as Lb -> 1 the clamped-clamped end force tends to
