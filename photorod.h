@@ -69,8 +69,8 @@
  *     PHOTOROD_FREE(ptr)       free(ptr)          both or neither; pr_sim_init on
  *                                               caller memory needs no heap at all
  *     PHOTOROD_TRACE_NEWTON(it, r, rmag, tol)   a debugging hook per Newton iteration
- *     PHOTOROD_SQRT(x) ...     sqrt or sqrtf    the libm calls; define all eight or none
- *                                               (SQRT EXP LOG SIN COS ATAN2 FABS EXPM1)
+ *     PHOTOROD_SQRT(x) ...     sqrt or sqrtf    the libm calls; define all nine or none
+ *                                               (SQRT EXP LOG SIN COS ATAN2 FABS EXPM1 FLOOR)
  *
  * UNITS AND CONVENTIONS
  *     SI units; angles in radians everywhere except the text keys of
@@ -848,7 +848,7 @@ PHOTOROD_DEF int pr_eigenvalues_below(pr_sim *sim, const pr_stability_opts *opts
 
 /* The libm calls, in the working precision: a float build calls sqrtf and
  * so on (no hidden double arithmetic). Define PHOTOROD_SQRT to supply all
- * eight yourself (a fixed set: SQRT EXP LOG SIN COS ATAN2 FABS EXPM1). Is
+ * nine yourself (a fixed set: SQRT EXP LOG SIN COS ATAN2 FABS EXPM1 FLOOR). Is
  * pr_real float? Paste the type name onto a stem: only
  * PHOTOROD__IS_FLOAT_float is defined, so the #if is 1 for float. */
 #define PHOTOROD__IS_FLOAT_float 1
@@ -865,6 +865,7 @@ PHOTOROD_DEF int pr_eigenvalues_below(pr_sim *sim, const pr_stability_opts *opts
 #define PHOTOROD_ATAN2(y, x) atan2f(y, x)
 #define PHOTOROD_FABS(x) fabsf(x)
 #define PHOTOROD_EXPM1(x) expm1f(x)
+#define PHOTOROD_FLOOR(x) floorf(x)
 #endif
 #else
 #define PHOTOROD_EPS PHOTOROD_R(2.220446049250313e-16)
@@ -877,6 +878,7 @@ PHOTOROD_DEF int pr_eigenvalues_below(pr_sim *sim, const pr_stability_opts *opts
 #define PHOTOROD_ATAN2(y, x) atan2(y, x)
 #define PHOTOROD_FABS(x) fabs(x)
 #define PHOTOROD_EXPM1(x) expm1(x)
+#define PHOTOROD_FLOOR(x) floor(x)
 #endif
 #endif
 #define PHOTOROD_PI PHOTOROD_R(3.14159265358979323846)
@@ -2973,7 +2975,7 @@ PHOTOROD_DEF pr_real pr_light_factor(const pr_scene *sc, pr_real t, pr_real s)
     if (sc->light_ramp > PHOTOROD_R(0) && tau_on < sc->light_ramp) g = tau_on / sc->light_ramp;
     if (sc->pulse_period > PHOTOROD_R(0)) {
         pr_real ph = tau_on / sc->pulse_period;
-        ph -= (pr_real)(long)ph;
+        ph -= PHOTOROD_FLOOR(ph); /* no conversion to an integer: ph may exceed any long */
         if (ph >= sc->pulse_duty) return PHOTOROD_R(0);
     }
     if (sc->spot_width > PHOTOROD_R(0) &&

@@ -2222,6 +2222,27 @@ static void test_photo_axial_light_and_darkness_change_nothing(void)
     pr_sim_destroy(s);
 }
 
+/* Issue 13, item 2: the pulse phase of very many periods. At t = N T with N
+ * an integer (1e19 periods, beyond any 64-bit long, and 2^40 periods, beyond
+ * a 32-bit long) a pulse has just begun: the light is on; a quarter period
+ * later too (duty 0.5), three quarters later it is off. No conversion of the
+ * count to an integer type (that overflowed: undefined, and 0 on x86-64). */
+static void test_photo_pulse_phase_of_many_periods(void)
+{
+    pr_scene sc = pr_scene_default();
+    double T = 1.0 / 1024; /* exact in binary */
+    sc.pulse_period = PHOTOROD_R(1e-22); sc.pulse_duty = PHOTOROD_R(0.5);
+    CHECK_NEAR(pr_light_factor(&sc, PHOTOROD_R(1e-3), 0), 1, 0);
+    sc.pulse_period = (pr_real)T;
+    CHECK_NEAR(pr_light_factor(&sc, (pr_real)(1099511627776.0 * T), 0), 1, 0);          /* 2^40 periods */
+    if (!TU_IS_FLOAT) { /* float cannot hold t = 2^40 T + T/4 apart from 2^40 T */
+        CHECK_NEAR(pr_light_factor(&sc, (pr_real)((1099511627776.0 + 0.25) * T), 0), 1, 0);
+        CHECK_NEAR(pr_light_factor(&sc, (pr_real)((1099511627776.0 + 0.75) * T), 0), 0, 0);
+    }
+    CHECK_NEAR(pr_light_factor(&sc, (pr_real)(3.25 * T), 0), 1, 0);
+    CHECK_NEAR(pr_light_factor(&sc, (pr_real)(3.75 * T), 0), 0, 0);
+}
+
 /* The time profile and the spot: nothing before the light switches on,
  * nothing outside the spot, the ramp scales the drive. */
 static void test_photo_time_profile_and_spot(void)
@@ -3766,7 +3787,7 @@ static const tu_test tu_tests[] = {
     T(test_rod_constraints_hold), T(test_rod_convergence_order_space), T(test_rod_convergence_order_time),
     T(test_rod_rotation_invariance), T(test_rod_water_steps_at_1ms), T(test_rod_failed_step_restores_state),
     T(test_photo_straight_rod_relaxes_to_gamma_lambda), T(test_photo_axial_light_and_darkness_change_nothing),
-    T(test_photo_time_profile_and_spot), T(test_photo_full_linear_matches_reduced), T(test_photo_fig2_whirls),
+    T(test_photo_time_profile_and_spot), T(test_photo_pulse_phase_of_many_periods), T(test_photo_full_linear_matches_reduced), T(test_photo_fig2_whirls),
     T(test_photo_mirror_light_mirrors_the_whirl), T(test_photo_planar_flaps_while_planar_then_whirls),
     T(test_photo_perpendicular_light_is_stationary_but_unstable), T(test_photo_frequency_rises_with_intensity),
     T(test_photo_low_intensity_still_whirls), T(test_photo_fig4_frequency_rises_with_twist_and_buckling),
