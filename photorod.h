@@ -539,7 +539,9 @@ typedef struct pr_sim pr_sim;
  * and the half band width kl = ku of its matrix. */
 enum { PR_SEGMENT_UNKNOWNS = 9, PR_BAND_WIDTH = 11 };
 
-/* Bytes pr_sim_init needs for this scene; 0 if the scene is invalid. */
+/* Bytes pr_sim_init needs for this scene; 0 if the scene is invalid or its
+ * size does not fit a size_t (then pr_sim_init and pr_sim_create fail with
+ * PR_ERR_MEMORY). Every size computation is checked for overflow. */
 PHOTOROD_DEF size_t pr_sim_size(const pr_scene *sc);
 /* Build a simulation in caller memory (no heap): the rod straight along +X
  * from the origin, d1 = e_Y, d2 = e_Z, d3 = e_X, at rest, t = 0. Returns NULL
@@ -2107,10 +2109,26 @@ typedef struct pr__layout {
         xt, lt, Fnew, Tnew, qt, ab, r, ipiv, ek, ew, xc_to, qc_to, lb_prev, nc, kt, lb_now, nct, qy1, qy2, qw, total;
 } pr__layout;
 
-static size_t pr__take(size_t *at, size_t bytes)
+/* Sizes are checked: a product or sum that does not fit a size_t (a 32-bit
+ * size_t holds 4 GB: n = 340 with a fine full-model rule needs more) gives
+ * the sentinel PHOTOROD__SIZE_BAD, which sticks through every later sum. */
+#define PHOTOROD__SIZE_BAD ((size_t)-1)
+static size_t pr__size_mul(size_t a, size_t b)
+{
+    if (a == PHOTOROD__SIZE_BAD || b == PHOTOROD__SIZE_BAD) return PHOTOROD__SIZE_BAD;
+    return b != 0 && a > PHOTOROD__SIZE_BAD / b ? PHOTOROD__SIZE_BAD : a * b;
+}
+/* the offset of an array of count * size bytes at *at; *at moves past it,
+ * aligned to 16 bytes (or becomes PHOTOROD__SIZE_BAD) */
+static size_t pr__take(size_t *at, size_t count, size_t size)
 {
     size_t o = *at;
-    *at = PHOTOROD__ALIGN(*at + bytes);
+    if (o == PHOTOROD__SIZE_BAD || count == PHOTOROD__SIZE_BAD ||
+        (size != 0 && count > (PHOTOROD__SIZE_BAD - 15u - o) / size)) {
+        *at = PHOTOROD__SIZE_BAD;
+        return o;
+    }
+    *at = PHOTOROD__ALIGN(o + count * size);
     return o;
 }
 
@@ -2125,41 +2143,41 @@ static pr__layout pr__layout_for(int n, int npts, int stability)
     size_t ldab = (size_t)(2 * kl + ku + 1);
     memset(&L, 0, sizeof L);
     s0 = at;
-    L.state = pr__take(&at, sizeof(pr__head));
-    L.x = pr__take(&at, nn * v3);
-    L.v = pr__take(&at, nn * v3);
-    L.x1 = pr__take(&at, nn * v3);
-    L.v1 = pr__take(&at, nn * v3);
-    L.Fnc = pr__take(&at, nn * v3);
-    L.kappa0 = pr__take(&at, nn * v3);
-    L.w = pr__take(&at, ns * v3);
-    L.w1 = pr__take(&at, ns * v3);
-    L.lam = pr__take(&at, ns * v3);
-    L.Tnc = pr__take(&at, ns * v3);
-    L.q = pr__take(&at, ns * qq);
-    L.q1 = pr__take(&at, ns * qq);
-    L.lb_prev = pr__take(&at, nn * v3);
-    L.nc = pr__take(&at, nn * (size_t)npts * sizeof(pr_real));
-    L.xc_to = pr__take(&at, 2 * v3);
-    L.qc_to = pr__take(&at, 2 * qq);
-    L.state_bytes = at - s0;
-    L.backup = pr__take(&at, L.state_bytes);
-    L.xt = pr__take(&at, nn * v3);
-    L.Fnew = pr__take(&at, nn * v3);
-    L.lt = pr__take(&at, ns * v3);
-    L.Tnew = pr__take(&at, ns * v3);
-    L.qt = pr__take(&at, ns * qq);
-    L.kt = pr__take(&at, nn * v3);
-    L.lb_now = pr__take(&at, nn * v3);
-    L.nct = pr__take(&at, nn * (size_t)npts * sizeof(pr_real));
-    L.qy1 = pr__take(&at, (size_t)npts * sizeof(pr_real));
-    L.qy2 = pr__take(&at, (size_t)npts * sizeof(pr_real));
-    L.qw = pr__take(&at, (size_t)npts * sizeof(pr_real));
-    L.r = pr__take(&at, N * sizeof(pr_real));
-    L.ab = pr__take(&at, N * ldab * sizeof(pr_real));
-    L.ipiv = pr__take(&at, N * sizeof(int));
-    L.ek = pr__take(&at, stability ? N * (size_t)(kl + 1) * sizeof(pr_real) : 0);
-    L.ew = pr__take(&at, stability ? 4 * N * sizeof(pr_real) : 0);
+    L.state = pr__take(&at, 1, sizeof(pr__head));
+    L.x = pr__take(&at, nn, v3);
+    L.v = pr__take(&at, nn, v3);
+    L.x1 = pr__take(&at, nn, v3);
+    L.v1 = pr__take(&at, nn, v3);
+    L.Fnc = pr__take(&at, nn, v3);
+    L.kappa0 = pr__take(&at, nn, v3);
+    L.w = pr__take(&at, ns, v3);
+    L.w1 = pr__take(&at, ns, v3);
+    L.lam = pr__take(&at, ns, v3);
+    L.Tnc = pr__take(&at, ns, v3);
+    L.q = pr__take(&at, ns, qq);
+    L.q1 = pr__take(&at, ns, qq);
+    L.lb_prev = pr__take(&at, nn, v3);
+    L.nc = pr__take(&at, pr__size_mul(nn, (size_t)npts), sizeof(pr_real));
+    L.xc_to = pr__take(&at, 2, v3);
+    L.qc_to = pr__take(&at, 2, qq);
+    L.state_bytes = at == PHOTOROD__SIZE_BAD ? PHOTOROD__SIZE_BAD : at - s0;
+    L.backup = pr__take(&at, 1, L.state_bytes);
+    L.xt = pr__take(&at, nn, v3);
+    L.Fnew = pr__take(&at, nn, v3);
+    L.lt = pr__take(&at, ns, v3);
+    L.Tnew = pr__take(&at, ns, v3);
+    L.qt = pr__take(&at, ns, qq);
+    L.kt = pr__take(&at, nn, v3);
+    L.lb_now = pr__take(&at, nn, v3);
+    L.nct = pr__take(&at, pr__size_mul(nn, (size_t)npts), sizeof(pr_real));
+    L.qy1 = pr__take(&at, (size_t)npts, sizeof(pr_real));
+    L.qy2 = pr__take(&at, (size_t)npts, sizeof(pr_real));
+    L.qw = pr__take(&at, (size_t)npts, sizeof(pr_real));
+    L.r = pr__take(&at, N, sizeof(pr_real));
+    L.ab = pr__take(&at, pr__size_mul(N, ldab), sizeof(pr_real));
+    L.ipiv = pr__take(&at, N, sizeof(int));
+    L.ek = pr__take(&at, stability ? pr__size_mul(N, (size_t)(kl + 1)) : 0, sizeof(pr_real));
+    L.ew = pr__take(&at, stability ? pr__size_mul(4, N) : 0, sizeof(pr_real));
     L.total = at;
     return L;
 }
@@ -2194,10 +2212,13 @@ static int pr__cis_count(const pr_scene *sc)
     return count;
 }
 
+/* the bytes of the block, 0 for an invalid scene or one too large for size_t */
 PHOTOROD_DEF size_t pr_sim_size(const pr_scene *sc)
 {
+    size_t total;
     if (!sc || pr_scene_check(sc, 0) != PR_OK) return 0;
-    return pr__layout_for(sc->n, pr__cis_count(sc), sc->stability).total + 16; /* + 16: room to align the block */
+    total = pr__layout_for(sc->n, pr__cis_count(sc), sc->stability).total;
+    return total > PHOTOROD__SIZE_BAD - 16u ? 0 : total + 16; /* + 16: room to align the block */
 }
 
 /* The one place that says what each scene.bc holds at each end. A new end
@@ -2291,7 +2312,8 @@ PHOTOROD_DEF pr_sim *pr_sim_init(void *mem, size_t bytes, const pr_scene *sc, in
     *err = PR_OK;
     if (!mem || !sc) { *err = PR_ERR_ARG; return 0; }
     if (pr_scene_check(sc, 0) != PR_OK) { *err = PR_ERR_SCENE; return 0; }
-    if (bytes < pr_sim_size(sc)) { *err = PR_ERR_MEMORY; return 0; }
+    /* too large for this machine's size_t (pr_sim_size 0), or a block too small */
+    if (pr_sim_size(sc) == 0 || bytes < pr_sim_size(sc)) { *err = PR_ERR_MEMORY; return 0; }
     base = (unsigned char *)mem;
     base += (16u - ((size_t)base & 15u)) & 15u;
     L = pr__layout_for(sc->n, pr__cis_count(sc), sc->stability);
@@ -2351,8 +2373,9 @@ PHOTOROD_DEF pr_sim *pr_sim_create(const pr_scene *sc, int *err)
     int e = PR_OK;
     if (!err) err = &e;
     if (!sc) { *err = PR_ERR_ARG; return 0; }
+    if (pr_scene_check(sc, 0) != PR_OK) { *err = PR_ERR_SCENE; return 0; }
     bytes = pr_sim_size(sc);
-    if (bytes == 0) { *err = PR_ERR_SCENE; return 0; }
+    if (bytes == 0) { *err = PR_ERR_MEMORY; return 0; }
     mem = PHOTOROD_MALLOC(bytes);
     if (!mem) { *err = PR_ERR_MEMORY; return 0; }
     s = pr_sim_init(mem, bytes, sc, err);

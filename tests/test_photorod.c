@@ -2670,6 +2670,50 @@ static void test_api_advance_and_run(void)
     pr_sim_destroy(a); pr_sim_destroy(b);
 }
 
+/* Issue 13, item 1: every size is checked. The full model with the finest
+ * rule at n = 340 in double (700 in float; 524288 points per joint) needs at
+ * least three copies of the cis field (state, backup, trial) and the three
+ * arrays of the rule, (3 (n + 1) + 3) 524288 reals: more than 4 GB. On a
+ * 32-bit size_t that does not fit: pr_sim_size is 0, pr_sim_init and
+ * pr_sim_create fail with PR_ERR_MEMORY without touching the block (the
+ * old code wrapped to ~9.5 MB and wrote past it); on 64 bits the size is
+ * at least that bound. And the checked arithmetic itself, at the edge. */
+static void test_api_sim_size_overflow_checked(void)
+{
+    pr_scene sc = pr_scene_default();
+    unsigned char small[256];
+    size_t bytes;
+    double bound;
+    int err = 0, npts;
+    sc.n = TU_IS_FLOAT ? 700 : 340; sc.light_model = PR_LIGHT_FULL; sc.quad_theta = 4096; sc.quad_skin = 32; sc.quad_core = 32;
+    CHECK(pr_scene_check(&sc, 0) == PR_OK);
+    npts = pr__cis_count(&sc);
+    CHECK(npts == (3 * 32 + 32) * 4096); /* 3 skin panels fit in R = 7.5 um at d = 0.56 um */
+    bytes = pr_sim_size(&sc);
+    bound = (3.0 * (sc.n + 1) + 3) * (double)npts * (double)sizeof(pr_real);
+    printf("  n %d full model, 524288 points per joint: pr_sim_size %.4g bytes, at least %.4g (size_t of %d bits)\n",
+           sc.n, (double)bytes, bound, (int)(8 * sizeof(size_t)));
+    if (bound > (double)(size_t)-1) CHECK(bytes == 0);
+    else CHECK((double)bytes >= bound);
+    memset(small, 0x5a, sizeof small);
+    CHECK(pr_sim_init(small, sizeof small, &sc, &err) == 0 && err == PR_ERR_MEMORY);
+    CHECK(small[0] == 0x5a && small[sizeof small - 1] == 0x5a);
+    if (bound > (double)(size_t)-1) CHECK(pr_sim_create(&sc, &err) == 0 && err == PR_ERR_MEMORY);
+    CHECK(pr__size_mul((size_t)-1 / 2 + 1, 2) == PHOTOROD__SIZE_BAD);
+    CHECK(pr__size_mul((size_t)-1 / 3, 3) == (size_t)-1 / 3 * 3);
+    CHECK(pr__size_mul(0, (size_t)-1 / 2) == 0);
+    {
+        size_t at = PHOTOROD__SIZE_BAD - 64, off;
+        at &= ~(size_t)15;
+        off = pr__take(&at, 1, 32);  /* fits */
+        CHECK(at != PHOTOROD__SIZE_BAD && at == off + 32);
+        pr__take(&at, 1, 64);        /* does not */
+        CHECK(at == PHOTOROD__SIZE_BAD);
+        pr__take(&at, 0, 8);         /* and it sticks */
+        CHECK(at == PHOTOROD__SIZE_BAD);
+    }
+}
+
 /* pr_scene_set: every listed key parses; angles are degrees; bad keys and
  * values give the named error and leave the scene as it was. */
 static void test_api_scene_set(void)
@@ -3796,7 +3840,7 @@ static const tu_test tu_tests[] = {
     T(test_prop_thrust_grows_with_intensity_and_frequency),
     T(test_extremes_finite_or_clean_error), T(test_extremes_fuzz_scene_and_dt), T(test_extremes_bad_struct_fields),
     T(test_model_switches_agree_in_their_regime), T(test_model_drag_off_and_light_off_in_their_regime),
-    T(test_api_scene_set), T(test_api_advance_and_run), T(test_api_sim_init_in_caller_memory), T(test_rod_moving_clamp_translates_rigidly),
+    T(test_api_scene_set), T(test_api_sim_size_overflow_checked), T(test_api_advance_and_run), T(test_api_sim_init_in_caller_memory), T(test_rod_moving_clamp_translates_rigidly),
     T(test_eig_matches_dense), T(test_eig_euler_crossing), T(test_eig_buckled_equilibrium_positive),
     T(test_eig_flapping_negative_at_each_snap), T(test_eig_whirling_positive_without_the_turn),
     T(test_eig_hessian_is_geodesic_second_derivative), T(test_eig_leaves_state_and_errors),
