@@ -599,7 +599,9 @@ PHOTOROD_DEF int pr_end_reactions(const pr_sim *sim, pr_vec3 *F0, pr_vec3 *M0, p
  * takes effect at the end of the next step (prescribed motion). */
 PHOTOROD_DEF int pr_set_clamp(pr_sim *sim, int end, pr_vec3 pos, pr_quat q);
 /* Energies [J]: elastic (bending + twist), translational and rotational
- * kinetic. Any pointer may be NULL. */
+ * kinetic. Any pointer may be NULL. The accessors that compute (energies,
+ * reactions, forces, the bead) return PR_ERR_NONFINITE when a result is not
+ * finite (a float overflow), the values written as they are. */
 PHOTOROD_DEF int pr_energies(const pr_sim *sim, pr_real *elastic, pr_real *kinetic_t, pr_real *kinetic_r);
 /* Replace positions, frames and velocities (3(n+1), n, 3(n+1), 3n values;
  * v and w may be NULL for rest); the frames are renormalised, the history of
@@ -858,6 +860,7 @@ PHOTOROD_DEF int pr_eigenvalues_below(pr_sim *sim, const pr_stability_opts *opts
 #define PHOTOROD__CAT(a, b) PHOTOROD__CAT2(a, b)
 #if PHOTOROD__CAT(PHOTOROD__IS_FLOAT_, PHOTOROD_REAL)
 #define PHOTOROD_EPS PHOTOROD_R(1.1920929e-7)
+#define PHOTOROD__REAL_MIN PHOTOROD_R(1.17549435e-38) /* the smallest normal float */
 #ifndef PHOTOROD_SQRT
 #define PHOTOROD_SQRT(x) sqrtf(x)
 #define PHOTOROD_EXP(x) expf(x)
@@ -871,6 +874,7 @@ PHOTOROD_DEF int pr_eigenvalues_below(pr_sim *sim, const pr_stability_opts *opts
 #endif
 #else
 #define PHOTOROD_EPS PHOTOROD_R(2.220446049250313e-16)
+#define PHOTOROD__REAL_MIN PHOTOROD_R(2.2250738585072014e-308) /* the smallest normal double */
 #ifndef PHOTOROD_SQRT
 #define PHOTOROD_SQRT(x) sqrt(x)
 #define PHOTOROD_EXP(x) exp(x)
@@ -1895,7 +1899,7 @@ PHOTOROD_DEF const pr_scene_field *pr_scene_field_info(int i)
 static int pr__parse_number(const char *s, double *out)
 {
     double mant = 0, scale;
-    int sign = 1, exp10 = 0, digits = 0, esign = 1, e = 0, edigits = 0;
+    int sign = 1, exp10 = 0, digits = 0, esign = 1, e = 0, edigits = 0, nonzero;
     while (*s == ' ' || *s == '\t') s++;
     if (*s == '+' || *s == '-') { if (*s == '-') sign = -1; s++; }
     for (; *s >= '0' && *s <= '9'; s++, digits++) {
@@ -1917,13 +1921,16 @@ static int pr__parse_number(const char *s, double *out)
     while (*s == ' ' || *s == '\t') s++;
     if (*s != '\0') return 0;
     exp10 += esign * e;
-    if (exp10 > 400 || exp10 < -400) { if (mant != 0 && exp10 > 0) return 0; mant = 0; exp10 = 0; }
+    if (mant != 0 && (exp10 > 400 || exp10 < -400)) return 0; /* overflow or underflow */
+    if (exp10 > 400 || exp10 < -400) exp10 = 0;                 /* 0e-999 is 0 */
     /* scale by powers of ten, dividing for negative exponents (10^k is exact
      * up to k = 22, so the common cases round once) */
     scale = 1;
+    nonzero = mant != 0;
     if (exp10 >= 0) { while (exp10-- > 0) scale *= 10; mant *= scale; }
     else { while (exp10++ < 0) scale *= 10; mant /= scale; }
     if (!(mant - mant == 0)) return 0;
+    if (nonzero && mant == 0) return 0; /* underflow: the text is not 0, the number would be */
     *out = sign * mant;
     return 1;
 }
@@ -1952,6 +1959,14 @@ static int pr__enum_index(const char *names, const char *value)
     return -1;
 }
 
+/* A real parameter must be finite and, unless 0, a normal number of the
+ * working precision: a subnormal one (bead_drag 1e-40 in float) has lost
+ * its digits, and its reciprocal overflows. */
+static int pr__representable(pr_real v)
+{
+    return pr__finite(v) && (v == PHOTOROD_R(0) || PHOTOROD_FABS(v) >= PHOTOROD__REAL_MIN);
+}
+
 /* the field k of sc from the text value: PR_OK or PR_ERR_VALUE (sc untouched) */
 static int pr__key_set(const pr__key *k, pr_scene *sc, const char *value)
 {
@@ -1972,7 +1987,9 @@ static int pr__key_set(const pr__key *k, pr_scene *sc, const char *value)
     } else {
         pr_real v = (pr_real)x;
         if (k->kind == PR__K_ANGLE) v *= PHOTOROD__DEG;
-        if (!pr__finite(v) || (k->f.lo_open && !(v > PHOTOROD_R(0)) && k->f.lo == 0)) return PR_ERR_VALUE;
+        if (!pr__representable(v) || (x != 0 && v == PHOTOROD_R(0)) ||
+            (k->f.lo_open && !(v > PHOTOROD_R(0)) && k->f.lo == 0))
+            return PR_ERR_VALUE;
         memcpy(field, &v, sizeof v);
     }
     return PR_OK;
@@ -1987,8 +2004,10 @@ PHOTOROD_DEF int pr_scene_set(pr_scene *sc, const char *key, const char *value)
     return PR_ERR_KEY;
 }
 
-/* is the field k of sc in its range? (reals: finite, and the bounds with a
- * relative slack of 1e-7 so that a float build's rounding of a bound passes) */
+/* Is the field k of sc in its range? Reals: representable, and within the
+ * bounds rounded to the working precision the way pr_scene_set rounds a
+ * value (so exactly the values pr_scene_set accepts pass, in either
+ * precision: rounding is monotonic). */
 static int pr__key_ok(const pr__key *k, const pr_scene *sc)
 {
     const char *f = (const char *)sc + k->offset;
@@ -1998,13 +2017,10 @@ static int pr__key_ok(const pr__key *k, const pr_scene *sc)
         if (k->kind == PR__K_ENUM) return v >= 0 && v < pr__enum_count(k->f.names);
         return v >= k->f.lo && v <= k->f.hi;
     } else {
-        pr_real v;
-        double d;
+        pr_real v, lo = (pr_real)k->f.lo, hi = (pr_real)k->f.hi;
         memcpy(&v, f, sizeof v);
-        d = (double)v;
-        if (k->kind == PR__K_ANGLE) d /= (double)PHOTOROD__DEG;
-        return pr__finite(v) && !(d < k->f.lo * 1.0000001 - 1e-300) && !(d > k->f.hi * 1.0000001) &&
-               !(k->f.lo_open && !(d > k->f.lo));
+        if (k->kind == PR__K_ANGLE) { lo *= PHOTOROD__DEG; hi *= PHOTOROD__DEG; }
+        return pr__representable(v) && v >= lo && v <= hi && !(k->f.lo_open && !(v > lo));
     }
 }
 
@@ -2012,12 +2028,22 @@ static int pr__key_ok(const pr__key *k, const pr_scene *sc)
 static const char *pr__scene_cross_check(const pr_scene *sc)
 {
     if (sc->section == PR_SECTION_CIRCLE && sc->quad_theta % 2) return "quad_theta";
-    /* the drag law needs L > D (PHYSICS.md section 6: ln(L/D) - 0.2 > 0) */
-    if (sc->mu > PHOTOROD_R(0)) {
+    /* A slender fiber, in a fluid or not: the drag law needs ln(L/D) - 0.2 > 0
+     * (PHYSICS.md section 6), and the rod model a section smaller than the
+     * length; one rule, ln(L/D) > 0.25 (L > 1.28 D), with the area-equivalent
+     * D. Blamed on the length or on the section's size, whichever is further
+     * from its default. */
+    {
         pr_real b = sc->section == PR_SECTION_SQUARE ? sc->thickness : sc->width;
         pr_real dd = sc->section == PR_SECTION_CIRCLE ? sc->D
                      : PHOTOROD_SQRT(PHOTOROD_R(4) * b * sc->thickness / PHOTOROD_PI);
-        if (!(PHOTOROD_LOG(sc->L / dd) > PHOTOROD_R(0.25))) return "D";
+        if (!(PHOTOROD_LOG(sc->L / dd) > PHOTOROD_R(0.25))) {
+            pr_scene def = pr_scene_default();
+            pr_real off_L = PHOTOROD_FABS(PHOTOROD_LOG(sc->L / def.L));
+            pr_real off_D = PHOTOROD_FABS(PHOTOROD_LOG(dd / def.D));
+            if (off_L > off_D) return "L";
+            return sc->section == PR_SECTION_CIRCLE ? "D" : "thickness";
+        }
     }
     return 0;
 }
@@ -3389,6 +3415,7 @@ static void pr__commit_static(pr_sim *s, const pr__ctx *cx)
 static int pr__state_finite(const pr_sim *s)
 {
     int i;
+    if (!pr__v3_finite(s->hd->bead)) return 0;
     for (i = 0; i <= s->n; i++)
         if (!pr__v3_finite(s->x[i]) || !pr__v3_finite(s->v[i])) return 0;
     for (i = 0; i < s->n; i++)
@@ -3751,6 +3778,10 @@ PHOTOROD_DEF int pr_end_reactions(const pr_sim *s, pr_vec3 *F0, pr_vec3 *M0, pr_
             *ML = pr_q_rotate(s->q[n - 1], jt.Ta);
         }
     }
+    /* no non-finite value passes silently (float overflow of a huge load) */
+    if ((F0 && !pr__v3_finite(*F0)) || (FL && !pr__v3_finite(*FL)) || (M0 && !pr__v3_finite(*M0)) ||
+        (ML && !pr__v3_finite(*ML)))
+        return PR_ERR_NONFINITE;
     return PR_OK;
 }
 PHOTOROD_DEF int pr_set_clamp(pr_sim *s, int end, pr_vec3 pos, pr_quat q)
@@ -3787,7 +3818,7 @@ PHOTOROD_DEF int pr_energies(const pr_sim *s, pr_real *elastic, pr_real *kin_t, 
     if (elastic) *elastic = V;
     if (kin_t) *kin_t = T;
     if (kin_r) *kin_r = W;
-    return PR_OK;
+    return pr__finite(V) && pr__finite(T) && pr__finite(W) ? PR_OK : PR_ERR_NONFINITE;
 }
 PHOTOROD_DEF int pr_set_state(pr_sim *s, const pr_real *xyz, const pr_quat *q, const pr_real *v, const pr_real *w)
 {
@@ -3839,7 +3870,7 @@ PHOTOROD_DEF int pr_propulsive_force(const pr_sim *s, pr_vec3 *F)
     if (!s || !F) return PR_ERR_ARG;
     *F = pr_v3(0, 0, 0);
     for (i = 0; i <= s->n; i++) *F = pr_v3_add(*F, s->Fnc[i]);
-    return PR_OK;
+    return pr__v3_finite(*F) ? PR_OK : PR_ERR_NONFINITE;
 }
 PHOTOROD_DEF int pr_drag_force(const pr_sim *s, const pr_real *v, pr_vec3 *F)
 {
@@ -3851,7 +3882,7 @@ PHOTOROD_DEF int pr_drag_force(const pr_sim *s, const pr_real *v, pr_vec3 *F)
                              (v[3 * i + 2] + v[3 * i + 5]) * PHOTOROD_R(0.5));
         *F = pr_v3_add(*F, pr__segment_drag(s, vbar, pr_q_rotate(s->q[i], pr_v3(0, 0, 1))));
     }
-    return PR_OK;
+    return pr__v3_finite(*F) ? PR_OK : PR_ERR_NONFINITE;
 }
 PHOTOROD_DEF pr_real pr_bead_drag(const pr_scene *sc)
 {
@@ -3861,14 +3892,15 @@ PHOTOROD_DEF pr_real pr_bead_drag(const pr_scene *sc)
 }
 PHOTOROD_DEF int pr_bead(const pr_sim *s, pr_vec3 *position, pr_vec3 *velocity)
 {
-    pr_vec3 F;
+    pr_vec3 F, V;
     pr_real Cb;
     if (!s) return PR_ERR_ARG;
     pr_propulsive_force(s, &F);
     Cb = pr_bead_drag(&s->sc);
+    V = Cb > PHOTOROD_R(0) ? pr_v3_scale(F, -PHOTOROD_R(1) / Cb) : pr_v3(0, 0, 0);
     if (position) *position = s->hd->bead;
-    if (velocity) *velocity = Cb > PHOTOROD_R(0) ? pr_v3_scale(F, -PHOTOROD_R(1) / Cb) : pr_v3(0, 0, 0);
-    return PR_OK;
+    if (velocity) *velocity = V;
+    return pr__v3_finite(V) && pr__v3_finite(s->hd->bead) ? PR_OK : PR_ERR_NONFINITE;
 }
 
 /* ==== the motion tracker (PHYSICS.md section 7) =========================== */

@@ -2714,6 +2714,57 @@ static void test_api_sim_size_overflow_checked(void)
     }
 }
 
+/* Issue 13, items 3 and 9: a real parameter must be representable in the
+ * working precision (finite, and normal unless 0: bead_drag 1e-40 was a
+ * float subnormal whose reciprocal is inf, and the bead went to Inf with
+ * every call PR_OK); pr_scene_check takes exactly what pr_scene_set takes
+ * (Lb = 1.00000005 through the struct was accepted); a fiber must be slender
+ * in vacuum too (D 0.02 with mu 0 ran), and the blame goes to the field that
+ * is off (L 1e-30 was blamed on D); an accessor that computes says when its
+ * result is not finite. */
+static void test_api_values_representable(void)
+{
+    pr_scene sc = pr_scene_default();
+    const char *field = 0, *tiny = TU_IS_FLOAT ? "1e-40" : "1e-320", *under = TU_IS_FLOAT ? "1e-50" : "1e-330";
+    pr_sim *s;
+    pr_real *x, *v;
+    pr_quat *q;
+    pr_real e = 0, kt = 0;
+    int i, n;
+    CHECK(pr_scene_set(&sc, "bead_drag", tiny) == PR_ERR_VALUE);
+    CHECK(pr_scene_set(&sc, "bead_radius", tiny) == PR_ERR_VALUE);
+    CHECK(pr_scene_set(&sc, "pulse_period", under) == PR_ERR_VALUE);
+    CHECK(pr_scene_set(&sc, "bead_drag", "1e-30") == PR_OK); /* normal in both */
+    sc = pr_scene_default();
+    sc.bead_radius = (pr_real)(TU_IS_FLOAT ? 1e-40 : 1e-320);
+    CHECK(pr_scene_check(&sc, &field) == PR_ERR_SCENE && field && strcmp(field, "bead_radius") == 0);
+    sc = pr_scene_default();
+    sc.Lb = (pr_real)1.00000005;
+    if (!TU_IS_FLOAT) CHECK(pr_scene_check(&sc, &field) == PR_ERR_SCENE && field && strcmp(field, "Lb") == 0);
+    CHECK(pr_scene_set(&sc, "Lb", "1.00000005") == PR_ERR_VALUE);
+    sc = pr_scene_default();
+    sc.D = PHOTOROD_R(0.02); sc.mu = 0;
+    CHECK(pr_scene_check(&sc, &field) == PR_ERR_SCENE && field && strcmp(field, "D") == 0);
+    sc = pr_scene_default();
+    sc.L = PHOTOROD_R(1e-30);
+    CHECK(pr_scene_check(&sc, &field) == PR_ERR_SCENE && field && strcmp(field, "L") == 0);
+    /* velocities whose kinetic energy overflows the precision */
+    sc = pr_scene_default();
+    sc.n = 4;
+    s = tr_make(&sc);
+    if (!s) return;
+    n = pr_segments(s);
+    x = (pr_real *)malloc(sizeof(pr_real) * 3 * (size_t)(n + 1));
+    v = (pr_real *)malloc(sizeof(pr_real) * 3 * (size_t)(n + 1));
+    q = (pr_quat *)malloc(sizeof(pr_quat) * (size_t)n);
+    pr_nodes(s, x); pr_frames(s, q);
+    for (i = 0; i < 3 * (n + 1); i++) v[i] = (pr_real)(TU_IS_FLOAT ? 1e30 : 1e160);
+    CHECK(pr_set_state(s, x, q, v, 0) == PR_OK);
+    CHECK(pr_energies(s, &e, &kt, 0) == PR_ERR_NONFINITE);
+    free(x); free(v); free(q);
+    pr_sim_destroy(s);
+}
+
 /* pr_scene_set: every listed key parses; angles are degrees; bad keys and
  * values give the named error and leave the scene as it was. */
 static void test_api_scene_set(void)
@@ -3840,7 +3891,7 @@ static const tu_test tu_tests[] = {
     T(test_prop_thrust_grows_with_intensity_and_frequency),
     T(test_extremes_finite_or_clean_error), T(test_extremes_fuzz_scene_and_dt), T(test_extremes_bad_struct_fields),
     T(test_model_switches_agree_in_their_regime), T(test_model_drag_off_and_light_off_in_their_regime),
-    T(test_api_scene_set), T(test_api_sim_size_overflow_checked), T(test_api_advance_and_run), T(test_api_sim_init_in_caller_memory), T(test_rod_moving_clamp_translates_rigidly),
+    T(test_api_scene_set), T(test_api_values_representable), T(test_api_sim_size_overflow_checked), T(test_api_advance_and_run), T(test_api_sim_init_in_caller_memory), T(test_rod_moving_clamp_translates_rigidly),
     T(test_eig_matches_dense), T(test_eig_euler_crossing), T(test_eig_buckled_equilibrium_positive),
     T(test_eig_flapping_negative_at_each_snap), T(test_eig_whirling_positive_without_the_turn),
     T(test_eig_hessian_is_geodesic_second_derivative), T(test_eig_leaves_state_and_errors),
