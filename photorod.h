@@ -145,7 +145,8 @@ enum {
     PR_ERR_NONFINITE = -8,  /* a NaN or Inf appeared; the state was restored */
     PR_ERR_BC = -9,         /* the operation needs other boundary conditions */
     PR_ERR_DT = -10,        /* dt not finite or not positive */
-    PR_ERR_EIGEN = -11      /* the eigenvalue iteration did not converge */
+    PR_ERR_EIGEN = -11,     /* the eigenvalue iteration did not converge */
+    PR_ERR_BUDGET = -12     /* a pr_step spent scene.newton_budget iterations; the state was restored */
 };
 
 
@@ -475,6 +476,8 @@ enum { PR_KINETICS_LINEAR = 0, PR_KINETICS_SATURATING = 1 };
     X(REAL, newton_tol, 0, 0, 1, 0, 0, "-", \
       "Newton stops when the scaled update is below this; 0 = automatic (1e-9 double, 1e-6 float)") \
     X(INT, substep_max, 8, 0, 30, 0, 0, "-", "halvings of a failing step before PR_ERR_NEWTON") \
+    X(INT, newton_budget, 5000, 1, 1000000000, 0, 0, "-", \
+      "Newton iterations one pr_step may spend in all its sub-steps (then PR_ERR_BUDGET, the state restored)") \
     X(REAL, light_t_on, 0, -1e9, 1e9, 0, 0, "s", "the light switches on at this time") \
     X(REAL, light_duration, 0, 0, 1e9, 0, 0, "s", "and stays on this long; 0 = for ever") \
     X(REAL, light_ramp, 0, 0, 1e9, 0, 0, "s", "linear ramp from 0 to full after switching on") \
@@ -1840,6 +1843,7 @@ PHOTOROD_DEF const char *pr_error_string(int err)
     case PR_ERR_BC: return "operation not possible with these boundary conditions";
     case PR_ERR_DT: return "time step not finite or not positive";
     case PR_ERR_EIGEN: return "eigenvalue iteration did not converge";
+    case PR_ERR_BUDGET: return "the step spent its Newton budget (scene newton_budget)";
     default: return "unknown error code";
     }
 }
@@ -3295,6 +3299,8 @@ static int pr__newton(pr_sim *s, const pr__ctx *cx, int *iters)
     for (it = 0; it < s->sc.newton_max; it++) {
         pr_real rmax[3], worst = PHOTOROD_R(0);
         int k, noise;
+        /* the work of one pr_step is bounded, however it sub-steps */
+        if (c->dynamic && s->st.newton_iters >= s->sc.newton_budget) return PR_ERR_BUDGET;
         chord = c->dynamic && have_lu && last_step < PHOTOROD_R(1e-2);
         pr__assemble(s, cx, !chord);
         rmax[0] = rmax[1] = rmax[2] = PHOTOROD_R(0);
@@ -3321,6 +3327,8 @@ static int pr__newton(pr_sim *s, const pr__ctx *cx, int *iters)
          * tension behind a large inertia block); a truly singular one shows
          * up as a step Newton cannot use */
         *iters = it + 1;
+        s->st.newton_iters++;
+        s->st.total_newton++;
         if (!chord) {
             rc = pr_band_factor_tol(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, PHOTOROD_R(0));
             if (rc != PR_OK) return rc;
@@ -3453,9 +3461,7 @@ static int pr__solve_with_retry(pr_sim *s, pr__ctx *cx, int *iters)
         cx->soft_tension = 0;
         *iters += more;
     }
-    s->st.newton_iters += *iters;
-    s->st.total_newton += *iters;
-    return rc;
+    return rc; /* pr__newton counted the iterations in the stats */
 }
 
 /* one step of length dt from the committed state, the ends at fraction f1
@@ -3486,7 +3492,7 @@ static int pr__advance(pr_sim *s, const pr__span *sp, pr_real f0, pr_real f1, in
     int rc;
     rc = pr__try_step(s, sp, sp->T * (f1 - f0), f1);
     if (rc == PR_OK) { s->st.substeps++; return PR_OK; }
-    if (depth >= s->sc.substep_max) return rc;
+    if (depth >= s->sc.substep_max || rc == PR_ERR_BUDGET) return rc;
     if (depth == 0) s->st.total_substeps++;
     rc = pr__advance(s, sp, f0, PHOTOROD_R(0.5) * (f0 + f1), depth + 1);
     if (rc != PR_OK) return rc;
@@ -3513,7 +3519,8 @@ PHOTOROD_DEF int pr_step(pr_sim *s, pr_real dt)
     rc = pr__advance(s, &sp, PHOTOROD_R(0), PHOTOROD_R(1), 0);
     if (rc != PR_OK) {
         memcpy(s->state, s->backup, s->state_bytes);
-        return pr__fail(s, rc, "pr_step: Newton failed at the smallest sub-step");
+        return pr__fail(s, rc, rc == PR_ERR_BUDGET ? "pr_step: the Newton budget of the step is spent"
+                                                   : "pr_step: Newton failed at the smallest sub-step");
     }
     s->err = PR_OK;
     return PR_OK;

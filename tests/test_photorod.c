@@ -1576,6 +1576,37 @@ static void test_rod_jacobian_of_each_term(void)
     }
 }
 
+/* Issue 13, item 5: the work of one pr_step is bounded. A step that cannot
+ * converge (cis lifetime 1e-9 s with a huge negative cis strain) and may
+ * halve 20 times (2^20 sub-steps) spent 561k Newton iterations (16 s)
+ * before PR_ERR_NEWTON; now at most scene.newton_budget, then
+ * PR_ERR_BUDGET with the state as it was. */
+static void test_rod_step_work_is_bounded(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    pr_stats st;
+    pr_real x0[27], x1[27];
+    int k, same = 1, rc;
+    CHECK(pr_scene_set(&sc, "n", "8") == PR_OK && pr_scene_set(&sc, "substep_max", "20") == PR_OK);
+    CHECK(pr_scene_set(&sc, "tau", "1e-9") == PR_OK && pr_scene_set(&sc, "lambda", "-1e3") == PR_OK);
+    s = pr_sim_create(&sc, &k); /* with the light on (tr_make turns it off) */
+    CHECK(s != 0);
+    if (!s) return;
+    CHECK(pr_prestress(s) == PR_OK);
+    pr_nodes(s, x0);
+    rc = pr_step(s, sc.dt);
+    pr_get_stats(s, &st);
+    pr_nodes(s, x1);
+    for (k = 0; k < 27; k++) same &= x0[k] == x1[k];
+    printf("  a hopeless step: %s after %d Newton iterations (budget %d)\n", pr_error_string(rc), st.newton_iters,
+           sc.newton_budget);
+    CHECK(rc == PR_ERR_BUDGET || rc == PR_ERR_NEWTON);
+    CHECK(st.newton_iters <= sc.newton_budget);
+    CHECK(same && pr_time(s) == 0);
+    pr_sim_destroy(s);
+}
+
 /* A new end condition (pinned: position held, frame free) is a PR_BC_*
  * value, a name and one case of pr__ends_of_bc. Clamped at s = 0, pinned at
  * s = L, the Euler load is (beta L)^2 E I / L^2 with tan(beta L) = beta L,
@@ -3875,7 +3906,7 @@ static const tu_test tu_tests[] = {
     T(test_section_geometry_circle), T(test_section_geometry_rect), T(test_section_gamma_circle),
     T(test_section_gamma_rect), T(test_section_quad_polynomials), T(test_section_quad_moments),
     T(test_section_intensity_signs), T(test_section_args),
-    T(test_rod_jacobian_matches_finite_differences), T(test_rod_jacobian_of_each_term), T(test_rod_gravity_cantilever_sags), T(test_rod_euler_load_clamped_pinned),
+    T(test_rod_jacobian_matches_finite_differences), T(test_rod_jacobian_of_each_term), T(test_rod_gravity_cantilever_sags), T(test_rod_euler_load_clamped_pinned), T(test_rod_step_work_is_bounded),
     T(test_rod_euler_load_clamped_clamped),
     T(test_rod_straight_twist_torque), T(test_rod_cantilever_frequencies),
     T(test_rod_energy_conserved_trapezoid), T(test_rod_energy_never_rises_with_dissipation),
