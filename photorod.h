@@ -144,7 +144,7 @@ enum {
     PR_ERR_NEWTON = -7,     /* a step did not converge, even in sub-steps */
     PR_ERR_NONFINITE = -8,  /* a NaN or Inf appeared; the state was restored */
     PR_ERR_BC = -9,         /* the operation needs other boundary conditions */
-    PR_ERR_DT = -10,        /* dt not finite or not positive */
+    PR_ERR_DT = -10,        /* dt not finite, not positive, or below the resolution of the time */
     PR_ERR_EIGEN = -11,     /* the eigenvalue iteration did not converge */
     PR_ERR_BUDGET = -12     /* a pr_step spent scene.newton_budget iterations; the state was restored */
 };
@@ -2069,7 +2069,8 @@ PHOTOROD_DEF int pr_scene_check(const pr_scene *sc, const char **field)
 /* Everything pr_step may change lives in one contiguous "state" region, so
  * that a failed step is undone by one memcpy from the backup region. */
 typedef struct pr__head {
-    pr_real t;          /* [s] time */
+    pr_real t;          /* [s] time: the sum of all steps, rounded once (see pr__time_add) */
+    pr_real t_c;        /* [s] what that rounding left out */
     pr_real dt_prev;    /* [s] last accepted step (variable-step BDF2) */
     int have_prev;      /* the history x1, v1, q1, w1 is valid */
     int have_light;     /* lb_prev holds the body light of the previous step */
@@ -3375,6 +3376,21 @@ static void pr__bead_advance(pr_sim *s, pr_real dt)
         s->hd->bead = pr_v3_sub(s->hd->bead, pr_v3_scale(pr_v3_add(F0, F1), PHOTOROD_R(0.5) * dt / Cb));
 }
 
+/* The time as a compensated sum (Neumaier's, renormalised every step): t is
+ * the sum of all the steps rounded once, t_c the rest, so k steps of dt give
+ * fl(k dt) in either precision (a loop `while (pr_time(sim) < t_end)` takes
+ * t_end / dt steps) instead of drifting by k rounding errors (4e-5 relative
+ * in float over 6000 steps). Needs IEEE arithmetic as written (no
+ * -ffast-math). */
+static void pr__time_add(pr__head *hd, pr_real dt)
+{
+    pr_real sum = hd->t + dt, e;
+    e = PHOTOROD_FABS(hd->t) >= PHOTOROD_FABS(dt) ? (hd->t - sum) + dt : (dt - sum) + hd->t; /* sum + e = t + dt */
+    e += hd->t_c;
+    hd->t = sum + e;
+    hd->t_c = e - (hd->t - sum);
+}
+
 /* accept the Newton solution of a dynamic step: shift the history */
 static void pr__commit_dynamic(pr_sim *s, const pr__ctx *cx)
 {
@@ -3394,7 +3410,7 @@ static void pr__commit_dynamic(pr_sim *s, const pr__ctx *cx)
         s->lam[i] = s->lt[i];
         s->Tnc[i] = s->Tnew[i];
     }
-    s->hd->t += c->dt;
+    pr__time_add(s->hd, c->dt);
     s->hd->dt_prev = c->dt;
     s->hd->have_prev = 1;
     s->hd->xc[0] = cx->xc[0]; s->hd->xc[1] = cx->xc[1];
@@ -3511,6 +3527,8 @@ PHOTOROD_DEF int pr_step(pr_sim *s, pr_real dt)
     int rc, e;
     if (!s) return PR_ERR_ARG;
     if (!pr__finite(dt) || !(dt > PHOTOROD_R(0))) return pr__fail(s, PR_ERR_DT, "pr_step: dt");
+    /* a step the time cannot resolve would leave pr_time where it is */
+    if (!(s->hd->t + dt != s->hd->t)) return pr__fail(s, PR_ERR_DT, "pr_step: dt below the resolution of the time");
     s->st.newton_iters = 0;
     s->st.substeps = 0;
     memcpy(s->backup, s->state, s->state_bytes);
@@ -3677,7 +3695,7 @@ PHOTOROD_DEF int pr_prestress(pr_sim *s)
     }
     s->xc_to[0] = s->hd->xc[0]; s->xc_to[1] = s->hd->xc[1];
     s->qc_to[0] = s->hd->qc[0]; s->qc_to[1] = s->hd->qc[1];
-    s->hd->t = PHOTOROD_R(0);
+    s->hd->t = s->hd->t_c = PHOTOROD_R(0);
     s->err = PR_OK;
     return PR_OK;
 }

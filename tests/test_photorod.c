@@ -1607,6 +1607,42 @@ static void test_rod_step_work_is_bounded(void)
     pr_sim_destroy(s);
 }
 
+/* Issue 13, item 6: time is exact for a constant dt. After k steps of dt,
+ * pr_time is fl(k dt), the exact product rounded once (it drifted by k
+ * roundings: 4e-5 relative in float after 6000 steps), so the README loop
+ * `while (pr_time(sim) < t_end)` takes t_end / dt steps (it took 2001 for
+ * t_end = 2, dt = 1 ms, in double); a dt the time cannot resolve is
+ * refused (pr_step(1e-9) at t = 0.04 in float returned PR_OK with the time
+ * unchanged). */
+static void test_rod_time_is_exact(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    int k = 0, exact = 1;
+    sc.n = 4; sc.t_end = 2;
+    s = tr_make(&sc);
+    if (!s) return;
+    CHECK(pr_prestress(s) == PR_OK);
+    while (pr_time(s) < sc.t_end && k < 3000) {
+        if (pr_step(s, sc.dt) != PR_OK) break;
+        k++;
+        exact &= pr_time(s) == (pr_real)((double)k * (double)sc.dt);
+    }
+    printf("  the README loop to t_end = 2 s at dt = 1 ms: %d steps\n", k);
+    CHECK(k == 2000);
+    while (k < 6000 && pr_step(s, sc.dt) == PR_OK) {
+        k++;
+        exact &= pr_time(s) == (pr_real)((double)k * (double)sc.dt);
+    }
+    CHECK(k == 6000 && exact);
+    {   /* below the resolution at t = 6 s */
+        pr_real t = pr_time(s), tiny = (pr_real)(TU_IS_FLOAT ? 1e-7 : 1e-16);
+        CHECK(pr_step(s, tiny) == PR_ERR_DT);
+        CHECK(pr_time(s) == t);
+    }
+    pr_sim_destroy(s);
+}
+
 /* A new end condition (pinned: position held, frame free) is a PR_BC_*
  * value, a name and one case of pr__ends_of_bc. Clamped at s = 0, pinned at
  * s = L, the Euler load is (beta L)^2 E I / L^2 with tan(beta L) = beta L,
@@ -3906,7 +3942,7 @@ static const tu_test tu_tests[] = {
     T(test_section_geometry_circle), T(test_section_geometry_rect), T(test_section_gamma_circle),
     T(test_section_gamma_rect), T(test_section_quad_polynomials), T(test_section_quad_moments),
     T(test_section_intensity_signs), T(test_section_args),
-    T(test_rod_jacobian_matches_finite_differences), T(test_rod_jacobian_of_each_term), T(test_rod_gravity_cantilever_sags), T(test_rod_euler_load_clamped_pinned), T(test_rod_step_work_is_bounded),
+    T(test_rod_jacobian_matches_finite_differences), T(test_rod_jacobian_of_each_term), T(test_rod_gravity_cantilever_sags), T(test_rod_euler_load_clamped_pinned), T(test_rod_step_work_is_bounded), T(test_rod_time_is_exact),
     T(test_rod_euler_load_clamped_clamped),
     T(test_rod_straight_twist_torque), T(test_rod_cantilever_frequencies),
     T(test_rod_energy_conserved_trapezoid), T(test_rod_energy_never_rises_with_dissipation),
