@@ -672,6 +672,7 @@ typedef struct pr_motion {
     pr_real speed_tol;        /* [m/s] below this largest node speed it is at rest */
     /* running state */
     int started, measuring;   /* fed once / past t_transient */
+    int samples;              /* updates past t_transient (fewer than 3: the motion is unknown) */
     pr_real t, angle, y_prev, y_mean_sum, y_mean_t, turns_at_transient, angle_last_turn;
     pr_real r_min, r_max, speed_last;
     pr_real rb_min, rb_max, xb_min, xb_max; /* the bulge after t_transient */
@@ -3949,14 +3950,35 @@ PHOTOROD_DEF int pr_radial_distance(const pr_sim *s, pr_real *r)
     return PR_OK;
 }
 
+/* At rest: slower than a thousandth of L per response time, the response
+ * the slowest of the light's (1/tau) and the mechanics' rates, those of the
+ * first clamped-clamped bending mode (PHYSICS.md section 8, beta L = 4.730):
+ * with inertia (beta L)^2 sqrt(E I / (rho A)) / L^2 (681 1/s, 108 Hz, for
+ * the seed's fiber), in a fluid (beta L)^4 E I / (C_n L^4) (61 1/s, 17 ms).
+ * No single one can make the threshold degenerate (tau -> 0 made L / tau
+ * huge and a moving fiber "at rest"). */
+static pr_real pr__rest_speed(const pr_sim *s)
+{
+    const pr_real bl2 = PHOTOROD_R(22.3733); /* 4.7300^2 */
+    pr_real L = s->sc.L, Bmin = s->B[0] < s->B[1] ? s->B[0] : s->B[1], rate = PHOTOROD_R(1) / s->sc.tau;
+    if (s->mline > PHOTOROD_R(0)) {
+        pr_real r = bl2 * PHOTOROD_SQRT(Bmin / s->mline) / (L * L);
+        if (r < rate) rate = r;
+    }
+    if (s->Cn > PHOTOROD_R(0)) {
+        pr_real r = bl2 * bl2 * Bmin / (s->Cn * L * L * L * L);
+        if (r < rate) rate = r;
+    }
+    return PHOTOROD_R(1e-3) * L * rate;
+}
+
 PHOTOROD_DEF int pr_motion_init(pr_motion *m, const pr_sim *s, int node, pr_real t_transient)
 {
     if (!m || !s || node > s->n || !pr__finite(t_transient)) return PR_ERR_ARG;
     memset(m, 0, sizeof *m);
     m->node = node < 0 ? s->n / 2 : node;
     m->t_transient = t_transient;
-    /* at rest: slower than a thousandth of L per tau */
-    m->speed_tol = PHOTOROD_R(1e-3) * s->sc.L / s->sc.tau;
+    m->speed_tol = pr__rest_speed(s);
     return PR_OK;
 }
 
@@ -4066,6 +4088,7 @@ PHOTOROD_DEF int pr_motion_update(pr_motion *m, const pr_sim *s, const pr_vec3 *
     ymean = m->y_mean_t > PHOTOROD_R(0) ? m->y_mean_sum / m->y_mean_t : PHOTOROD_R(0);
     if (t >= m->t_transient) {
         if (!m->measuring) { m->measuring = 1; pr__motion_reset_extremes(m, r, rb, xb); }
+        m->samples++;
         pr__motion_extremes(m, r, rb, xb);
         pr__motion_record(m, t, p, a_prev, ymean);
     } else pr__motion_reset_extremes(m, r, rb, xb);
@@ -4105,7 +4128,8 @@ static int pr__motion_periods(const pr_motion_events *e, pr_motion_result *res)
  * within 10% of its largest value (coupled flapping-whirling otherwise); flapping
  * if y crosses its mean periodically with less than 3/4 turn net (a motion
  * through the axis may end half a turn off);
- * irregular if moving otherwise, or if the periods spread by more than 10%. */
+ * irregular if moving otherwise, or if the periods spread by more than 10%;
+ * unknown with fewer than 3 updates after t_transient. */
 PHOTOROD_DEF int pr_motion_get(const pr_motion *m, pr_motion_result *res)
 {
     pr_real turns;
@@ -4121,7 +4145,7 @@ PHOTOROD_DEF int pr_motion_get(const pr_motion *m, pr_motion_result *res)
     res->bulge_x_max = m->xb_max;
     res->speed_end = m->speed_last;
     res->motion = PR_MOTION_UNKNOWN;
-    if (!m->started || m->t < m->t_transient) return PR_OK;
+    if (!m->started || m->t < m->t_transient || m->samples < 3) return PR_OK; /* too little to tell */
     if (m->speed_last < m->speed_tol) { res->motion = PR_MOTION_STATIONARY; return PR_OK; }
     if (PHOTOROD_FABS(turns) >= PHOTOROD_R(2) && pr__motion_periods(&m->turns, res)) {
         res->motion = (m->rb_max - m->rb_min) <= PHOTOROD_R(0.1) * m->rb_max ? PR_MOTION_WHIRLING : PR_MOTION_COUPLED;

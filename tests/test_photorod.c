@@ -3932,6 +3932,46 @@ static void test_model_switches_agree_in_their_regime(void)
 
 typedef struct { const char *name; void (*fn)(void); } tu_test;
 #define T(f) {#f, f}
+/* Issue 13, item 7: the motion class needs data and a threshold that cannot
+ * degenerate. With a cis lifetime of 1e-30 s the rest threshold was
+ * 1e-3 L / tau = 1.5e25 m/s and a fiber moving at 0.02 m/s was
+ * "photo-stationary"; the mechanics' own time (bending in vacuum with
+ * inertia, drag in water) now bounds it. One sample after the transient is
+ * "unknown", not a class. */
+static void test_motion_needs_data_and_a_sane_threshold(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    pr_motion m;
+    pr_motion_result res;
+    int err, k;
+    CHECK(pr_scene_set(&sc, "tau", "1e-30") == PR_OK);
+    sc.n = 16;
+    s = pr_sim_create(&sc, &err);
+    if (!s) { CHECK(s != 0); return; }
+    CHECK(pr_prestress(s) == PR_OK);
+    CHECK(pr_motion_init(&m, s, -1, PHOTOROD_R(0.05)) == PR_OK);
+    /* the first mode's drag rate (4.73^4 E I / (C_n L^4) = 61 1/s, PHYSICS.md
+     * section 8: 17 ms) sets the scale now: 1e-3 L x 61 1/s */
+    CHECK(m.speed_tol < PHOTOROD_R(0.1) * sc.L && m.speed_tol > PHOTOROD_R(0.01) * sc.L);
+    for (k = 0; k < 100; k++) {
+        if (pr_step(s, sc.dt) != PR_OK) break;
+        pr_motion_update(&m, s, 0);
+    }
+    pr_motion_get(&m, &res);
+    printf("  tau 1e-30: largest speed %.3g m/s, rest below %.3g m/s: %s\n", (double)res.speed_end, (double)m.speed_tol,
+           pr_motion_name(res.motion));
+    if (res.speed_end > m.speed_tol) CHECK(res.motion != PR_MOTION_STATIONARY);
+    /* one sample past the transient: too little to tell */
+    CHECK(pr_motion_init(&m, s, -1, pr_time(s)) == PR_OK);
+    pr_motion_update(&m, s, 0);
+    CHECK(pr_step(s, sc.dt) == PR_OK);
+    pr_motion_update(&m, s, 0);
+    pr_motion_get(&m, &res);
+    CHECK(res.motion == PR_MOTION_UNKNOWN);
+    pr_sim_destroy(s);
+}
+
 static const tu_test tu_tests[] = {
     T(test_quat_hamilton_convention), T(test_quat_exp_log_roundtrip), T(test_quat_many_updates),
     T(test_quat_curvature_second_order),
@@ -3942,7 +3982,7 @@ static const tu_test tu_tests[] = {
     T(test_section_geometry_circle), T(test_section_geometry_rect), T(test_section_gamma_circle),
     T(test_section_gamma_rect), T(test_section_quad_polynomials), T(test_section_quad_moments),
     T(test_section_intensity_signs), T(test_section_args),
-    T(test_rod_jacobian_matches_finite_differences), T(test_rod_jacobian_of_each_term), T(test_rod_gravity_cantilever_sags), T(test_rod_euler_load_clamped_pinned), T(test_rod_step_work_is_bounded), T(test_rod_time_is_exact),
+    T(test_rod_jacobian_matches_finite_differences), T(test_rod_jacobian_of_each_term), T(test_rod_gravity_cantilever_sags), T(test_rod_euler_load_clamped_pinned), T(test_rod_step_work_is_bounded), T(test_rod_time_is_exact), T(test_motion_needs_data_and_a_sane_threshold),
     T(test_rod_euler_load_clamped_clamped),
     T(test_rod_straight_twist_torque), T(test_rod_cantilever_frequencies),
     T(test_rod_energy_conserved_trapezoid), T(test_rod_energy_never_rises_with_dissipation),
