@@ -3610,12 +3610,54 @@ static const tu_test tu_tests[] = {
     T(test_eig_hessian_is_geodesic_second_derivative), T(test_eig_leaves_state_and_errors),
 };
 
+/* `--quick` (make check) runs only these: a few fast tests of every area, about
+ * 3 s of the 38 s the whole double suite takes on this project's 2-core machine
+ * (seconds per test in the comments). Each entry must name a test of tu_tests;
+ * an unknown name counts as a failure. */
+static const char *const tu_quick[] = {
+    "test_quat_hamilton_convention", "test_quat_exp_log_roundtrip",            /* 0.02 0.02 */
+    "test_quat_curvature_second_order",                                        /* 0.02 */
+    "test_band_random_small", "test_band_kkt", "test_band_singular_kkt",       /* 0.02 0.34 0.03 */
+    "test_band_bad_args",                                                      /* 0.01 */
+    "test_section_gamma_circle", "test_section_gamma_rect",                    /* 0.01 0.01 */
+    "test_section_quad_moments", "test_section_args",                          /* 0.02 0.02 */
+    "test_api_scene_set", "test_api_sim_init_in_caller_memory",                /* 0.01 0.02 */
+    "test_extremes_bad_struct_fields", "test_extremes_fuzz_scene_and_dt",      /* 0.01 0.08 */
+    "test_rod_jacobian_matches_finite_differences",                            /* 0.02 */
+    "test_rod_euler_load_clamped_clamped", "test_rod_straight_twist_torque",   /* 0.02 0.02 */
+    "test_rod_water_steps_at_1ms", "test_rod_constraints_hold",                /* 0.08 0.07 */
+    "test_rod_failed_step_restores_state", "test_rod_cantilever_frequencies",  /* 0.02 0.40 */
+    "test_photo_straight_rod_relaxes_to_gamma_lambda",                         /* 0.11 */
+    "test_photo_axial_light_and_darkness_change_nothing",                      /* 0.04 */
+    "test_photo_time_profile_and_spot",                                        /* 0.02 */
+    "test_prop_rigid_translation_drag",                                        /* 0.01 */
+    "test_photo_fig2_whirls",                                                  /* 1.50 */
+    "test_eig_matches_dense", "test_eig_euler_crossing",                       /* 0.06 0.01 */
+    "test_eig_leaves_state_and_errors",                                        /* 0.03 */
+    NULL
+};
+
+/* test_photorod [--quick] [NAME]: the tests whose name contains NAME (all
+ * without it), of the quick list only with --quick */
 int main(int argc, char **argv)
 {
-    int i, passed = 0, failed = 0;
-    printf("photorod %s tests, pr_real = %s\n", PHOTOROD_VERSION, TU_IS_FLOAT ? "float" : "double");
-    for (i = 0; i < (int)(sizeof tu_tests / sizeof tu_tests[0]); i++) {
-        if (argc > 1 && !strstr(tu_tests[i].name, argv[1])) continue;
+    const int count = (int)(sizeof tu_tests / sizeof tu_tests[0]);
+    const char *filter = NULL;
+    int i, k, quick = 0, passed = 0, failed = 0;
+    for (i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--quick")) quick = 1;
+        else filter = argv[i];
+    }
+    printf("photorod %s tests, pr_real = %s%s\n", PHOTOROD_VERSION, TU_IS_FLOAT ? "float" : "double",
+           quick ? ", quick subset" : "");
+    for (k = 0; quick && tu_quick[k]; k++) {
+        for (i = 0; i < count && strcmp(tu_quick[k], tu_tests[i].name); i++) {}
+        if (i == count) { failed++; printf("FAIL %s (in tu_quick, but no such test)\n", tu_quick[k]); }
+    }
+    for (i = 0; i < count; i++) {
+        if (filter && !strstr(tu_tests[i].name, filter)) continue;
+        for (k = 0; quick && tu_quick[k] && strcmp(tu_quick[k], tu_tests[i].name); k++) {}
+        if (quick && !tu_quick[k]) continue;
         tu_checks_failed = 0;
         tu_tests[i].fn();
         if (tu_checks_failed) { failed++; printf("FAIL %s\n", tu_tests[i].name); }
