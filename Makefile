@@ -1,15 +1,27 @@
-# photorod: header-only library; this builds the tests, examples and benchmarks.
-#   make            everything under build/
-#   make test       the test runner in double, float, and double under ASan+UBSan,
-#                   plus compile checks of the header (C++, clang, float promotion)
-#   make bench      build and run the benchmarks (prints tables for bench/RESULTS.md)
+# photorod: header-only library; this builds the examples, tests and benchmarks.
+#   make            the examples only (build/whirl, flap, swim, buckle, sweep): make && ./build/whirl
+#   make check      quick: the header checks, the C/C++ link test and a quick subset of
+#                   the double test runner (test_photorod --quick), well under a minute
+#   make test       the whole suite (what .ci/run runs): the header checks, the test
+#                   runner in double, float, and double under ASan+UBSan, the sweep
+#                   identity check, the C/C++ link test and the install test
+#   make bench      build and run the benchmarks (prints tables for bench/RESULTS.md);
+#                   make bench-build only builds them
 #   make figures    the seed's parameter studies (Figs. 3, 4, 7, 8, S3) into examples/figures/
+#   make install    photorod.h into $(PREFIX)/include and photorod.pc into
+#                   $(PREFIX)/lib/pkgconfig (PREFIX=/usr/local; DESTDIR honoured);
+#                   make uninstall removes them
 #   make OPENMP=1   build with OpenMP (optional; everything works without it)
 CC      ?= cc
 CFLAGS  ?= -O2
 WARN    := -std=c99 -Wall -Wextra -pedantic -Werror
+CXXFLAGS ?= -O2
 LDLIBS  := -lm
 BUILD   := build
+# make install
+PREFIX       ?= /usr/local
+INCLUDEDIR   ?= $(PREFIX)/include
+PKGCONFIGDIR ?= $(PREFIX)/lib/pkgconfig
 ifeq ($(OPENMP),1)
   OMPFLAGS := -fopenmp
 endif
@@ -27,9 +39,12 @@ BENCHES  := $(patsubst bench/%.c,$(BUILD)/%,$(wildcard bench/*.c)) \
 TESTS    := $(BUILD)/test_photorod $(BUILD)/test_photorod_float $(BUILD)/test_photorod_asan
 HDR      := photorod.h
 EXHDR    := $(wildcard examples/*.h)
+# for photorod.pc: the version string of photorod.h
+VERSION  := $(shell sed -n 's/^.define PHOTOROD_VERSION "\([^"]*\)".*/\1/p' $(HDR))
 
-.PHONY: all test test-sweep check-header bench bench-converge figures clean
-all: $(TESTS) $(EXAMPLES) $(BENCHES)
+.PHONY: all check test test-sweep test-link test-install check-header bench bench-build bench-converge \
+        figures install uninstall clean
+all: $(EXAMPLES)
 
 $(BUILD):
 	mkdir -p $(BUILD)
@@ -68,10 +83,31 @@ check-header: | $(BUILD)
 	if command -v g++ >/dev/null 2>&1; then g++ -std=c++11 -Wall -Wextra -Werror -c -o /dev/null $(BUILD)/hdr.cpp; fi
 	@echo "header checks passed"
 
-test: check-header $(TESTS) test-sweep
+test: check-header $(TESTS) test-sweep test-link test-install
 	./$(BUILD)/test_photorod
 	./$(BUILD)/test_photorod_float
 	./$(BUILD)/test_photorod_asan
+
+# the quick subset (tu_quick in tests/test_photorod.c), double only
+check: check-header test-link $(BUILD)/test_photorod
+	./$(BUILD)/test_photorod --quick
+
+# the implementation compiled as C, linked into a C++ program that only
+# includes the header (the extern "C" block); skipped without a C++ compiler
+$(BUILD)/link_impl.o: tests/link_impl.c $(HDR) | $(BUILD)
+	$(CC) $(WARN) $(CFLAGS) -c -o $@ $<
+test-link: $(BUILD)/link_impl.o
+	@if command -v $(CXX) >/dev/null 2>&1; then \
+	  echo "$(CXX) -std=c++11 -Wall -Wextra -pedantic -Werror $(CXXFLAGS) -c -o $(BUILD)/link_user.o tests/link_user.cpp"; \
+	  $(CXX) -std=c++11 -Wall -Wextra -pedantic -Werror $(CXXFLAGS) -c -o $(BUILD)/link_user.o tests/link_user.cpp && \
+	  echo "$(CXX) -o $(BUILD)/link_test $(BUILD)/link_impl.o $(BUILD)/link_user.o $(LDLIBS)" && \
+	  $(CXX) -o $(BUILD)/link_test $(BUILD)/link_impl.o $(BUILD)/link_user.o $(LDLIBS) && \
+	  ./$(BUILD)/link_test; \
+	else echo "skip test-link: no C++ compiler ($(CXX))"; fi
+
+# make install / uninstall into scratch directories (pkg-config build skipped without pkg-config)
+test-install:
+	MAKE="$(MAKE)" CC="$(CC)" sh tests/test_install.sh
 
 # the sweep tool: serial = OpenMP = concatenated shards, byte for byte, in double and float
 test-sweep: $(BUILD)/sweep $(SWEEP_OMP) $(BUILD)/sweep_float $(SWEEP_OMP_FLOAT)
@@ -82,7 +118,8 @@ test-sweep: $(BUILD)/sweep $(SWEEP_OMP) $(BUILD)/sweep_float $(SWEEP_OMP_FLOAT)
 # the n x dt frequency table, takes 3 more: make bench-converge)
 BENCH_RUN := bench_band bench_band_float bench_step bench_step_float bench_eig bench_eig_float \
              bench_switches bench_switches_float bench_workprec bench_workprec_float
-bench: $(BENCHES) $(SWEEP_OMP)
+bench-build: $(BENCHES) $(SWEEP_OMP)
+bench: bench-build
 	@for b in $(BENCH_RUN); do echo "== $$b"; ./$(BUILD)/$$b || exit 1; done
 	@echo "== bench_sweep (OpenMP speed-up of the sweep tool)"
 	@if [ -n "$(SWEEP_OMP)" ]; then sh bench/bench_sweep.sh ./$(SWEEP_OMP); else echo "skipped: no OpenMP"; fi
@@ -121,6 +158,18 @@ figures: $(SWEEP) $(BUILD)/whirl
 	  --thickness 22e-6 --t_end 6 --out $(FIG)/fig8_rect > $(FIG)/fig8_rect/summary.tmp
 	grep -v '^wall_s=' $(FIG)/fig8_rect/summary.tmp > $(FIG)/fig8_rect/summary.txt; rm -f $(FIG)/fig8_rect/summary.tmp
 	@echo "figures written to $(FIG)/"
+
+# header-only: the header, and a pkg-config file for its -I (and -lm)
+install:
+	mkdir -p $(DESTDIR)$(INCLUDEDIR) $(DESTDIR)$(PKGCONFIGDIR)
+	cp $(HDR) $(DESTDIR)$(INCLUDEDIR)/photorod.h
+	chmod 644 $(DESTDIR)$(INCLUDEDIR)/photorod.h
+	printf '%s\n' 'prefix=$(PREFIX)' 'includedir=$(patsubst $(PREFIX)/%,$${prefix}/%,$(INCLUDEDIR))' '' \
+	  'Name: photorod' 'Description: header-only C library for light-driven elastic fibers' \
+	  'Version: $(VERSION)' 'Cflags: -I$${includedir}' 'Libs: -lm' > $(DESTDIR)$(PKGCONFIGDIR)/photorod.pc
+	chmod 644 $(DESTDIR)$(PKGCONFIGDIR)/photorod.pc
+uninstall:
+	rm -f $(DESTDIR)$(INCLUDEDIR)/photorod.h $(DESTDIR)$(PKGCONFIGDIR)/photorod.pc
 
 clean:
 	rm -rf $(BUILD)
