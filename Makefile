@@ -42,7 +42,7 @@ EXHDR    := $(wildcard examples/*.h)
 # for photorod.pc: the version string of photorod.h
 VERSION  := $(shell sed -n 's/^.define PHOTOROD_VERSION "\([^"]*\)".*/\1/p' $(HDR))
 
-.PHONY: all check test test-sweep test-link test-install check-header bench bench-build bench-converge \
+.PHONY: all check test test-sweep test-link test-install test-m32 quickstart check-header bench bench-build bench-converge \
         figures install uninstall clean
 all: $(EXAMPLES)
 
@@ -83,14 +83,25 @@ check-header: | $(BUILD)
 	if command -v g++ >/dev/null 2>&1; then g++ -std=c++11 -Wall -Wextra -Werror -c -o /dev/null $(BUILD)/hdr.cpp; fi
 	@echo "header checks passed"
 
-test: check-header $(TESTS) test-sweep test-link test-install
+test: check-header $(TESTS) test-sweep test-link test-install quickstart test-m32
 	./$(BUILD)/test_photorod
 	./$(BUILD)/test_photorod_float
 	./$(BUILD)/test_photorod_asan
 
 # the quick subset (tu_quick in tests/test_photorod.c), double only
-check: check-header test-link $(BUILD)/test_photorod
+check: check-header test-link quickstart $(BUILD)/test_photorod
 	./$(BUILD)/test_photorod --quick
+
+# the QUICK START of photorod.h's top comment, cut out, compiled and run as a user would
+quickstart: | $(BUILD)
+	sed -n '/^ \* QUICK START/,/^ \*     }$$/p' $(HDR) | sed -n '3,$$p' | sed 's/^ \*     //' > $(BUILD)/quickstart.c
+	$(CC) $(WARN) $(CFLAGS) -I. -o $(BUILD)/quickstart $(BUILD)/quickstart.c $(LDLIBS)
+	./$(BUILD)/quickstart
+
+# the size and range tests on a 32-bit build (gcc -m32, natively or under
+# qemu-i386; the script installs Debian's gcc-multilib and qemu-user if missing)
+test-m32: | $(BUILD)
+	sh tests/test_m32.sh $(BUILD)
 
 # the implementation compiled as C, linked into a C++ program that only
 # includes the header (the extern "C" block); skipped without a C++ compiler

@@ -3525,11 +3525,14 @@ static int pr__fail(pr_sim *s, int rc, const char *detail)
 PHOTOROD_DEF int pr_step(pr_sim *s, pr_real dt)
 {
     pr__span sp;
+    pr_real next;
     int rc, e;
     if (!s) return PR_ERR_ARG;
     if (!pr__finite(dt) || !(dt > PHOTOROD_R(0))) return pr__fail(s, PR_ERR_DT, "pr_step: dt");
-    /* a step the time cannot resolve would leave pr_time where it is */
-    if (!(s->hd->t + dt != s->hd->t)) return pr__fail(s, PR_ERR_DT, "pr_step: dt below the resolution of the time");
+    /* a step the time cannot resolve would leave pr_time where it is (the
+     * sum is assigned first: an x87 FPU would compare it in extended precision) */
+    next = s->hd->t + dt;
+    if (!(next != s->hd->t)) return pr__fail(s, PR_ERR_DT, "pr_step: dt below the resolution of the time");
     s->st.newton_iters = 0;
     s->st.substeps = 0;
     memcpy(s->backup, s->state, s->state_bytes);

@@ -4028,6 +4028,11 @@ static const char *const tu_quick[] = {
     "test_photo_fig2_whirls",                                                  /* 1.50 */
     "test_eig_matches_dense", "test_eig_euler_crossing",                       /* 0.06 0.01 */
     "test_eig_leaves_state_and_errors",                                        /* 0.03 */
+    "test_rod_jacobian_of_each_term", "test_rod_gravity_cantilever_sags",      /* 0.03 0.07 */
+    "test_rod_euler_load_clamped_pinned", "test_api_advance_and_run",          /* 0.05 0.02 */
+    "test_api_values_representable", "test_api_sim_size_overflow_checked",     /* 0.02 0.01 */
+    "test_photo_pulse_phase_of_many_periods", "test_rod_time_is_exact",        /* 0.01 0.15 */
+    "test_rod_step_work_is_bounded", "test_motion_needs_data_and_a_sane_threshold", /* 0.30 0.03 */
     NULL
 };
 
