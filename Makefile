@@ -42,7 +42,7 @@ EXHDR    := $(wildcard examples/*.h)
 # for photorod.pc: the version string of photorod.h
 VERSION  := $(shell sed -n 's/^.define PHOTOROD_VERSION "\([^"]*\)".*/\1/p' $(HDR))
 
-.PHONY: all check test test-sweep test-link test-install test-m32 quickstart check-header bench bench-build bench-converge \
+.PHONY: all check test test-sweep test-link test-install test-m32 quickstart test-fuzz-corpus fuzz test-examples check-header bench bench-build bench-converge \
         figures install uninstall clean
 all: $(EXAMPLES)
 
@@ -83,7 +83,7 @@ check-header: | $(BUILD)
 	if command -v g++ >/dev/null 2>&1; then g++ -std=c++11 -Wall -Wextra -Werror -c -o /dev/null $(BUILD)/hdr.cpp; fi
 	@echo "header checks passed"
 
-test: check-header $(TESTS) test-sweep test-link test-install quickstart test-m32
+test: check-header $(TESTS) test-sweep test-link test-install quickstart test-m32 test-fuzz-corpus test-examples
 	./$(BUILD)/test_photorod
 	./$(BUILD)/test_photorod_float
 	./$(BUILD)/test_photorod_asan
@@ -97,6 +97,51 @@ quickstart: | $(BUILD)
 	sed -n '/^ \* QUICK START/,/^ \*     }$$/p' $(HDR) | sed -n '3,$$p' | sed 's/^ \*     //' > $(BUILD)/quickstart.c
 	$(CC) $(WARN) $(CFLAGS) -I. -o $(BUILD)/quickstart $(BUILD)/quickstart.c $(LDLIBS)
 	./$(BUILD)/quickstart
+
+# The fuzz harness (tests/fuzz_scene.c) under ASan+UBSan: make test replays
+# the committed corpus (tests/fuzz_corpus/, every known reproducer included);
+# make fuzz runs libFuzzer (clang) on a copy of it for FUZZ_SECONDS per
+# precision, both at once, or the harness's own random driver without clang's
+# libFuzzer. Findings land in build/fuzz_findings_*/.
+FUZZ_SAN     := -O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all
+FUZZ_SECONDS ?= 1800
+HAVE_LIBFUZZER := $(shell printf 'int LLVMFuzzerTestOneInput(const unsigned char*d, unsigned long n){(void)d;(void)n;return 0;}' \
+                  | clang -fsanitize=fuzzer -x c - -o /dev/null 2>/dev/null && echo 1)
+$(BUILD)/fuzz_scene: tests/fuzz_scene.c $(HDR) | $(BUILD)
+	$(CC) $(WARN) $(FUZZ_SAN) -o $@ $< $(LDLIBS)
+$(BUILD)/fuzz_scene_float: tests/fuzz_scene.c $(HDR) | $(BUILD)
+	$(CC) $(WARN) $(FUZZ_SAN) -DPHOTOROD_REAL=float -o $@ $< $(LDLIBS)
+test-fuzz-corpus: $(BUILD)/fuzz_scene $(BUILD)/fuzz_scene_float
+	sh tests/fuzz_replay.sh $(BUILD)
+$(BUILD)/fuzz_scene_lf: tests/fuzz_scene.c $(HDR) | $(BUILD)
+	clang $(WARN) -O1 -g -DFUZZ_LIBFUZZER -fsanitize=fuzzer,address,undefined -o $@ $< $(LDLIBS)
+$(BUILD)/fuzz_scene_lf_float: tests/fuzz_scene.c $(HDR) | $(BUILD)
+	clang $(WARN) -O1 -g -DFUZZ_LIBFUZZER -DPHOTOROD_REAL=float -fsanitize=fuzzer,address,undefined -o $@ $< $(LDLIBS)
+ifeq ($(HAVE_LIBFUZZER),1)
+fuzz: $(BUILD)/fuzz_scene $(BUILD)/fuzz_scene_lf $(BUILD)/fuzz_scene_lf_float
+	./$(BUILD)/fuzz_scene --dict > $(BUILD)/fuzz_scene.dict
+	for p in double float; do rm -rf $(BUILD)/fuzz_corpus_$$p; mkdir -p $(BUILD)/fuzz_corpus_$$p $(BUILD)/fuzz_findings_$$p; \
+	  cp tests/fuzz_corpus/*.txt $(BUILD)/fuzz_corpus_$$p/; done
+	(./$(BUILD)/fuzz_scene_lf -timeout=10 -max_total_time=$(FUZZ_SECONDS) -dict=$(BUILD)/fuzz_scene.dict \
+	   -artifact_prefix=$(BUILD)/fuzz_findings_double/ $(BUILD)/fuzz_corpus_double > $(BUILD)/fuzz_double.log 2>&1; \
+	   echo "double: exit $$?" >> $(BUILD)/fuzz_double.log) & \
+	(./$(BUILD)/fuzz_scene_lf_float -timeout=10 -max_total_time=$(FUZZ_SECONDS) -dict=$(BUILD)/fuzz_scene.dict \
+	   -artifact_prefix=$(BUILD)/fuzz_findings_float/ $(BUILD)/fuzz_corpus_float > $(BUILD)/fuzz_float.log 2>&1; \
+	   echo "float: exit $$?" >> $(BUILD)/fuzz_float.log) & \
+	wait
+	tail -n 3 $(BUILD)/fuzz_double.log $(BUILD)/fuzz_float.log
+	@if ls $(BUILD)/fuzz_findings_*/* >/dev/null 2>&1; then echo "fuzz: findings in $(BUILD)/fuzz_findings_*"; exit 1; fi
+else
+fuzz: $(BUILD)/fuzz_scene $(BUILD)/fuzz_scene_float
+	mkdir -p $(BUILD)/fuzz_findings_double $(BUILD)/fuzz_findings_float
+	./$(BUILD)/fuzz_scene --random 1000000000 --seed 1 --seconds $(FUZZ_SECONDS) --save $(BUILD)/fuzz_findings_double & \
+	./$(BUILD)/fuzz_scene_float --random 1000000000 --seed 2 --seconds $(FUZZ_SECONDS) --save $(BUILD)/fuzz_findings_float & \
+	wait
+endif
+
+# the examples with hostile arguments and unwritable outputs
+test-examples: $(EXAMPLES)
+	sh tests/test_examples.sh $(BUILD)
 
 # the size and range tests on a 32-bit build (gcc -m32, natively or under
 # qemu-i386; the script installs Debian's gcc-multilib and qemu-user if missing)
