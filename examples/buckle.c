@@ -123,5 +123,6 @@ int main(int argc, char **argv)
     free(xyz);
     pr_sim_destroy(sim);
     ex_put_real("wall_s", ex_clock() - t0);
+    ex_done(); /* exit 3 if the summary did not reach stdout */
     return 0;
 }

@@ -7,9 +7,13 @@
  *
  *   command line  ex_parse        --KEY VALUE for every pr_scene_set key, the
  *                                 example's own options (ex_opt), --help
- *   exit status   0 success, 2 bad input (ex_parse), 3 a failure during the
- *                 run: the library (ex_check) or an output file (ex_open ...)
- *   summary       ex_put_real / ex_put_int / ex_put_str: key=value on stdout
+ *   exit status   0 success, 2 bad input (ex_parse, ex_steps), 3 a failure during
+ *                 the run: the library (ex_check), an output directory or file
+ *                 (ex_mkdir, ex_open, ex_close) or stdout itself (ex_done)
+ *   summary       ex_put_real / ex_put_int / ex_put_str: key=value on stdout; a
+ *                 value that was not computed (NaN) reads `none`, never `nan`;
+ *                 ex_done at the end of main: exit 3 if stdout lost any of it
+ *   steps         ex_steps: the steps of dt to t_end, at most EX_MAX_STEPS (1e9)
  *   files         ex_mkdir, ex_open (CSV with a header line), ex_close
  *   plots         ex_svg_open, ex_plot_* (lines, dots, a colour grid), ex_svg_text,
  *                 ex_svg_close
@@ -79,6 +83,18 @@ EX_FN void *ex_alloc(size_t count, size_t size)
     void *p = calloc(count ? count : 1, size ? size : 1);
     if (!p) ex_die(3, "out of memory (%lu x %lu bytes)", (unsigned long)count, (unsigned long)size);
     return p;
+}
+
+/* Flush stdout and check that nothing written to it was lost (a full disk, /dev/full, a closed
+ * pipe): if something was, one line on stderr and exit 3. Call at the end of main, before
+ * returning 0, so that a summary that did not arrive is never reported as a success. */
+EX_FN void ex_done(void)
+{
+    int err;
+    errno = 0;
+    if (fflush(stdout) == 0 && !ferror(stdout)) return;
+    err = errno;
+    ex_die(3, "error writing to stdout: %s", err ? strerror(err) : "output lost");
 }
 
 /* ---- command line ------------------------------------------------------ */
@@ -151,7 +167,7 @@ EX_FN void ex_parse(int argc, char **argv, pr_scene *sc, const ex_opt *opts, con
         const char *arg = argv[i], *name, *value;
         const ex_opt *o = opts;
         int rc;
-        if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) { ex_usage(about, opts); exit(0); }
+        if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) { ex_usage(about, opts); ex_done(); exit(0); }
         if (strncmp(arg, "--", 2) != 0 || arg[2] == '\0')
             ex_die(2, "%s: unexpected argument (options are --KEY VALUE; try --help)", arg);
         name = arg + 2;
@@ -173,12 +189,45 @@ EX_FN void ex_parse(int argc, char **argv, pr_scene *sc, const ex_opt *opts, con
 
 /* ---- summary on stdout ------------------------------------------------- */
 
-/* Print "key=value" with %.6g. */
-EX_FN void ex_put_real(const char *key, double v) { printf("%s=%.6g\n", key, v); }
+/* Print "key=value" with %.6g. A NaN is a value that was not computed (the lowest eigenvalue
+ * when --eig_every is 0, a minimum over an empty window ...): it is printed as the word `none`
+ * (e.g. min_lowest_eigenvalue=none), never as `nan`, so that a parser reading numbers cannot
+ * take it for a result. */
+EX_FN void ex_put_real(const char *key, double v)
+{
+    if (v != v) printf("%s=none\n", key);
+    else printf("%s=%.6g\n", key, v);
+}
 /* Print "key=value" for an integer. */
 EX_FN void ex_put_int(const char *key, long v) { printf("%s=%ld\n", key, v); }
 /* Print "key=value" for a string. */
 EX_FN void ex_put_str(const char *key, const char *v) { printf("%s=%s\n", key, v); }
+
+/* ---- step counts -------------------------------------------------------- */
+
+/* The most steps of dt an example takes for a run (t_end / dt): 1e9, some days of computing at
+ * n = 32, and a count that fits a long (and an int) on every platform. More is refused: a
+ * float-to-integer conversion of a larger value would be undefined behaviour. */
+#define EX_MAX_STEPS 1e9
+
+/* x (a count computed in double) rounded to the nearest integer, if it lies in
+ * [0, EX_MAX_STEPS]; -1 otherwise (NaN included). Checked before it is converted. */
+EX_FN long ex_count(double x)
+{
+    double r = floor(x + 0.5);
+    return r >= 0 && r <= EX_MAX_STEPS ? (long)r : -1;
+}
+
+/* The steps of dt that reach t_end (at least 1); more than EX_MAX_STEPS: one line naming
+ * --t_end and --dt on stderr, exit 2. */
+EX_FN long ex_steps(double t_end, double dt)
+{
+    long n = ex_count(t_end / dt);
+    if (n < 0)
+        ex_die(2, "--t_end %g / --dt %g: %.10g steps, more than the limit of %g steps (a larger --dt or a smaller "
+               "--t_end)", t_end, dt, t_end / dt, EX_MAX_STEPS);
+    return n < 1 ? 1 : n;
+}
 
 /* ---- timing ------------------------------------------------------------ */
 
@@ -192,7 +241,8 @@ EX_FN double ex_clock(void)
 
 /* ---- files ------------------------------------------------------------- */
 
-/* Create directory dir and its missing parents (mkdir -p); exit 3 on failure. */
+/* Create directory dir and its missing parents (mkdir -p); exit 3 on failure (also when dir, or
+ * one of its parents, exists but is not a directory). */
 EX_FN void ex_mkdir(const char *dir)
 {
     char path[4096];
@@ -201,31 +251,58 @@ EX_FN void ex_mkdir(const char *dir)
     if (n == 0 || n >= sizeof path) ex_die(3, "%s: bad directory name", dir);
     memcpy(path, dir, n + 1);
     for (i = 1; i <= n; i++) {
+        int err;
         if (path[i] != '/' && path[i] != '\0') continue;
         path[i] = '\0';
-        if (mkdir(path, 0777) != 0 && !(errno == EEXIST && stat(path, &st) == 0 && S_ISDIR(st.st_mode)))
-            ex_die(3, "%s: cannot create directory: %s", path, strerror(errno ? errno : EEXIST));
+        if (mkdir(path, 0777) != 0) {
+            err = errno;
+            if (err != EEXIST) ex_die(3, "%s: cannot create directory: %s", path, strerror(err));
+            if (stat(path, &st) != 0) ex_die(3, "%s: cannot create directory: %s", path, strerror(errno));
+            if (!S_ISDIR(st.st_mode)) ex_die(3, "%s: exists and is not a directory (--out needs a directory)", path);
+        }
         path[i] = dir[i];
     }
+}
+
+/* The files open for writing (from ex_open_path), so that ex_close can name the one that failed. */
+#define EX_OPEN_MAX 16
+static struct { FILE *f; char path[4096]; } ex__files[EX_OPEN_MAX];
+
+/* Open path for writing (exit 3 on failure); if header is not NULL write it as the first line. */
+EX_FN FILE *ex_open_path(const char *path, const char *header)
+{
+    FILE *f = fopen(path, "w");
+    int i;
+    if (!f) ex_die(3, "%s: cannot open for writing: %s", path, strerror(errno));
+    for (i = 0; i < EX_OPEN_MAX; i++)
+        if (!ex__files[i].f) { ex__files[i].f = f; snprintf(ex__files[i].path, sizeof ex__files[i].path, "%s", path); break; }
+    if (header) fprintf(f, "%s\n", header);
+    return f;
 }
 
 /* Open dir/name for writing (exit 3 on failure); if header is not NULL write it as the first line. */
 EX_FN FILE *ex_open(const char *dir, const char *name, const char *header)
 {
     char path[4096];
-    FILE *f;
     if (snprintf(path, sizeof path, "%s/%s", dir, name) >= (int)sizeof path) ex_die(3, "%s: path too long", name);
-    f = fopen(path, "w");
-    if (!f) ex_die(3, "%s: cannot open for writing: %s", path, strerror(errno));
-    if (header) fprintf(f, "%s\n", header);
-    return f;
+    return ex_open_path(path, header);
 }
 
-/* Close a file from ex_open; exit 3 if anything written to it failed. */
+/* Close a file from ex_open or ex_open_path; exit 3 (naming the file) if anything written to it
+ * failed: an error seen by ferror, by the last flush, or by fclose. */
 EX_FN void ex_close(FILE *f)
 {
-    int bad = ferror(f);
-    if (fclose(f) != 0 || bad) ex_die(3, "error writing an output file: %s", strerror(errno));
+    const char *name = "an output file";
+    int i, bad, err = 0;
+    for (i = 0; i < EX_OPEN_MAX; i++)
+        if (ex__files[i].f == f) { name = ex__files[i].path; ex__files[i].f = NULL; break; }
+    errno = 0;
+    bad = fflush(f) != 0;
+    if (bad) err = errno;
+    if (ferror(f)) bad = 1;
+    errno = 0;
+    if (fclose(f) != 0) { bad = 1; if (!err) err = errno; }
+    if (bad) ex_die(3, "%s: error writing: %s", name, err ? strerror(err) : "output lost");
 }
 
 /* ---- SVG plots ----------------------------------------------------------
@@ -336,7 +413,12 @@ EX_FN double pixel_y(const ex_plot *p, double y) { return p->by + p->bh - (y - p
 static void ex__ticks(ex_plot *p, int axis)
 {
     double *r = axis ? p->yr : p->xr, step = ex__tick_step(r[1] - r[0], (axis ? p->bh : p->bw) / 70.0);
-    long k, k0 = (long)ceil(r[0] / step - 1e-9), k1 = (long)floor(r[1] / step + 1e-9);
+    double c0 = ceil(r[0] / step - 1e-9), c1 = floor(r[1] / step + 1e-9);
+    long long k, k0, k1;
+    /* a range that is not finite, or too far from 0 for its width (beyond 2^53 steps), gets no
+     * ticks: no out-of-range conversion, no endless loop */
+    if (!(c0 >= -9e15 && c1 <= 9e15 && c1 - c0 <= 1000)) return;
+    k0 = (long long)c0; k1 = (long long)c1;
     for (k = k0; k <= k1; k++) {
         double v = (double)k * step, px;
         if (axis == 0) {
@@ -433,7 +515,7 @@ static void ex__colour(double t, int signed_map, char out[8])
     const double(*m)[3] = signed_map ? dvg : seq;
     int nm = signed_map ? 3 : 5, k, c[3], j;
     double u;
-    t = t < 0 ? 0 : t > 1 ? 1 : t;
+    t = t > 1 ? 1 : t >= 0 ? t : 0; /* NaN: 0 */
     u = t * (nm - 1); k = (int)u; if (k > nm - 2) k = nm - 2; u -= k;
     for (j = 0; j < 3; j++) c[j] = (int)(m[k][j] + u * (m[k + 1][j] - m[k][j]) + 0.5);
     snprintf(out, 8, "#%02x%02x%02x", c[0] & 255, c[1] & 255, c[2] & 255);

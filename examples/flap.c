@@ -130,7 +130,7 @@ int main(int argc, char **argv)
     sc.psi2 = (pr_real)(90 * EX_DEG);    /* [rad] its azimuth (no effect while psi1 = 0) */
     sc.t_end = PHOTOROD_R(4);            /* [s] planar until ~3 s, then it turns about X */
     const char *out = NULL;              /* --out DIR: where to write the files; none by default */
-    double t_transient = 0.5;            /* [s] the tracker ignores what happens before */
+    double t_transient = -1;             /* [s] the tracker ignores what happens before; -1 = 0.5 s */
     int K = 12;                          /* [-] snapshots over one period in cycle.svg and radial.svg */
     int planar_only = 1;                 /* 1: stop the tracker once the planarity is lost */
     const double planar_tol = 0.01;      /* [-] planar while largest |z| <= this times largest |y| */
@@ -144,11 +144,15 @@ int main(int argc, char **argv)
         {NULL, 0, NULL, NULL, 0, 0}};
     ex_parse(argc, argv, &sc, opts,
              "Light a buckled, untwisted, clamped fiber along its axis and measure its flapping (the seed's Fig. 5B).");
+    if (t_transient < 0) t_transient = 0.5; /* the default (a shorter run measures nothing: motion unknown) */
+    else if (t_transient > (double)sc.t_end) /* given, and nonsense */
+        ex_die(2, "--t_transient %g: after --t_end %g, nothing would be measured", t_transient, (double)sc.t_end);
+    sampling sp = sampling_plan(&sc);             /* the steps the series and kappa0 maps keep (exits 2 if
+                                                     more than EX_MAX_STEPS) */
     if (out) ex_mkdir(out); /* now, so that a bad directory fails before the run */
 
     int n = sc.n, mid = n / 2;                    /* [-] segments; the tracked node */
     double L = sc.L, dt = sc.dt;                  /* [m] length, [s] time step */
-    sampling sp = sampling_plan(&sc);             /* the steps the series and kappa0 maps keep */
     long nsteps = sp.nsteps, row_every = sp.row_every, col_every = sp.col_every;
     int rows_max = sp.rows_max, cols_max = sp.cols_max;
 
@@ -311,12 +315,14 @@ int main(int argc, char **argv)
         if (t_cycle < 0) t_cycle = 0;
         if (period > 0) {
             pr_sim *replay = pr_sim_create(&sc, &err);
-            long done = 0, start = (long)(t_cycle / dt + 0.5), cycle_steps = (long)(period / dt + 0.5);
+            /* both within the run (t_cycle and period are at most t_end), so ex_count does not fail */
+            long done = 0, start = ex_count(t_cycle / dt), cycle_steps = ex_count(period / dt);
             int k;
+            if (start < 0 || cycle_steps < 0) ex_die(3, "the replayed period lies beyond %g steps", EX_MAX_STEPS);
             ex_check(replay, err, "pr_sim_create (replay)");
             ex_check(replay, pr_prestress(replay), "pr_prestress (replay)");
             for (k = 0; k < K; k++) {
-                long target = start + (long)((double)k * cycle_steps / K + 0.5);
+                long target = start + (long)((double)k * (double)cycle_steps / K + 0.5); /* <= start + cycle_steps */
                 for (; done < target; done++) ex_check(replay, pr_step(replay, sc.dt), "pr_step (replay)");
                 take_snapshot(replay, xyz, snap, snap_r, k);
             }
@@ -360,5 +366,6 @@ int main(int argc, char **argv)
     free(xyz); free(q); free(k0); free(k0lab);
     pr_sim_destroy(sim);
     ex_put_real("wall_s", ex_clock() - wall0);
+    ex_done(); /* exit 3 if the summary did not reach stdout */
     return 0;
 }

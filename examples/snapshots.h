@@ -21,8 +21,7 @@ typedef struct sampling {
 static sampling sampling_plan(const pr_scene *sc)
 {
     sampling sp;
-    sp.nsteps = (long)(sc->t_end / sc->dt + 0.5);
-    if (sp.nsteps < 1) sp.nsteps = 1;
+    sp.nsteps = ex_steps((double)sc->t_end, (double)sc->dt); /* exits 2 beyond EX_MAX_STEPS */
     sp.row_every = (sp.nsteps + MAX_SERIES_ROWS - 1) / MAX_SERIES_ROWS;
     sp.col_every = (sp.nsteps + MAX_KAPPA_COLUMNS - 1) / MAX_KAPPA_COLUMNS;
     sp.rows_max = (int)(sp.nsteps / sp.row_every) + 2;

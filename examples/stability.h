@@ -73,7 +73,7 @@ EX_FN void ex_eig_csv(FILE *f, const ex_eig *e, long step)
         fputs(",,", f);
 }
 
-/* summary keys (NaN when off or nothing after the transient) */
+/* summary keys (the minima are NaN, printed `none` by ex_put_real, when off or nothing came after the transient) */
 EX_FN void ex_eig_put(const ex_eig *e)
 {
     ex_put_int("eig_every", e->every);

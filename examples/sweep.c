@@ -40,8 +40,10 @@
  *     (e.g. a Slurm array: --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT).
  *
  * stdout carries the CSV only (unless --out FILE); progress goes to stderr.
- * Exit status: 0 done (even if some points failed), 2 bad input, 3 an output
- * file could not be written. */
+ * Exit status: 0 done (even if some points failed), 2 bad input (also a
+ * point needing more than EX_MAX_STEPS = 1e9 steps of dt to reach t_end, or
+ * a --t_transient after a point's t_end: found before any point runs), 3 an
+ * output file or stdout could not be written. */
 #include "common.h"
 #include <unistd.h> /* isatty */
 #ifdef _OPENMP
@@ -105,6 +107,10 @@ static double key_value(const sweep_key *k, int i)
     if (k->listed) return k->list[i];
     if (k->count <= 1) return k->start;
     if (i == k->count - 1) return k->stop;
+    if (!(k->stop - k->start - (k->stop - k->start) == 0)) { /* STOP - START overflows (1e308:-1e308) */
+        double f = (double)i / (double)(k->count - 1);
+        return k->start * (1 - f) + k->stop * f;
+    }
     return k->start + (k->stop - k->start) * (double)i / (double)(k->count - 1);
 }
 
@@ -182,21 +188,17 @@ static void parse_shard(const char *text, long *I, long *N)
         ex_die(2, "--shard %s: expected I/N with 0 <= I < N", text);
 }
 
-/* Run one point: set its values on a copy of base, pre-stress, step to t_end with the tracker. */
-static void run_point(const pr_scene *base, const sweep_key *keys, int nkeys, long p, double t_transient,
-                      point_result *r)
+/* The scene of point p: its values set on a copy of base into *sc; r (zeroed) gets the values
+ * and indices, and for a value the scene rejects the error (r->rc, r->bad). PR_OK or the error. */
+static int point_scene(const pr_scene *base, const sweep_key *keys, int nkeys, long p, pr_scene *sc,
+                       point_result *r)
 {
-    pr_scene sc = *base;
-    pr_sim *sim;
-    pr_motion m;
-    pr_motion_result res;
-    pr_stats st;
-    pr_vec3 F;
-    long idx[MAX_SWEEP_KEYS], rest = p, step, nsteps;
+    long idx[MAX_SWEEP_KEYS], rest = p;
     int k, rc;
     const char *bad;
     char text[64];
 
+    *sc = *base;
     for (k = nkeys - 1; k >= 0; k--) { idx[k] = rest % keys[k].count; rest /= keys[k].count; }
     memset(r, 0, sizeof *r);
     for (k = 0; k < nkeys; k++) {
@@ -204,15 +206,55 @@ static void run_point(const pr_scene *base, const sweep_key *keys, int nkeys, lo
         r->value[k] = key_value(&keys[k], (int)idx[k]);
     }
     for (k = 0; k < nkeys; k++) {
-        if (keys[k].listed) rc = pr_scene_set(&sc, keys[k].name, keys[k].text[idx[k]]);
+        if (keys[k].listed) rc = pr_scene_set(sc, keys[k].name, keys[k].text[idx[k]]);
         else {
             snprintf(text, sizeof text, "%.17g", r->value[k]);
-            rc = pr_scene_set(&sc, keys[k].name, text);
+            rc = pr_scene_set(sc, keys[k].name, text);
         }
-        if (rc != PR_OK) { r->rc = rc; return; }
+        if (rc != PR_OK) return r->rc = rc;
     }
-    if ((rc = pr_scene_check(&sc, &bad)) != PR_OK) { r->rc = rc; r->bad = bad; return; }
-    nsteps = (long)((double)sc.t_end / (double)sc.dt + 0.5);
+    if ((rc = pr_scene_check(sc, &bad)) != PR_OK) { r->bad = bad; return r->rc = rc; }
+    return PR_OK;
+}
+
+/* Before the run: every point of p0 .. p1-1 whose scene is valid must reach its t_end in at most
+ * EX_MAX_STEPS steps of dt and, if --t_transient was given, not end before it; else exit 2 naming
+ * the point (rather than overflow a step count, or run a point that measures nothing). */
+static void check_points(const pr_scene *base, const sweep_key *keys, int nkeys, long p0, long p1,
+                         double t_transient)
+{
+    pr_scene sc;
+    point_result r;
+    long p;
+    for (p = p0; p < p1; p++) {
+        double t_end, dt;
+        if (point_scene(base, keys, nkeys, p, &sc, &r) != PR_OK) continue; /* an error row */
+        t_end = (double)sc.t_end; dt = (double)sc.dt;
+        if (ex_count(t_end / dt) < 0)
+            ex_die(2, "--t_end %g / --dt %g (point %ld): %.10g steps, more than the limit of %g steps", t_end, dt, p,
+                   t_end / dt, EX_MAX_STEPS);
+        if (t_transient > t_end)
+            ex_die(2, "--t_transient %g: after --t_end %g (point %ld), nothing would be measured", t_transient,
+                   t_end, p);
+    }
+}
+
+/* Run one point: set its values on a copy of base, pre-stress, step to t_end with the tracker. */
+static void run_point(const pr_scene *base, const sweep_key *keys, int nkeys, long p, double t_transient,
+                      point_result *r)
+{
+    pr_scene sc;
+    pr_sim *sim;
+    pr_motion m;
+    pr_motion_result res;
+    pr_stats st;
+    pr_vec3 F;
+    long step, nsteps;
+    int rc;
+
+    if (point_scene(base, keys, nkeys, p, &sc, r) != PR_OK) return;
+    nsteps = ex_count((double)sc.t_end / (double)sc.dt); /* check_points made sure it is <= EX_MAX_STEPS */
+    if (nsteps < 0) { r->rc = PR_ERR_VALUE; r->bad = "t_end / dt: too many steps"; return; }
     if (nsteps < 1) nsteps = 1;
     r->steps = nsteps;
     if (t_transient < 0) t_transient = (double)sc.t_end / 3;
@@ -247,6 +289,14 @@ static void run_point(const pr_scene *base, const sweep_key *keys, int nkeys, lo
     pr_sim_destroy(sim);
 }
 
+/* ",value" with %.10g; a NaN (not computed, e.g. radius_swing without a radius) is an empty cell,
+ * as the measured columns of an error row are, never "nan". */
+static void put_cell(FILE *f, double v)
+{
+    if (v != v) fputc(',', f);
+    else fprintf(f, ",%.10g", v);
+}
+
 /* One CSV row. */
 static void write_row(FILE *f, long p, const point_result *r, const sweep_key *keys, int nkeys)
 {
@@ -254,13 +304,22 @@ static void write_row(FILE *f, long p, const point_result *r, const sweep_key *k
     fprintf(f, "%ld", p);
     for (k = 0; k < nkeys; k++) {
         if (keys[k].listed) fprintf(f, ",%s", keys[k].text[r->index[k]]); /* as given */
-        else fprintf(f, ",%.10g", r->value[k]);
+        else put_cell(f, r->value[k]);
     }
-    if (r->rc == PR_OK)
-        fprintf(f, ",%s,%.10g,%.10g,%d,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%ld,%ld,ok\n",
-                pr_motion_name(r->motion), r->frequency, r->spread, r->periods, r->turns, r->F[0], r->F[1], r->F[2],
-                r->rb_min, r->rb_max, column_value(r, 9), r->xb_min, r->xb_max, r->steps, r->newton_iters);
-    else
+    if (r->rc == PR_OK) {
+        fprintf(f, ",%s", pr_motion_name(r->motion));
+        put_cell(f, r->frequency);
+        put_cell(f, r->spread);
+        fprintf(f, ",%d", r->periods);
+        put_cell(f, r->turns);
+        for (k = 0; k < 3; k++) put_cell(f, r->F[k]);
+        put_cell(f, r->rb_min);
+        put_cell(f, r->rb_max);
+        put_cell(f, column_value(r, 9));
+        put_cell(f, r->xb_min);
+        put_cell(f, r->xb_max);
+        fprintf(f, ",%ld,%ld,ok\n", r->steps, r->newton_iters);
+    } else
         fprintf(f, ",,,,,,,,,,,,,,,,%s%s%s\n", pr_error_string(r->rc), r->bad ? ": " : "", r->bad ? r->bad : "");
 }
 
@@ -589,11 +648,8 @@ int main(int argc, char **argv)
     p0 = (long)((long long)shard_i * total / shard_n); /* (the product may pass 2^31) */
     p1 = (long)((long long)(shard_i + 1) * total / shard_n);
     res = ex_alloc((size_t)(p1 - p0), sizeof *res);
-    csv = stdout;
-    if (out) {
-        csv = fopen(out, "w");
-        if (!csv) ex_die(3, "%s: cannot open for writing: %s", out, strerror(errno));
-    }
+    check_points(&sc, keys, nkeys, p0, p1, t_transient); /* exits 2 before any output on a step count too large */
+    csv = out ? ex_open_path(out, NULL) : stdout;
     for (i = 0; i < pic.nsvg; i++) check_writable(pic.svg[i], "--svg");
 
     /* ---- the run, then the CSV in point order and the pictures ---- */
@@ -607,5 +663,6 @@ int main(int argc, char **argv)
     free(res);
     for (i = 0; i < 3; i++) free(pic.text[i]);
     free(rest);
+    ex_done(); /* (the CSV on stdout was checked above; this catches anything else) */
     return 0;
 }

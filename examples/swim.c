@@ -236,8 +236,7 @@ static void swim(const pr_scene *scene, const char *name, double phi, double t_t
     sc.phi = (pr_real)phi;
 
     int n = sc.n, mid = n / 2;                       /* [-] segments; the tracked node */
-    long nsteps = (long)((double)sc.t_end / (double)sc.dt + 0.5); /* steps of dt to reach t_end */
-    if (nsteps < 1) nsteps = 1;
+    long nsteps = ex_steps((double)sc.t_end, (double)sc.dt); /* steps of dt to reach t_end (checked in main) */
     long row_every = (nsteps + MAX_SERIES_ROWS - 1) / MAX_SERIES_ROWS; /* series: every k-th step */
     int rows_max = (int)(nsteps / row_every) + 2;
     double Cb = (double)pr_bead_drag(&sc);           /* [N s/m] */
@@ -483,7 +482,7 @@ int main(int argc, char **argv)
     const double phi_planar = 0, phi_spatial = 120 * EX_DEG; /* [rad] the two swimmers' twists */
     const char *out = NULL;     /* --out DIR: where to write the files; none by default */
     const char *which = NULL;   /* --swimmer planar|spatial; both by default */
-    double t_transient = 2;     /* [s] the tracker ignores what happens before */
+    double t_transient = -1;    /* [s] the tracker ignores what happens before; -1 = 2 s */
     ex_opt opts[] = {
         {"out", EX_OPT_STR, &out, "DIR  write CSV and SVG files into DIR", 0, 0},
         {"swimmer", EX_OPT_STR, &which, "planar|spatial  run only this one (both; --phi overrides its twist)", 0, 0},
@@ -500,6 +499,10 @@ int main(int argc, char **argv)
     if (!(pr_bead_drag(&sc) > 0))
         ex_die(2, sc.bead_radius > 0 ? "--bead_radius: the bead drag 6 pi mu a must be > 0: is mu 0?"
                                      : "--bead_drag: the bead drag C_b must be > 0");
+    if (t_transient < 0) t_transient = 2; /* the default (a shorter run measures nothing: motion unknown) */
+    else if (t_transient > (double)sc.t_end) /* given, and nonsense */
+        ex_die(2, "--t_transient %g: after --t_end %g, nothing would be measured", t_transient, (double)sc.t_end);
+    ex_steps((double)sc.t_end, (double)sc.dt); /* exits 2 now, before any output, if more than EX_MAX_STEPS */
     if (out) ex_mkdir(out); /* now, so that a bad directory fails before the run */
 
     /* which swimmers: both, or the one named; a --phi alone runs one, named by its twist */
@@ -533,5 +536,6 @@ int main(int argc, char **argv)
     key_prefix = "";
     if (out) ex_put_str("out", out);
     if (both) ex_put_real("wall_s", ex_clock() - wall0);
+    ex_done(); /* exit 3 if the summary did not reach stdout */
     return 0;
 }

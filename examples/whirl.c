@@ -90,11 +90,14 @@ int main(int argc, char **argv)
     ex_parse(argc, argv, &sc, opts,
              "Light a buckled, twisted, clamped fiber and measure its whirling (the seed's Fig. 2).");
     if (t_transient < 0) t_transient = (double)sc.t_end / 3;
+    else if (t_transient > (double)sc.t_end) /* given, and nonsense */
+        ex_die(2, "--t_transient %g: after --t_end %g, nothing would be measured", t_transient, (double)sc.t_end);
+    sampling sp = sampling_plan(&sc);             /* the steps the series and kappa0 maps keep (exits 2 if
+                                                     more than EX_MAX_STEPS) */
     if (out) ex_mkdir(out); /* now, so that a bad directory fails before the run */
 
     int n = sc.n, mid = n / 2;                    /* [-] segments; the tracked node */
     double L = sc.L, dt = sc.dt;                  /* [m] length, [s] time step */
-    sampling sp = sampling_plan(&sc);             /* the steps the series and kappa0 maps keep */
     long nsteps = sp.nsteps, row_every = sp.row_every, col_every = sp.col_every;
     int rows_max = sp.rows_max, cols_max = sp.cols_max;
 
@@ -174,11 +177,12 @@ int main(int argc, char **argv)
     pr_real *snap = ex_alloc((size_t)K * 3 * (size_t)(n + 1), sizeof *snap);   /* [mm] */
     pr_real *snap_r = ex_alloc((size_t)K * (size_t)(n + 1), sizeof *snap_r);   /* [mm] radial distance */
     take_snapshot(sim, xyz, snap, snap_r, 0);
-    if (out && period > 0 && period <= 4 * (double)sc.t_end) { /* (not a crawl that would take for ever) */
-        long cycle_steps = (long)(period / dt + 0.5), done = 0;
+    long cycle_steps = out && period > 0 ? ex_count(period / dt) : -1; /* -1: beyond EX_MAX_STEPS */
+    if (out && period > 0 && period <= 4 * (double)sc.t_end && cycle_steps >= 0) { /* (not a crawl that would take for ever) */
+        long done = 0;
         int k;
         for (k = 1; k < K; k++) {
-            long target = (long)((double)k * cycle_steps / K + 0.5);
+            long target = (long)((double)k * (double)cycle_steps / K + 0.5); /* <= cycle_steps */
             for (; done < target; done++) ex_check(sim, pr_step(sim, sc.dt), "pr_step (cycle)");
             take_snapshot(sim, xyz, snap, snap_r, k);
         }
@@ -240,5 +244,6 @@ int main(int argc, char **argv)
     free(snap); free(snap_r); free(xyz); free(q); free(k0); free(k0lab);
     pr_sim_destroy(sim);
     ex_put_real("wall_s", ex_clock() - wall0);
+    ex_done(); /* exit 3 if the summary did not reach stdout */
     return 0;
 }

@@ -1,0 +1,189 @@
+#!/bin/sh
+# tests/test_examples.sh - the examples under hostile input and failing outputs (issue 13).
+#   sh tests/test_examples.sh BUILD_DIR
+# BUILD_DIR holds the example binaries whirl, flap, swim, buckle, sweep (a double or a float
+# build). Every run here is refused at once or is a tiny scene (n 4, dt 0.05 s, 0.2 s), so the
+# whole script takes a few seconds. It checks
+#   - step counts beyond the limit (1e9 steps of dt, EX_MAX_STEPS in examples/common.h) exit 2
+#     with a message naming --t_end and --dt, before any output (they used to be converted to
+#     long with undefined behaviour, and the run then took one step and exited 0);
+#   - a summary, a --help text, a CSV or an SVG that cannot be written (stdout on /dev/full, a
+#     file that is a link to /dev/full) exits 3 with a message (stdout used to be unchecked);
+#   - --out naming a regular file says it is not a directory (exit 3);
+#   - values that were not computed print as none, never nan;
+#   - the examples' own options with negative, zero, huge, NaN, inf or missing values, unknown
+#     options and stray arguments exit 2, never crash, never exit 0;
+#   - --t_transient after --t_end exits 2 (nothing would be measured).
+# Prints one line per check and "N passed, N failed"; exits 1 if any check failed.
+set -u
+if [ $# -ne 1 ] || [ ! -d "$1" ]; then
+    echo "usage: sh tests/test_examples.sh BUILD_DIR (with whirl flap swim buckle sweep in it)" >&2
+    exit 2
+fi
+B=$1
+for e in whirl flap swim buckle sweep; do
+    if [ ! -x "$B/$e" ]; then echo "test_examples: $B/$e: no such program (build the examples first)" >&2; exit 2; fi
+done
+dir=$(mktemp -d "${TMPDIR:-/tmp}/photorod_examples.XXXXXX") || exit 2
+trap 'rm -rf "$dir"' EXIT
+pass=0
+fail=0
+OMP_NUM_THREADS=1
+export OMP_NUM_THREADS
+Q="--n 4 --dt 0.05 --t_end 0.2" # a tiny scene: a run takes milliseconds
+
+# check NAME CONDITION...: one line, counted
+check() {
+    name=$1; shift
+    if "$@"; then echo "ok   $name"; pass=$((pass + 1)); else echo "FAIL $name"; fail=$((fail + 1)); fi
+}
+# every run is bounded: a step count the program does not refuse would run for days
+# (timeout gives status 124, which no check accepts)
+if command -v timeout > /dev/null 2>&1; then limit="timeout 20"; else limit=""; fi
+# run PROGRAM ARGS...: stdout to $dir/out, stderr to $dir/err, status in $rc
+run() { $limit "$@" > "$dir/out" 2> "$dir/err"; rc=$?; }
+# run_full PROGRAM ARGS...: the same with stdout on /dev/full
+run_full() { $limit "$@" > /dev/full 2> "$dir/err"; rc=$?; }
+is() { [ "$rc" -eq "$1" ]; }           # the status was $1
+quiet() { [ ! -s "$dir/out" ]; }       # nothing on stdout
+says() { grep -q -- "$1" "$dir/err"; } # stderr has $1
+one_line() { [ "$(wc -l < "$dir/err")" -eq 1 ]; }
+refused() { is 2 && quiet && one_line; } # exit 2, one line on stderr, no summary
+no_nan() { ! grep -qi '=-\{0,1\}nan' "$dir/out"; }
+has() { grep -q "^$1\$" "$dir/out"; }
+
+# ---- 1. step counts beyond the limit -------------------------------------------------------
+for e in whirl flap swim; do
+    run "$B/$e" --t_end 1e9 --dt 1e-10
+    check "$e --t_end 1e9 --dt 1e-10 (1e19 steps) exits 2 before any output" refused
+    check "$e: the message names --t_end, --dt and the limit" eval 'says "--t_end" && says "--dt" && says "limit of 1e+09 steps"'
+    run "$B/$e" --t_end 1e9 --dt 1e-300
+    check "$e --dt 1e-300 (t_end/dt beyond any integer, or dt 0 in float) exits 2" refused
+    run "$B/$e" --n 4 --t_end 1000001 --dt 0.001
+    check "$e: 1000001000 steps (just above 1e9) exits 2" refused
+done
+run "$B/sweep" --sweep n=4 --t_end 1e9 --dt 1e-10
+check "sweep --t_end 1e9 --dt 1e-10 exits 2 before running a point" eval 'refused && says "--t_end" && says "--dt"'
+run "$B/sweep" --n 4 --t_end 1e9 --sweep dt=0.05,1e-10
+check "sweep with one swept dt too small for t_end exits 2" eval 'refused && says "point"'
+run "$B/sweep" --n 4 --dt 1e-10 --sweep t_end=0.01,1e9
+check "sweep with one swept t_end too long for dt exits 2" eval 'refused && says "point 1"'
+
+# ---- 2. output that cannot be written ------------------------------------------------------
+if [ -w /dev/full ]; then
+    for e in whirl flap swim buckle; do
+        run_full "$B/$e" $Q
+        check "$e > /dev/full exits 3" is 3
+        check "$e > /dev/full says so on stderr" says "error writing to stdout"
+        run_full "$B/$e" --help
+        check "$e --help > /dev/full exits 3" is 3
+    done
+    run_full "$B/sweep" $Q --sweep n=4
+    check "sweep > /dev/full exits 3" is 3
+    run_full "$B/sweep" --help
+    check "sweep --help > /dev/full exits 3" is 3
+    # a CSV and an SVG that cannot be written: the file is a link to /dev/full
+    for f in prestress.csv prestress.svg; do
+        rm -rf "$dir/o"; mkdir "$dir/o"; ln -s /dev/full "$dir/o/$f"
+        run "$B/buckle" --out "$dir/o"
+        check "buckle: $f on /dev/full exits 3, naming the file" eval 'is 3 && says "$f: error writing"'
+    done
+    for f in series.csv cycle.svg kappa0.svg; do
+        rm -rf "$dir/o"; mkdir "$dir/o"; ln -s /dev/full "$dir/o/$f"
+        run "$B/whirl" $Q --out "$dir/o"
+        check "whirl: $f on /dev/full exits 3, naming the file" eval 'is 3 && says "$f: error writing"'
+    done
+    for f in series.csv series.svg; do
+        rm -rf "$dir/o"; mkdir "$dir/o"; ln -s /dev/full "$dir/o/$f"
+        run "$B/flap" $Q --out "$dir/o"
+        check "flap: $f on /dev/full exits 3, naming the file" eval 'is 3 && says "$f: error writing"'
+    done
+    rm -rf "$dir/o"; mkdir "$dir/o"; ln -s /dev/full "$dir/o/force_spatial.svg"
+    run "$B/swim" $Q --swimmer spatial --out "$dir/o"
+    check "swim: force_spatial.svg on /dev/full exits 3, naming the file" eval 'is 3 && says "force_spatial.svg: error writing"'
+    ln -s /dev/full "$dir/full.csv"
+    run "$B/sweep" $Q --sweep n=4 --out "$dir/full.csv"
+    check "sweep --out on /dev/full exits 3, naming the file" eval 'is 3 && says "full.csv: error writing"'
+else
+    echo "skip output checks: no writable /dev/full on this system"
+fi
+
+# ---- 3. --out naming a regular file ------------------------------------------------------
+: > "$dir/plain"
+for e in whirl flap swim buckle; do
+    run "$B/$e" $Q --out "$dir/plain"
+    check "$e --out FILE exits 3: not a directory (not 'File exists')" eval 'is 3 && quiet && says "is not a directory" && ! says "File exists"'
+done
+run "$B/whirl" $Q --out "$dir/plain/sub"
+check "whirl --out FILE/sub exits 3: FILE is not a directory" eval 'is 3 && says "plain: exists and is not a directory"'
+
+# ---- 4. values not computed print none -----------------------------------------------------
+run "$B/whirl" $Q
+check "whirl (eig off) runs" is 0
+check "whirl: min_lowest_eigenvalue=none" has "min_lowest_eigenvalue=none"
+check "whirl: t_min_lowest_eigenvalue=none, min_lowest_eigenvalue_noturn=none" \
+    eval 'has "t_min_lowest_eigenvalue=none" && has "min_lowest_eigenvalue_noturn=none"'
+check "whirl: no value prints nan" no_nan
+run "$B/flap" $Q --eig_every 0
+check "flap --eig_every 0: min_lowest_eigenvalue=none, no nan" eval 'is 0 && has "min_lowest_eigenvalue=none" && no_nan'
+run "$B/flap" $Q --t_transient 0.1 --eig_every 2
+check "flap --eig_every 2: the minimum is a number" eval 'is 0 && grep -q "^min_lowest_eigenvalue=-\{0,1\}[0-9]" "$dir/out" && no_nan'
+run "$B/swim" $Q --t_transient 0.1 --swimmer spatial --eig_every 1000
+check "swim: an eigenvalue only before the transient: min_lowest_eigenvalue=none" \
+    eval 'is 0 && has "min_lowest_eigenvalue=none" && no_nan'
+run "$B/buckle"
+check "buckle: no value prints nan" eval 'is 0 && no_nan'
+
+# ---- 5. hostile values of the examples' own options ---------------------------------------
+for e in whirl flap; do
+    for a in "--snapshots 0" "--snapshots -1" "--snapshots 65" "--snapshots 1e9" "--snapshots nan" \
+             "--snapshots inf" "--snapshots 1.5" "--snapshots 99999999999999999999"; do
+        run "$B/$e" $Q $a
+        check "$e $a exits 2" refused
+    done
+done
+run "$B/flap" $Q --planar_only 2
+check "flap --planar_only 2 exits 2" refused
+run "$B/flap" $Q --planar_only -1
+check "flap --planar_only -1 exits 2" refused
+for e in whirl flap swim; do
+    for a in "--eig_every -1" "--eig_every nan" "--eig_every inf" "--eig_every 1e3" "--eig_every 4294967297" \
+             "--t_transient -1" "--t_transient nan" "--t_transient inf" "--t_transient -inf" "--t_transient 1e300" \
+             "--t_transient 1e-400" "--t_transient 0x" "--t_transient 5" "--t_end"; do
+        run "$B/$e" $Q $a
+        check "$e $a exits 2" refused
+    done
+    run "$B/$e" $Q --t_transient 0.2
+    check "$e --t_transient = --t_end still runs" is 0
+done
+for e in whirl flap swim buckle sweep; do
+    for a in "--out" "--bogus 1" "--bogus" "-x" "stray" "--" "--n" "--n -3" "--n nan" "--dt 0" "--dt -1" "--dt inf" \
+             "--t_end -1" "--t_end nan" "--out --n 4" "--out ''"; do
+        eval "run \"\$B/\$e\" $a"
+        check "$e $a exits 2" refused
+    done
+done
+run "$B/swim" $Q --swimmer nobody
+check "swim --swimmer nobody exits 2" refused
+run "$B/swim" $Q --bead_radius 1e-4 --mu 0
+check "swim --bead_radius with --mu 0 (no bead drag) exits 2" refused
+run "$B/sweep" $Q --sweep n=4 --t_transient 0.5
+check "sweep --t_transient after --t_end exits 2" refused
+run "$B/sweep" --n 4 --sweep t_end=0.1,0.3 --dt 0.05 --t_transient 0.2
+check "sweep: --t_transient after one point's t_end exits 2, naming it" eval 'refused && says "point 0"'
+run "$B/sweep" --n 4 --dt 0.05 --t_end 0.1 --sweep intensity=1e308:-1e308:3
+check "sweep intensity=1e308:-1e308:3: the middle point is 0 and runs" eval 'is 0 && grep -q "^1,0,.*,ok$" "$dir/out"'
+run "$B/sweep" --n 4 --dt 0.05 --t_end 0.1 --sweep intensity=0:1e9:2 --sweep psi1=-360,360
+check "sweep at the ends of the ranges exits 0 with 4 rows" eval 'is 0 && [ "$(wc -l < "$dir/out")" -eq 5 ] && no_nan'
+
+# ---- the runs that should work still do -----------------------------------------------------
+for e in whirl flap swim buckle; do
+    run "$B/$e" $Q
+    check "$e on a tiny scene exits 0 with a summary" eval 'is 0 && grep -q "^n=4$" "$dir/out"'
+done
+rm -rf "$dir/o"
+run "$B/whirl" $Q --snapshots 1 --eig_every 1 --out "$dir/o/deep/er"
+check "whirl --snapshots 1 --eig_every 1 --out a/new/dir writes its files" eval 'is 0 && [ -s "$dir/o/deep/er/cycle.svg" ] && [ -s "$dir/o/deep/er/eig.svg" ]'
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
