@@ -226,7 +226,10 @@ EX_FN long ex_steps(double t_end, double dt)
     if (n < 0)
         ex_die(2, "--t_end %g / --dt %g: %.10g steps, more than the limit of %g steps (a larger --dt or a smaller "
                "--t_end)", t_end, dt, t_end / dt, EX_MAX_STEPS);
-    return n < 1 ? 1 : n;
+    /* less than one step (--t_end 0, or --dt 10 with --t_end 0.2) is nothing to run: taking one
+     * step anyway ran past t_end and classified a single sample */
+    if (n < 1) ex_die(2, "--t_end %g / --dt %g: less than one step (a smaller --dt or a larger --t_end)", t_end, dt);
+    return n;
 }
 
 /* ---- timing ------------------------------------------------------------ */

@@ -52,7 +52,13 @@ refused() { is 2 && quiet && one_line; } # exit 2, one line on stderr, no summar
 no_nan() { ! grep -qi '=-\{0,1\}nan' "$dir/out"; }
 has() { grep -q "^$1\$" "$dir/out"; }
 
-# ---- 1. step counts beyond the limit -------------------------------------------------------
+# ---- 1. step counts beyond the limit, and below one step ----------------------------------
+for e in whirl flap swim; do
+    run "$B/$e" --n 4 --t_end 0
+    check "$e --t_end 0 (no step to take) exits 2 before any output" refused
+    run "$B/$e" --n 4 --dt 10 --t_end 0.2
+    check "$e --dt 10 --t_end 0.2 (one step would run past t_end) exits 2" eval 'refused && says "less than one step"'
+done
 for e in whirl flap swim; do
     run "$B/$e" --t_end 1e9 --dt 1e-10
     check "$e --t_end 1e9 --dt 1e-10 (1e19 steps) exits 2 before any output" refused
