@@ -31,9 +31,10 @@
  * ASan). A scene above the caps gets the sizing checks only: pr_sim_size > 0
  * iff pr_scene_check, the size at least what the documented arrays need, and
  * if pr_sim_size <= 64 MB, pr_sim_init into exactly that many bytes and into
- * one byte less. Every input must finish within FZ_TIMEOUT seconds (10; the
- * driver's --timeout): a longer one is a finding (under libFuzzer pass
- * -timeout=10).
+ * one byte less. Every input must finish within FZ_TIMEOUT seconds of CPU
+ * time (10; the driver's --timeout; ITIMER_PROF, so a loaded machine does
+ * not cause one): a longer one is a finding, reported with the call it was
+ * in (under libFuzzer pass -timeout=10, wall-clock time there).
  *
  * THE ORACLE (each a promise of photorod.h's comments):
  *   scene    pr_scene_set: an error leaves the scene unchanged; a value it
@@ -67,20 +68,30 @@
  * The work arrays are not compared (they may change); the accessors read the
  * state only.
  *
- * BUILD (from the top of the repository; any of gcc, clang; add
+ * BUILD (from the top of the repository; gcc or clang; add
  * -DPHOTOROD_REAL=float for the float build):
- *   cc -std=c99 -Wall -Wextra -pedantic -Werror -O1 -g -fsanitize=address,undefined \
+ *   cc -std=c99 -Wall -Wextra -pedantic -Werror -O2 -g -fsanitize=address,undefined \
  *      -fno-sanitize-recover=all -o build/fuzz_scene tests/fuzz_scene.c -lm
- *   clang -std=c99 -Wall -Wextra -pedantic -Werror -O1 -g -DFUZZ_LIBFUZZER \
+ *   clang -std=c99 -Wall -Wextra -pedantic -Werror -O2 -g -DFUZZ_LIBFUZZER \
  *      -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
  *      -o build/fuzz_scene_libfuzzer tests/fuzz_scene.c -lm
  * RUN
- *   build/fuzz_scene [-v] FILE...                  replay inputs (-v: every call's result)
- *   build/fuzz_scene --random N --seed S --seconds T [--save DIR] [--timeout S]
- *                                                  N generated inputs (stops at T s)
- *   build/fuzz_scene_libfuzzer -timeout=10 -max_total_time=120 CORPUS_COPY tests/fuzz_corpus
+ *   build/fuzz_scene [-v] FILE...            replay inputs (-v: each call, its result,
+ *                                            Newton iterations and sub-steps)
+ *   build/fuzz_scene --random N --seed S --seconds T [--save DIR] [--timeout S] [--slow S]
+ *                                            N generated inputs, each from (S, index)
+ *                                            alone; stops after T s; --slow S lists
+ *                                            inputs slower than S s (not failures)
+ *   sh tests/fuzz_replay.sh build            the corpus through fuzz_scene, fuzz_scene_float
+ *   build/fuzz_scene --dict > build/fuzz_scene.dict        keys and names for -dict=
+ *   build/fuzz_scene_libfuzzer -timeout=10 -max_total_time=120 -dict=build/fuzz_scene.dict \
+ *      -artifact_prefix=build/ CORPUS_COPY
+ *      (CORPUS_COPY a writable copy of tests/fuzz_corpus; add -fork=1 -ignore_crashes=1
+ *      -ignore_timeouts=1 to go on past the seeds that fail today)
  * The driver prints the executions, "N passed, N failed", and exits 1 on a
- * finding (after printing the input and saving it under --save DIR).
+ * finding (after printing the input and saving it under --save DIR); an
+ * ASan report also prints and saves the input before the process ends, and
+ * DIR/last-<precision>.txt is always the input in progress (for UBSan).
  */
 #if !defined(FUZZ_LIBFUZZER) && !defined(_POSIX_C_SOURCE)
 #define _POSIX_C_SOURCE 200809L /* sigsetjmp, setitimer, clock_gettime: the stand-alone driver only */
@@ -308,9 +319,8 @@ enum {
 };
 static const char *const fz_part_name[FZ_NPARTS] = {
     "pr_nodes", "pr_velocities", "pr_angular_velocities", "pr_frames", "pr_internal_forces",
-    "pr_curvatures kappa", "pr_curvatures kappa0", "pr_end_reactions (F0 M0 FL ML)",
-    "pr_energies (elastic kinetic_t kinetic_r)", "pr_bead (position velocity)", "pr_propulsive_force",
-    "pr_time", "pr_cis_fraction"};
+    "pr_curvatures kappa", "pr_curvatures kappa0", "pr_end_reactions", "pr_energies", "pr_bead",
+    "pr_propulsive_force", "pr_time", "pr_cis_fraction"};
 typedef struct fz_snap {
     size_t off[FZ_NPARTS + 1]; /* part p is v[off[p] .. off[p+1]) */
     pr_real *v;
@@ -378,15 +388,36 @@ static void fz_snap_take(const pr_sim *sim, fz_snap *s, fz_work *w, const char *
 
 static int fz_finite(pr_real x) { return x - x == (pr_real)0; }
 
+/* "pr_nodes[7].y" for entry k of part p (npts: cis points per joint slot) */
+static const char *fz_entry(const fz_snap *s, int p, size_t k, char *buf, size_t cap)
+{
+    static const char *const reactions[] = {"F0", "M0", "FL", "ML"}, *const energies[] = {"elastic", "kinetic_t", "kinetic_r"},
+                             *const bead[] = {"position", "velocity"};
+    const char *xyz = "xyz";
+    size_t npts = (s->off[FZ_CIS + 1] - s->off[FZ_CIS]) / ((s->off[FZ_NODES + 1] - s->off[FZ_NODES]) / 3);
+    switch (p) {
+    case FZ_FRAMES: snprintf(buf, cap, "%s[%lu].%c", fz_part_name[p], (unsigned long)(k / 4), "wxyz"[k % 4]); break;
+    case FZ_REACTIONS: snprintf(buf, cap, "%s %s.%c", fz_part_name[p], reactions[k / 3], xyz[k % 3]); break;
+    case FZ_ENERGIES: snprintf(buf, cap, "%s %s", fz_part_name[p], energies[k]); break;
+    case FZ_BEAD: snprintf(buf, cap, "%s %s.%c", fz_part_name[p], bead[k / 3], xyz[k % 3]); break;
+    case FZ_PROPULSION: snprintf(buf, cap, "%s.%c", fz_part_name[p], xyz[k]); break;
+    case FZ_TIME: snprintf(buf, cap, "%s", fz_part_name[p]); break;
+    case FZ_CIS: snprintf(buf, cap, "%s(j = %lu)[%lu]", fz_part_name[p], (unsigned long)(k / npts), (unsigned long)(k % npts)); break;
+    default: snprintf(buf, cap, "%s[%lu].%c", fz_part_name[p], (unsigned long)(k / 3), xyz[k % 3]); break;
+    }
+    return buf;
+}
+
 static void fz_snap_finite(const fz_snap *s, const char *when)
 {
     int p;
     size_t i;
     for (p = 0; p < FZ_NPARTS; p++)
         for (i = s->off[p]; i < s->off[p + 1]; i++)
-            if (!fz_finite(s->v[i]))
-                fz_fail("%s: %s[%lu] = %g is not finite", when, fz_part_name[p], (unsigned long)(i - s->off[p]),
-                        (double)s->v[i]);
+            if (!fz_finite(s->v[i])) {
+                char name[96];
+                fz_fail("%s: %s = %g is not finite", when, fz_entry(s, p, i - s->off[p], name, sizeof name), (double)s->v[i]);
+            }
 }
 
 /* the first part where a and b differ, or -1 */
@@ -404,9 +435,11 @@ static void fz_snap_same(const fz_snap *now, const fz_snap *ref, const char *whe
 {
     size_t i = 0;
     int p = fz_snap_diff(now, ref, &i);
-    if (p >= 0)
-        fz_fail("%s: the state is not %s: %s[%lu] = %.9g, was %.9g", when, what, fz_part_name[p],
-                (unsigned long)(i - now->off[p]), (double)now->v[i], (double)ref->v[i]);
+    if (p >= 0) {
+        char name[96];
+        fz_fail("%s: the state is not %s: %s = %.9g, was %.9g", when, what, fz_entry(now, p, i - now->off[p], name, sizeof name),
+                (double)now->v[i], (double)ref->v[i]);
+    }
 }
 
 /* velocities and angular velocities all exactly zero */
@@ -434,7 +467,13 @@ enum { FZ_CALL_PRESTRESS, FZ_CALL_STEP, FZ_CALL_EQUILIBRIUM };
 static void fz_after(fz_run_state *st, int kind, int rc, const char *when)
 {
     int last = pr_last_error(st->sim, 0);
-    if (fz_verbose) fprintf(stderr, "  %s, t = %.9g\n", when, (double)pr_time(st->sim));
+    if (fz_verbose) {
+        pr_stats ps;
+        memset(&ps, 0, sizeof ps);
+        pr_get_stats(st->sim, &ps);
+        fprintf(stderr, "  %s, t = %.9g, %d Newton iterations, %d sub-steps\n", when, (double)pr_time(st->sim),
+                ps.newton_iters, ps.substeps);
+    }
     if (last != rc) fz_fail("%s returned %d (%s) but pr_last_error says %d (%s)", when, rc, fz_rc(rc), last, fz_rc(last));
     fz_snap_take(st->sim, &st->now, &st->w, when);
     if (rc == PR_OK) {
@@ -697,6 +736,21 @@ static void fz_save(const char *kind)
     fprintf(stderr, "fuzz_scene: saved %s\n", path);
 }
 
+/* with --save, DIR/last-<precision>.txt holds the input in progress: the
+ * one to look at if a sanitizer ended the process (UBSan runs no death
+ * callback) */
+static void fz_save_last(const char *text, size_t len)
+{
+    char path[4096];
+    FILE *f;
+    if (!fz_save_dir) return;
+    snprintf(path, sizeof path, "%s/last-%s.txt", fz_save_dir, FZ_PREC);
+    f = fopen(path, "wb");
+    if (!f) return;
+    fwrite(text, 1, len, f);
+    fclose(f);
+}
+
 static void fz_print_input(FILE *out)
 {
     if (fz_current_name) fprintf(out, "---- input: %s\n", fz_current_name);
@@ -943,10 +997,33 @@ static char *fz_read_file(const char *path, size_t *len)
     return buf;
 }
 
+/* a libFuzzer dictionary: the keys, the enum names, the directives */
+static void fz_print_dict(void)
+{
+    const pr_scene_field *f;
+    int i;
+    static const char *const extra[] = {"!dt ", "!steps ", "!prestress ", "!equilibrium ", "!represtress ", "nan", "inf",
+                                        "e-45", "e-40", "e308", "e38", "\\x0a"};
+    for (i = 0; (f = pr_scene_field_info(i)) != 0; i++) {
+        printf("\"%s \"\n", f->name);
+        if (f->names) {
+            const char *p = f->names, *bar;
+            for (;;) {
+                bar = strchr(p, '|');
+                printf("\"%.*s\"\n", bar ? (int)(bar - p) : (int)strlen(p), p);
+                if (!bar) break;
+                p = bar + 1;
+            }
+        }
+    }
+    for (i = 0; i < (int)(sizeof extra / sizeof extra[0]); i++) printf("\"%s\"\n", extra[i]);
+}
+
 static void fz_usage(void)
 {
     fprintf(stderr,
             "usage: fuzz_scene [-v] [--abort] [--timeout S] FILE...\n"
+            "       fuzz_scene --dict              (a libFuzzer dictionary on stdout)\n"
             "       fuzz_scene --random N [--seed S] [--seconds T] [--save DIR] [--timeout S] [--slow S] [--abort]\n");
 }
 
@@ -973,6 +1050,7 @@ int main(int argc, char **argv)
         else if (strcmp(argv[i], "--slow") == 0 && i + 1 < argc) fz_slow_s = atof(argv[++i]);
         else if (strcmp(argv[i], "--abort") == 0) fz_abort_on_fail = 1;
         else if (strcmp(argv[i], "-v") == 0) fz_verbose = 1;
+        else if (strcmp(argv[i], "--dict") == 0) { fz_print_dict(); return 0; }
         else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) { fz_usage(); return 0; }
         else if (argv[i][0] == '-' && argv[i][1] == '-') { fz_usage(); return 2; }
         else nfiles++;
@@ -991,6 +1069,7 @@ int main(int argc, char **argv)
             fz_rng = (uint64_t)seed * 0x9E3779B97F4A7C15ull + (uint64_t)fz_index * 0xD1B54A32D192ED03ull + 1;
             fz_next(); fz_next();
             fz_generate(&b);
+            fz_save_last(b.p, b.len);
             if (fz_run_guarded(b.p, b.len, &stepped)) {
                 failed++;
                 fprintf(stderr, "fuzz_scene: FAIL: %s\n", fz_message);
