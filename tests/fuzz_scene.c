@@ -237,22 +237,15 @@ static void fz_scene_set(pr_scene *sc, const char *key, const char *value)
         return;
     }
     {
-        /* the accepted value alone, in a scene where no cross-field check
-         * can blame it (rect section: no even quad_theta rule; mu 0: no L > D
-         * rule), must pass pr_scene_check */
-        pr_scene probe = pr_scene_default();
-        const char *field = 0;
-        int prc;
-        if (pr_scene_set(&probe, "section", "rect") != PR_OK || pr_scene_set(&probe, "mu", "0") != PR_OK)
-            fz_fail("pr_scene_set rejects section rect or mu 0");
-        if (strcmp(key, "section") == 0 && strcmp(value, "circle") == 0 && pr_scene_set(&probe, "quad_theta", "16") != PR_OK)
-            fz_fail("pr_scene_set rejects quad_theta 16");
-        if (pr_scene_set(&probe, key, value) != PR_OK)
-            fz_fail("pr_scene_set(\"%s\", \"%s\") accepted the value in one scene and not in another", key, value);
-        prc = pr_scene_check(&probe, &field);
-        if (prc != PR_OK)
-            fz_fail("pr_scene_set(\"%s\", \"%s\") returned PR_OK but pr_scene_check then fails (%d, field %s)", key, value,
-                    prc, field ? field : "(none)");
+        /* the accepted value passes its own row of pr_scene_check (the
+         * library's per-field check; the cross-field rules, such as a slender
+         * fiber, may still refuse the scene, and rightly: pr_scene_set sees one
+         * field) */
+        int i;
+        for (i = 0; i < PHOTOROD__NKEYS && strcmp(pr__keys[i].f.name, key) != 0; i++) {}
+        if (i == PHOTOROD__NKEYS || !pr__key_ok(&pr__keys[i], sc))
+            fz_fail("pr_scene_set(\"%s\", \"%s\") returned PR_OK but the value fails its range in pr_scene_check", key,
+                    value);
     }
 }
 
