@@ -1972,6 +1972,8 @@ static int pr__representable(pr_real v)
     return pr__finite(v) && (v == PHOTOROD_R(0) || PHOTOROD_FABS(v) >= PHOTOROD__REAL_MIN);
 }
 
+static int pr__key_ok(const pr__key *k, const pr_scene *sc);
+
 /* the field k of sc from the text value: PR_OK or PR_ERR_VALUE (sc untouched) */
 static int pr__key_set(const pr__key *k, pr_scene *sc, const char *value)
 {
@@ -1991,10 +1993,13 @@ static int pr__key_set(const pr__key *k, pr_scene *sc, const char *value)
         memcpy(field, &v, sizeof v);
     } else {
         pr_real v = (pr_real)x;
+        pr_scene probe = *sc;
         if (k->kind == PR__K_ANGLE) v *= PHOTOROD__DEG;
-        if (!pr__representable(v) || (x != 0 && v == PHOTOROD_R(0)) ||
-            (k->f.lo_open && !(v > PHOTOROD_R(0)) && k->f.lo == 0))
-            return PR_ERR_VALUE;
+        if (x != 0 && v == PHOTOROD_R(0)) return PR_ERR_VALUE;
+        /* the value as rounded to the precision must pass the field's own
+         * check (-0.99999999 rounds to the open bound -1 of nu in float) */
+        memcpy((char *)&probe + k->offset, &v, sizeof v);
+        if (!pr__key_ok(k, &probe)) return PR_ERR_VALUE;
         memcpy(field, &v, sizeof v);
     }
     return PR_OK;
@@ -2029,10 +2034,30 @@ static int pr__key_ok(const pr__key *k, const pr_scene *sc)
     }
 }
 
+static pr_section pr__scene_section(const pr_scene *sc);
+
+/* The section's properties and the stiffnesses must be positive normal
+ * numbers of the precision, and the Newton scales L^2 / B finite (D 1e-37
+ * in float: R^4 underflows, B = 0, every scale inf). */
+static int pr__section_representable(const pr_scene *sc)
+{
+    pr_section sec = pr__scene_section(sc);
+    pr_section_props p;
+    pr_real G = sc->E / (PHOTOROD_R(2) * (PHOTOROD_R(1) + sc->nu)), Bmin;
+    if (pr_section_properties(&sec, sc->depth, sc->alpha, sc->lambda, &p) != PR_OK) return 0;
+    Bmin = sc->E * (p.I1 < p.I2 ? p.I1 : p.I2);
+    return p.area >= PHOTOROD__REAL_MIN && p.I1 >= PHOTOROD__REAL_MIN && p.I2 >= PHOTOROD__REAL_MIN &&
+           p.J >= PHOTOROD__REAL_MIN && Bmin >= PHOTOROD__REAL_MIN && G * p.J >= PHOTOROD__REAL_MIN &&
+           pr__finite(sc->E * p.I1) && pr__finite(sc->E * p.I2) && pr__finite(G * p.J) &&
+           pr__finite(p.gamma1) && pr__finite(p.gamma2) && pr__finite(sc->L * sc->L / Bmin) &&
+           Bmin / (sc->L * sc->L) >= PHOTOROD__REAL_MIN;
+}
+
 /* the checks that involve more than one field; NULL or the field to blame */
 static const char *pr__scene_cross_check(const pr_scene *sc)
 {
     if (sc->section == PR_SECTION_CIRCLE && sc->quad_theta % 2) return "quad_theta";
+    if (!pr__section_representable(sc)) return sc->section == PR_SECTION_CIRCLE ? "D" : "thickness";
     /* A slender fiber, in a fluid or not: the drag law needs ln(L/D) - 0.2 > 0
      * (PHYSICS.md section 6), and the rod model a section smaller than the
      * length; one rule, ln(L/D) > 0.25 (L > 1.28 D), with the area-equivalent
@@ -3440,7 +3465,7 @@ static void pr__commit_static(pr_sim *s, const pr__ctx *cx)
 static int pr__state_finite(const pr_sim *s)
 {
     int i;
-    if (!pr__v3_finite(s->hd->bead)) return 0;
+    if (!pr__v3_finite(s->hd->bead) || !pr__finite(s->hd->t)) return 0;
     for (i = 0; i <= s->n; i++)
         if (!pr__v3_finite(s->x[i]) || !pr__v3_finite(s->v[i])) return 0;
     for (i = 0; i < s->n; i++)
@@ -3529,10 +3554,15 @@ PHOTOROD_DEF int pr_step(pr_sim *s, pr_real dt)
     int rc, e;
     if (!s) return PR_ERR_ARG;
     if (!pr__finite(dt) || !(dt > PHOTOROD_R(0))) return pr__fail(s, PR_ERR_DT, "pr_step: dt");
-    /* a step the time cannot resolve would leave pr_time where it is (the
-     * sum is assigned first: an x87 FPU would compare it in extended precision) */
+    /* A step the time cannot resolve would leave pr_time where it is: dt
+     * must be at least eps max(|t|, tau), the resolution of the time at the
+     * scene's own time scale (a dt of 1e-300 s would make velocities of
+     * 1e290 m/s). The sum is assigned first: an x87 FPU would compare it in
+     * extended precision. */
     next = s->hd->t + dt;
-    if (!(next != s->hd->t)) return pr__fail(s, PR_ERR_DT, "pr_step: dt below the resolution of the time");
+    if (!(next != s->hd->t) ||
+        !(dt >= PHOTOROD_EPS * (PHOTOROD_FABS(s->hd->t) > s->sc.tau ? PHOTOROD_FABS(s->hd->t) : s->sc.tau)))
+        return pr__fail(s, PR_ERR_DT, "pr_step: dt below the resolution of the time");
     s->st.newton_iters = 0;
     s->st.substeps = 0;
     memcpy(s->backup, s->state, s->state_bytes);
@@ -3838,8 +3868,9 @@ PHOTOROD_DEF int pr_energies(const pr_sim *s, pr_real *elastic, pr_real *kin_t, 
         V += jt.energy;
     }
     /* the kinetic energy the model carries: none for the inertia it leaves out */
-    for (i = 0; i <= s->n; i++) T += PHOTOROD_R(0.5) * pr__node_mass(s, i) * pr_v3_dot(s->v[i], s->v[i]);
-    for (i = 0; i < s->n; i++) {
+    for (i = 0; i <= s->n && s->mline > PHOTOROD_R(0); i++)
+        T += PHOTOROD_R(0.5) * pr__node_mass(s, i) * pr_v3_dot(s->v[i], s->v[i]);
+    for (i = 0; i < s->n && s->jline[0] > PHOTOROD_R(0); i++) {
         pr_real Jd[3];
         Jd[0] = s->jline[0] * s->h; Jd[1] = s->jline[1] * s->h; Jd[2] = s->jline[2] * s->h;
         W += PHOTOROD_R(0.5) * pr_v3_dot(s->w[i], pr__v3_mulc(s->w[i], Jd));

@@ -1641,6 +1641,25 @@ static void test_rod_time_is_exact(void)
         CHECK(pr_time(s) == t);
     }
     pr_sim_destroy(s);
+    /* the fuzz harness's findings: a step of 1e-300 s at t = 0 (below the
+     * resolution at the scene's time scale tau; it made velocities whose
+     * kinetic energy was 0 x inf = NaN), and steps so long that the time
+     * overflows (pr_time was inf after PR_OK) */
+    sc = pr_scene_default();
+    sc.n = 4; sc.inertia = PR_INERTIA_NONE;
+    s = tr_make(&sc);
+    if (!s) return;
+    CHECK(pr_prestress(s) == PR_OK);
+    CHECK(pr_step(s, (pr_real)(TU_IS_FLOAT ? 1e-30 : 1e-300)) == PR_ERR_DT && pr_time(s) == 0);
+    {
+        pr_real big = (pr_real)(TU_IS_FLOAT ? 3e38 : 1e308), e = 0, kt = 0;
+        int rc = pr_step(s, big);
+        if (rc == PR_OK) rc = pr_step(s, big);
+        CHECK(rc != PR_OK);
+        CHECK(pr__finite(pr_time(s)));
+        CHECK(pr_energies(s, &e, &kt, 0) == PR_OK && kt == 0);
+    }
+    pr_sim_destroy(s);
 }
 
 /* A new end condition (pinned: position held, frame free) is a PR_BC_*
@@ -2815,6 +2834,18 @@ static void test_api_values_representable(void)
     sc = pr_scene_default();
     sc.L = PHOTOROD_R(1e-30);
     CHECK(pr_scene_check(&sc, &field) == PR_ERR_SCENE && field && strcmp(field, "L") == 0);
+    /* the fuzz harness's findings: a value that rounds onto an open bound
+     * (nu -0.99999999 is -1 in float) is refused by pr_scene_set as by
+     * pr_scene_check; a section whose I underflows (D 2e-38 in float, 1e-77 in
+     * double: R^4 below the smallest normal) fails the check, so pr_sim_size is
+     * 0, not a size pr_sim_init then refuses */
+    sc = pr_scene_default();
+    if (pr_scene_set(&sc, "nu", "-0.99999999") == PR_OK) CHECK(pr_scene_check(&sc, 0) == PR_OK);
+    if (TU_IS_FLOAT) CHECK(pr_scene_set(&sc, "nu", "-0.99999999") == PR_ERR_VALUE);
+    sc = pr_scene_default();
+    sc.D = (pr_real)(TU_IS_FLOAT ? 2e-38 : 1e-77); sc.L = sc.D * 100; sc.mu = 0;
+    CHECK(pr_scene_check(&sc, &field) == PR_ERR_SCENE && field && strcmp(field, "D") == 0);
+    CHECK(pr_sim_size(&sc) == 0);
     /* velocities whose kinetic energy overflows the precision */
     sc = pr_scene_default();
     sc.n = 4;
