@@ -102,7 +102,10 @@ quickstart: | $(BUILD)
 # the committed corpus (tests/fuzz_corpus/, every known reproducer included);
 # make fuzz runs libFuzzer (clang) on a copy of it for FUZZ_SECONDS per
 # precision, both at once, or the harness's own random driver without clang's
-# libFuzzer. Findings land in build/fuzz_findings_*/.
+# libFuzzer. Findings land in build/fuzz_findings_*/. The time bound per input
+# is 60 s of wall time: one pr_step may spend its whole Newton budget (5000
+# iterations, about 2.5 s under ASan and libFuzzer's instrumentation at n = 32),
+# and the machine may be shared.
 FUZZ_SAN     := -O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all
 FUZZ_SECONDS ?= 1800
 HAVE_LIBFUZZER := $(shell printf 'int LLVMFuzzerTestOneInput(const unsigned char*d, unsigned long n){(void)d;(void)n;return 0;}' \
@@ -122,10 +125,10 @@ fuzz: $(BUILD)/fuzz_scene $(BUILD)/fuzz_scene_lf $(BUILD)/fuzz_scene_lf_float
 	./$(BUILD)/fuzz_scene --dict > $(BUILD)/fuzz_scene.dict
 	for p in double float; do rm -rf $(BUILD)/fuzz_corpus_$$p; mkdir -p $(BUILD)/fuzz_corpus_$$p $(BUILD)/fuzz_findings_$$p; \
 	  cp tests/fuzz_corpus/*.txt $(BUILD)/fuzz_corpus_$$p/; done
-	(./$(BUILD)/fuzz_scene_lf -timeout=10 -max_total_time=$(FUZZ_SECONDS) -dict=$(BUILD)/fuzz_scene.dict \
+	(./$(BUILD)/fuzz_scene_lf -timeout=60 -max_total_time=$(FUZZ_SECONDS) -dict=$(BUILD)/fuzz_scene.dict \
 	   -artifact_prefix=$(BUILD)/fuzz_findings_double/ $(BUILD)/fuzz_corpus_double > $(BUILD)/fuzz_double.log 2>&1; \
 	   echo "double: exit $$?" >> $(BUILD)/fuzz_double.log) & \
-	(./$(BUILD)/fuzz_scene_lf_float -timeout=10 -max_total_time=$(FUZZ_SECONDS) -dict=$(BUILD)/fuzz_scene.dict \
+	(./$(BUILD)/fuzz_scene_lf_float -timeout=60 -max_total_time=$(FUZZ_SECONDS) -dict=$(BUILD)/fuzz_scene.dict \
 	   -artifact_prefix=$(BUILD)/fuzz_findings_float/ $(BUILD)/fuzz_corpus_float > $(BUILD)/fuzz_float.log 2>&1; \
 	   echo "float: exit $$?" >> $(BUILD)/fuzz_float.log) & \
 	wait

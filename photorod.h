@@ -146,7 +146,7 @@ enum {
     PR_ERR_BC = -9,         /* the operation needs other boundary conditions */
     PR_ERR_DT = -10,        /* dt not finite, not positive, or below the resolution of the time */
     PR_ERR_EIGEN = -11,     /* the eigenvalue iteration did not converge */
-    PR_ERR_BUDGET = -12     /* a pr_step spent scene.newton_budget iterations; the state was restored */
+    PR_ERR_BUDGET = -12     /* a call spent its Newton budget (scene.newton_budget); the state was restored */
 };
 
 
@@ -477,7 +477,7 @@ enum { PR_KINETICS_LINEAR = 0, PR_KINETICS_SATURATING = 1 };
       "Newton stops when the scaled update is below this; 0 = automatic (1e-9 double, 1e-6 float)") \
     X(INT, substep_max, 8, 0, 30, 0, 0, "-", "halvings of a failing step before PR_ERR_NEWTON") \
     X(INT, newton_budget, 5000, 1, 1000000000, 0, 0, "-", \
-      "Newton iterations one pr_step may spend in all its sub-steps (then PR_ERR_BUDGET, the state restored)") \
+      "Newton iterations one pr_step or pr_equilibrium may spend in all (pr_prestress ten times that; then PR_ERR_BUDGET)") \
     X(REAL, light_t_on, 0, -1e9, 1e9, 0, 0, "s", "the light switches on at this time") \
     X(REAL, light_duration, 0, 0, 1e9, 0, 0, "s", "and stays on this long; 0 = for ever") \
     X(REAL, light_ramp, 0, 0, 1e9, 0, 0, "s", "linear ramp from 0 to full after switching on") \
@@ -1844,7 +1844,7 @@ PHOTOROD_DEF const char *pr_error_string(int err)
     case PR_ERR_BC: return "operation not possible with these boundary conditions";
     case PR_ERR_DT: return "time step not finite or not positive";
     case PR_ERR_EIGEN: return "eigenvalue iteration did not converge";
-    case PR_ERR_BUDGET: return "the step spent its Newton budget (scene newton_budget)";
+    case PR_ERR_BUDGET: return "the call spent its Newton budget (scene newton_budget)";
     default: return "unknown error code";
     }
 }
@@ -2496,6 +2496,7 @@ typedef struct pr__ctx {
     int soft_tension;   /* the constraint compliance everywhere (a retry after a failed solve) */
     pr_real F_imp;      /* [N] pre-stress imperfection at the middle node, +Y */
     int terms;          /* PR__TERM_* bits to assemble (PR__TERMS_ALL) */
+    long budget;        /* Newton iterations the public call may spend in all (stats.newton_iters) */
 } pr__ctx;
 
 static pr__coef pr__coef_static(void)
@@ -2548,6 +2549,7 @@ static pr__ctx pr__ctx_static(const pr_sim *s, const pr_vec3 *xc, const pr_quat 
     cx.soft_tension = 0;
     cx.F_imp = PHOTOROD_R(0);
     cx.terms = PR__TERMS_ALL;
+    cx.budget = s->sc.newton_budget;
     return cx;
 }
 
@@ -3327,7 +3329,7 @@ static int pr__newton(pr_sim *s, const pr__ctx *cx, int *iters)
         pr_real rmax[3], worst = PHOTOROD_R(0);
         int k, noise;
         /* the work of one pr_step is bounded, however it sub-steps */
-        if (c->dynamic && s->st.newton_iters >= s->sc.newton_budget) return PR_ERR_BUDGET;
+        if (s->st.newton_iters >= cx->budget) return PR_ERR_BUDGET;
         chord = c->dynamic && have_lu && last_step < PHOTOROD_R(1e-2);
         pr__assemble(s, cx, !chord);
         rmax[0] = rmax[1] = rmax[2] = PHOTOROD_R(0);
@@ -3680,6 +3682,7 @@ static int pr__prestress_continue(pr_sim *s, pr__ctx *cx)
         scale = cx->xc[1].x / s->hd->xc[1].x;
         for (i = 0; i <= s->n; i++) s->x[i].x *= scale;
         rc = pr__static_solve(s, cx, &it);
+        if (rc == PR_ERR_BUDGET) break; /* no halving helps: the call's work is spent */
         if (rc == PR_OK) {
             p = pn;
             if (it <= 6) dp = dp * PHOTOROD_R(1.5) > dp_max ? dp_max : dp * PHOTOROD_R(1.5);
@@ -3715,6 +3718,8 @@ PHOTOROD_DEF int pr_prestress(pr_sim *s)
     pr__buckled_guess(s, PHOTOROD_R(1) / PHOTOROD_R(16));
     Bmin = s->B[0] < s->B[1] ? s->B[0] : s->B[1];
     cx = pr__ctx_static(s, s->hd->xc, s->hd->qc);
+    /* the continuation's many load steps: ten times the budget of a step */
+    cx.budget = 10L * s->sc.newton_budget;
     /* the imperfection load; none for Lb = 1, where an inextensible rod
      * between the clamps cannot deflect and would need infinite tension */
     cx.F_imp = s->sc.Lb < PHOTOROD_R(1)

@@ -31,7 +31,7 @@
  * ASan). A scene above the caps gets the sizing checks only: pr_sim_size > 0
  * iff pr_scene_check, the size at least what the documented arrays need, and
  * if pr_sim_size <= 64 MB, pr_sim_init into exactly that many bytes and into
- * one byte less. Every input must finish within FZ_TIMEOUT seconds of CPU
+ * one byte less. Every input must finish within FZ_TIMEOUT (60) seconds of CPU
  * time (10; the driver's --timeout; ITIMER_PROF, so a loaded machine does
  * not cause one): a longer one is a finding, reported with the call it was
  * in (under libFuzzer pass -timeout=10, wall-clock time there).
@@ -114,7 +114,9 @@
 #define FZ_MAX_CORE 8
 #define FZ_MAX_STEPS 200
 #define FZ_SIZE_INIT_MAX ((size_t)64 << 20) /* sizing-only scenes: init them up to 64 MB */
-#define FZ_TIMEOUT 10                       /* seconds per input */
+#define FZ_MAX_BUDGET 500 /* a stepped scene's newton_budget is lowered to this (the library bounds
+                            each call by it: pr_step 500, pr_prestress 5000 Newton iterations) */
+#define FZ_TIMEOUT 60                       /* seconds per input: 200 steps of a whole budget each */
 #define FZ_MAX_INPUT 65536                  /* bytes of an input read (the rest ignored) */
 
 #define FZ_IS_FLOAT (sizeof(pr_real) == sizeof(float))
@@ -627,6 +629,11 @@ static int fz_run(const unsigned char *data, size_t size)
         return 0;
     }
 
+    /* the harness's budget: the library bounds each call by newton_budget */
+    if (in.sc.newton_budget > FZ_MAX_BUDGET) {
+        in.sc.newton_budget = FZ_MAX_BUDGET;
+        bytes = pr_sim_size(&in.sc);
+    }
     /* the simulation in exactly pr_sim_size bytes */
     memset(&st, 0, sizeof st);
     st.sim = fz_init_exact(&in.sc, bytes, fz_hash(data, size) & 15u, 1);

@@ -1605,6 +1605,19 @@ static void test_rod_step_work_is_bounded(void)
     CHECK(st.newton_iters <= sc.newton_budget);
     CHECK(same && pr_time(s) == 0);
     pr_sim_destroy(s);
+    /* the pre-stress continuation (the fuzz harness found one running 5 s with
+     * newton_max 975) spends at most ten budgets: with a budget of 3 it stops
+     * at 30 iterations, the rod straight */
+    sc = pr_scene_default();
+    sc.newton_budget = 3; sc.n = 8;
+    s = tr_make(&sc);
+    if (!s) return;
+    CHECK(pr_prestress(s) == PR_ERR_BUDGET);
+    pr_get_stats(s, &st);
+    CHECK(st.newton_iters <= 30);
+    pr_nodes(s, x1);
+    CHECK(x1[3 * 8 + 1] == 0 && x1[3 * 8 + 2] == 0); /* straight */
+    pr_sim_destroy(s);
 }
 
 /* Issue 13, item 6: time is exact for a constant dt. After k steps of dt,
