@@ -133,7 +133,9 @@ fuzz: $(BUILD)/fuzz_scene $(BUILD)/fuzz_scene_lf $(BUILD)/fuzz_scene_lf_float
 	   echo "float: exit $$?" >> $(BUILD)/fuzz_float.log) & \
 	wait
 	tail -n 3 $(BUILD)/fuzz_double.log $(BUILD)/fuzz_float.log
-	@if ls $(BUILD)/fuzz_findings_*/* >/dev/null 2>&1; then echo "fuzz: findings in $(BUILD)/fuzz_findings_*"; exit 1; fi
+	@if ls $(BUILD)/fuzz_findings_*/crash-* $(BUILD)/fuzz_findings_*/timeout-* $(BUILD)/fuzz_findings_*/leak-* \
+	     $(BUILD)/fuzz_findings_*/oom-* >/dev/null 2>&1; then echo "fuzz: findings in $(BUILD)/fuzz_findings_*"; exit 1; fi
+	@echo "fuzz: no findings (slow-unit-* files, if any, are inputs over 10 s, within the 60 s bound)"
 else
 fuzz: $(BUILD)/fuzz_scene $(BUILD)/fuzz_scene_float
 	mkdir -p $(BUILD)/fuzz_findings_double $(BUILD)/fuzz_findings_float
