@@ -496,15 +496,35 @@ enum { PR_KINETICS_LINEAR = 0, PR_KINETICS_SATURATING = 1 };
     X(INT, quad_core, 6, 1, 32, 0, 0, "-", "light_model full: Gauss points in the core panel") \
     X(INT, quad_theta, 16, 4, 4096, 0, 0, "-", "light_model full: angular points of a circle (even)") \
     X(INT, stability, 0, 0, 1, 0, 0, "-", \
-      "1: memory for pr_stability_analysis, 16 (9 n + 3) reals more (a scene that does not ask does not pay)")
+      "1: memory for pr_stability_analysis, 16 (9 n + 3) reals more (a scene that does not ask does not pay)") \
+    X(INT, free, 0, 0, 1, 0, 0, "-", \
+      "1: a free swimmer: both clamps on a rigid body (a bead of radius bead_radius > 0), force- and torque-free " \
+      "(PHYSICS.md section 12; needs clamped-clamped and mu > 0)")
 
 #define PHOTOROD__TYPE_REAL pr_real
 #define PHOTOROD__TYPE_ANGLE pr_real
 #define PHOTOROD__TYPE_INT int
 #define PHOTOROD__TYPE_ENUM int
+/* Light schedules (PHYSICS.md section 4.5): intensity, psi1 and psi2 may be
+ * piecewise-linear functions of time. pr_scene_set takes them as text
+ * "t0:v0,t1:v1,..." (times [s] strictly increasing, values in the field's
+ * unit and range: degrees for the angles), e.g. psi1 "0:30,5:30,5.5:150";
+ * constant before t0 and after the last knot. A plain number sets the
+ * constant field and clears its schedule (count 0), so a scene without
+ * schedules is what it always was. */
+enum { PR_SCHEDULE_KNOTS = 8 };
+enum { PR_SCHEDULE_INTENSITY = 0, PR_SCHEDULE_PSI1 = 1, PR_SCHEDULE_PSI2 = 2, PR_SCHEDULE_FIELDS = 3 };
+typedef struct pr_schedule {
+    pr_real t[PR_SCHEDULE_KNOTS]; /* [s] knot times, strictly increasing */
+    pr_real v[PR_SCHEDULE_KNOTS]; /* values at the knots (angles in radians) */
+    int count;                    /* knots in use; 0: the plain field holds for all times */
+} pr_schedule;
+
 #define PHOTOROD__SCENE_MEMBER(kind, name, def, lo, hi, lo_open, names, unit, meaning) PHOTOROD__TYPE_##kind name;
 typedef struct pr_scene {
     PHOTOROD_SCENE_FIELDS(PHOTOROD__SCENE_MEMBER)
+    pr_schedule schedule[PR_SCHEDULE_FIELDS]; /* [PR_SCHEDULE_*]: intensity, psi1, psi2 in time
+                                                 (all count 0 by default) */
 } pr_scene;
 #undef PHOTOROD__SCENE_MEMBER
 
@@ -530,6 +550,18 @@ PHOTOROD_DEF pr_scene pr_scene_default(void);
  * key), PR_ERR_VALUE (malformed, not finite, or out of range; the scene is
  * left unchanged) or PR_ERR_ARG. */
 PHOTOROD_DEF int pr_scene_set(pr_scene *sc, const char *key, const char *value);
+/* A schedule's text (see pr_schedule) for the key "intensity", "psi1" or
+ * "psi2" into *out: PR_OK, PR_ERR_KEY (another key) or PR_ERR_VALUE with
+ * *why (if not NULL) naming the fault: "schedule: a malformed time",
+ * "schedule: a malformed or out-of-range value", "schedule: times not
+ * increasing", "schedule: more than PR_SCHEDULE_KNOTS knots", "schedule:
+ * empty". *out is untouched on failure. pr_scene_set calls it for a text
+ * with a ':'. */
+PHOTOROD_DEF int pr_schedule_parse(const char *key, const char *text, pr_schedule *out, const char **why);
+/* The value of schedule field f (PR_SCHEDULE_*) of the scene at time t: the
+ * plain field when its schedule is empty, else the piecewise-linear
+ * interpolation (constant outside the knots). */
+PHOTOROD_DEF pr_real pr_schedule_value(const pr_scene *sc, int f, pr_real t);
 /* Check the whole scene: PR_OK or PR_ERR_SCENE; *field (if not NULL) names
  * the first offending field. */
 PHOTOROD_DEF int pr_scene_check(const pr_scene *sc, const char **field);
@@ -637,6 +669,9 @@ PHOTOROD_DEF int pr_get_stats(const pr_sim *sim, pr_stats *st);
  * (psi1, psi2), and the intensity factor in [0, 1] of the time profile and
  * spot at time t and arc length s. */
 PHOTOROD_DEF pr_vec3 pr_light_direction(const pr_scene *sc);
+/* the same at time t with the schedules of psi1, psi2 (section 4.5); equal
+ * to pr_light_direction bit for bit when there are none */
+PHOTOROD_DEF pr_vec3 pr_light_direction_at(const pr_scene *sc, pr_real t);
 PHOTOROD_DEF pr_real pr_light_factor(const pr_scene *sc, pr_real t, pr_real s);
 /* photo-curvature coefficients gamma1, gamma2 [m/W] of the sim's section */
 PHOTOROD_DEF int pr_photo_gamma(const pr_sim *sim, pr_real *gamma1, pr_real *gamma2);
@@ -729,6 +764,28 @@ PHOTOROD_DEF int pr_drag_force(const pr_sim *sim, const pr_real *v, pr_vec3 *F);
  * no feedback on the fiber). */
 PHOTOROD_DEF pr_real pr_bead_drag(const pr_scene *sc);
 PHOTOROD_DEF int pr_bead(const pr_sim *sim, pr_vec3 *position, pr_vec3 *velocity);
+
+/* ---- the free swimmer (scene.free = 1, PHYSICS.md section 12) ---------------
+ * A rigid body carries both clamps: a bead of radius a = bead_radius whose
+ * centre sits a behind the s = 0 clamp (along the fiber's tangent there),
+ * and a massless, drag-free frame holding the s = L clamp where the
+ * pre-stress left it. It is set when the first step starts (its frame is
+ * then the identity) and moves so that fiber plus body are free of force
+ * and torque; pr_bead's position is then the centre's trail since then,
+ * its velocity the centre's. pr_body: the centre [m], the body frame, the
+ * centre's velocity [m/s] and the angular velocity [rad/s] (lab); before
+ * the first step where the body will be set, at rest. PR_ERR_BC if the
+ * scene is not free (pointers may be NULL). */
+PHOTOROD_DEF int pr_body(const pr_sim *sim, pr_vec3 *centre, pr_quat *frame, pr_vec3 *velocity, pr_vec3 *omega);
+/* An external force [N] and torque [N m] (lab, the torque about the bead
+ * centre) on the body in every later step, 0 by default: a tether, an
+ * optical trap, a test's probe. */
+PHOTOROD_DEF int pr_body_load(pr_sim *sim, pr_vec3 F, pr_vec3 T);
+/* Move the whole swimmer rigidly so that its body has centre `centre` and
+ * frame `frame`: nodes, frames, velocities, clamps, body and their history
+ * (the body light history in body components is kept: turn the light with
+ * it for the same motion). Sets the body if it is not set yet. */
+PHOTOROD_DEF int pr_body_place(pr_sim *sim, pr_vec3 centre, pr_quat frame);
 
 /* ---- the flow the fiber drives (PHYSICS.md section 13) ---------------------
  * The fluid velocity around the fiber from the forces it exerts on the fluid
@@ -2338,12 +2395,117 @@ static int pr__key_set(const pr__key *k, pr_scene *sc, const char *value)
     return PR_OK;
 }
 
-PHOTOROD_DEF int pr_scene_set(pr_scene *sc, const char *key, const char *value)
+/* ---- light schedules (PHYSICS.md section 4.5) ----------------------------
+ * The fields a schedule may drive, in PR_SCHEDULE_* order. */
+static const char *const pr__schedule_keys[PR_SCHEDULE_FIELDS] = {"intensity", "psi1", "psi2"};
+
+static int pr__schedule_field(const char *key)
+{
+    int f;
+    for (f = 0; f < PR_SCHEDULE_FIELDS; f++)
+        if (strcmp(pr__schedule_keys[f], key) == 0) return f;
+    return -1;
+}
+
+static const pr__key *pr__key_named(const char *name)
 {
     int i;
-    if (!sc || !key || !value) return PR_ERR_ARG;
     for (i = 0; i < PHOTOROD__NKEYS; i++)
-        if (strcmp(pr__keys[i].f.name, key) == 0) return pr__key_set(&pr__keys[i], sc, value);
+        if (strcmp(pr__keys[i].f.name, name) == 0) return &pr__keys[i];
+    return 0;
+}
+
+/* one token [a, b) of a schedule's text into buf (NUL-terminated); 0 if too long */
+static int pr__schedule_token(const char *a, const char *b, char *buf, size_t size)
+{
+    size_t len = (size_t)(b - a);
+    if (len + 1 > size) return 0;
+    memcpy(buf, a, len);
+    buf[len] = '\0';
+    return 1;
+}
+
+PHOTOROD_DEF int pr_schedule_parse(const char *key, const char *text, pr_schedule *out, const char **why)
+{
+    const pr__key *kv, *kt = pr__key_named("light_t_on"); /* a time: any finite s in [-1e9, 1e9] */
+    pr_schedule sch;
+    const char *p = text, *dummy;
+    char buf[96];
+    if (!why) why = &dummy;
+    *why = 0;
+    if (!key || !text || !out) return PR_ERR_ARG;
+    if (pr__schedule_field(key) < 0) return PR_ERR_KEY;
+    kv = pr__key_named(key);
+    memset(&sch, 0, sizeof sch);
+    for (;;) {
+        const char *colon = strchr(p, ':'), *comma = strchr(p, ',');
+        pr_real t, v;
+        if (!comma) comma = p + strlen(p);
+        if (!colon || colon > comma) { *why = *p || sch.count ? "schedule: a knot without ':'" : "schedule: empty"; return PR_ERR_VALUE; }
+        if (sch.count == PR_SCHEDULE_KNOTS) { *why = "schedule: more than PR_SCHEDULE_KNOTS knots"; return PR_ERR_VALUE; }
+        if (!pr__schedule_token(p, colon, buf, sizeof buf) || !pr__text_real(kt, buf, &t)) {
+            *why = "schedule: a malformed time"; return PR_ERR_VALUE;
+        }
+        if (!pr__schedule_token(colon + 1, comma, buf, sizeof buf) || !pr__text_real(kv, buf, &v) ||
+            !pr__representable(v)) {
+            *why = "schedule: a malformed or out-of-range value"; return PR_ERR_VALUE;
+        }
+        if (sch.count > 0 && !(t > sch.t[sch.count - 1])) { *why = "schedule: times not increasing"; return PR_ERR_VALUE; }
+        sch.t[sch.count] = t; sch.v[sch.count] = v; sch.count++;
+        if (!*comma) break;
+        p = comma + 1;
+    }
+    *out = sch;
+    return PR_OK;
+}
+
+/* a schedule is well formed: count in range, times finite and increasing,
+ * values in the field's range */
+static int pr__schedule_ok(const pr_scene *sc, int f)
+{
+    const pr_schedule *sch = &sc->schedule[f];
+    const pr__key *k = pr__key_named(pr__schedule_keys[f]);
+    pr_scene probe = *sc;
+    int i;
+    if (sch->count < 0 || sch->count > PR_SCHEDULE_KNOTS) return 0;
+    for (i = 0; i < sch->count; i++) {
+        if (!pr__finite(sch->t[i]) || (i > 0 && !(sch->t[i] > sch->t[i - 1]))) return 0;
+        memcpy((char *)&probe + k->offset, &sch->v[i], sizeof(pr_real));
+        if (!pr__key_ok(k, &probe)) return 0;
+    }
+    return 1;
+}
+
+PHOTOROD_DEF pr_real pr_schedule_value(const pr_scene *sc, int f, pr_real t)
+{
+    const pr_schedule *sch;
+    pr_real plain;
+    int i;
+    if (!sc || f < 0 || f >= PR_SCHEDULE_FIELDS) return PHOTOROD_R(0);
+    plain = f == PR_SCHEDULE_INTENSITY ? sc->intensity : f == PR_SCHEDULE_PSI1 ? sc->psi1 : sc->psi2;
+    sch = &sc->schedule[f];
+    if (sch->count <= 0 || sch->count > PR_SCHEDULE_KNOTS) return plain;
+    if (!(t > sch->t[0])) return sch->v[0];
+    for (i = 1; i < sch->count; i++)
+        if (t < sch->t[i]) {
+            pr_real w = (t - sch->t[i - 1]) / (sch->t[i] - sch->t[i - 1]);
+            return sch->v[i - 1] + w * (sch->v[i] - sch->v[i - 1]);
+        }
+    return sch->v[sch->count - 1];
+}
+
+PHOTOROD_DEF int pr_scene_set(pr_scene *sc, const char *key, const char *value)
+{
+    int i, f;
+    if (!sc || !key || !value) return PR_ERR_ARG;
+    f = pr__schedule_field(key);
+    if (f >= 0 && strchr(value, ':')) return pr_schedule_parse(key, value, &sc->schedule[f], 0);
+    for (i = 0; i < PHOTOROD__NKEYS; i++)
+        if (strcmp(pr__keys[i].f.name, key) == 0) {
+            int rc = pr__key_set(&pr__keys[i], sc, value);
+            if (rc == PR_OK && f >= 0) memset(&sc->schedule[f], 0, sizeof sc->schedule[f]);
+            return rc;
+        }
     return PR_ERR_KEY;
 }
 
@@ -2389,6 +2551,18 @@ static int pr__section_representable(const pr_scene *sc)
 /* the checks that involve more than one field; NULL or the field to blame */
 static const char *pr__scene_cross_check(const pr_scene *sc)
 {
+    int f;
+    for (f = 0; f < PR_SCHEDULE_FIELDS; f++)
+        if (!pr__schedule_ok(sc, f)) return pr__schedule_keys[f];
+    /* the free swimmer (PHYSICS.md section 12): a bead in a fluid carries both clamps */
+    if (sc->free) {
+        if (!(sc->bead_radius > PHOTOROD_R(0))) return "bead_radius";
+        if (!(sc->mu > PHOTOROD_R(0))) return "mu";
+        if (sc->bc != PR_BC_CLAMPED_CLAMPED) return "bc";
+        if (!pr__finite(PHOTOROD_R(8) * PHOTOROD_PI * sc->mu * sc->bead_radius * sc->bead_radius * sc->bead_radius) ||
+            !(PHOTOROD_R(8) * PHOTOROD_PI * sc->mu * sc->bead_radius * sc->bead_radius * sc->bead_radius >= PHOTOROD__REAL_MIN))
+            return "bead_radius";
+    }
     if (sc->section == PR_SECTION_CIRCLE && sc->quad_theta % 2) return "quad_theta";
     if (!pr__section_representable(sc)) return sc->section == PR_SECTION_CIRCLE ? "D" : "thickness";
     {   /* the bead's drag C_b, and 1 / C_b, representable (bead_radius 1.2e-38 in float is normal,
@@ -2442,12 +2616,26 @@ typedef struct pr__head {
     pr_vec3 bead;       /* [m] bead position, int V dt */
     pr_vec3 xc[2];      /* [m] clamp positions at s = 0, L */
     pr_quat qc[2];      /* clamp frames at s = 0, L */
+    /* the free swimmer's body (scene.free, PHYSICS.md section 12) */
+    int body_set;       /* the body carries the clamps (set at the first step, pr__body_init) */
+    pr_vec3 bc, bc1;    /* [m] bead centre, now and one step back */
+    pr_quat bq, bq1;    /* body frame, now and one step back (the identity when the body was set) */
+    pr_vec3 bv;         /* [m/s] velocity of the bead centre (lab) */
+    pr_vec3 bw;         /* [rad/s] angular velocity of the body (body components) */
+    pr_vec3 bc0;        /* [m] bead centre when the body was set: the trail is bc - bc0 */
+    pr_vec3 bp[2];      /* [m] the clamps' positions from the bead centre, body components */
+    pr_quat bqc[2];     /* the clamps' frames relative to the body frame */
+    pr_vec3 bF, bT, bM; /* [N], [N m] of the last step: the bead's drag force and torque, the clamp
+                           joints' moment on the body (lab; the b1 terms of the body rows) */
 } pr__head;
 
 /* What an end holds (PHYSICS.md section 5): its node's position and its
  * frame, independently; scene.bc sets both ends (pr__ends_of_bc). */
 typedef struct pr__end { int pos_fixed, rot_fixed; } pr__end;
 
+/* the rod columns the body rows reach: x_0, theta_0, lambda_0, x_1 and
+ * x_{n-1}, theta_{n-1}, lambda_{n-1}, x_n (fewer where they overlap, n = 2) */
+#define PHOTOROD__BODY_COLS 24
 struct pr_sim {
     pr_scene sc;
     int n;               /* segments */
@@ -2493,6 +2681,16 @@ struct pr_sim {
     pr_real *ab, *r;
     int *ipiv;
     pr_real *ek;         /* stability: the symmetric KKT matrix, 12 diagonals (see pr__eig_build) */
+    /* free swimmer (PHYSICS.md section 12): the body's trial state and its bordered Newton system */
+    pr_vec3 btc;         /* [m] trial bead centre */
+    pr_quat btq;         /* trial body frame */
+    pr_vec3 bFext, bText; /* [N], [N m] external load on the body (pr_body_load; 0) */
+    pr_real *bB;         /* N x 6: the body's columns of the rod rows, then A^-1 of them */
+    pr_real bCv[6][PHOTOROD__BODY_COLS]; /* the body rows' entries in the rod columns bCc */
+    int bCc[PHOTOROD__BODY_COLS], bCn;   /* those columns, and their count */
+    pr_real bS[6][6];    /* the body rows' own block D, then the Schur complement D - C A^-1 B, factored */
+    int bpiv[6];
+    pr_real br[6];       /* the body rows' residual (scaled), then their Newton correction */
     pr_real *ew;         /* stability: 4 vectors of N: iterate, solve, bordered solve, null mode */
 };
 
@@ -2502,7 +2700,7 @@ struct pr_sim {
  * pr_sim_size and pr_sim_init alike */
 typedef struct pr__layout {
     size_t state, backup, state_bytes, x, v, w, lam, x1, v1, w1, Fnc, Tnc, kappa0, q, q1,
-        xt, lt, Fnew, Tnew, qt, ab, r, ipiv, ek, ew, xc_to, qc_to, lb_prev, nc, kt, lb_now, nct, qy1, qy2, qw, total;
+        xt, lt, Fnew, Tnew, qt, ab, r, ipiv, ek, ew, bB, xc_to, qc_to, lb_prev, nc, kt, lb_now, nct, qy1, qy2, qw, total;
 } pr__layout;
 
 /* Sizes are checked: a product or sum that does not fit a size_t (a 32-bit
@@ -2529,7 +2727,7 @@ static size_t pr__take(size_t *at, size_t count, size_t size)
 }
 
 
-static pr__layout pr__layout_for(int n, int npts, int stability)
+static pr__layout pr__layout_for(int n, int npts, int stability, int free_body)
 {
     pr__layout L;
     size_t at = PHOTOROD__ALIGN(sizeof(pr_sim)), s0;
@@ -2574,6 +2772,7 @@ static pr__layout pr__layout_for(int n, int npts, int stability)
     L.ipiv = pr__take(&at, N, sizeof(int));
     L.ek = pr__take(&at, stability ? pr__size_mul(N, (size_t)(kl + 1)) : 0, sizeof(pr_real));
     L.ew = pr__take(&at, stability ? pr__size_mul(4, N) : 0, sizeof(pr_real));
+    L.bB = pr__take(&at, free_body ? pr__size_mul(6, N) : 0, sizeof(pr_real));
     L.total = at;
     return L;
 }
@@ -2613,7 +2812,7 @@ PHOTOROD_DEF size_t pr_sim_size(const pr_scene *sc)
 {
     size_t total;
     if (!sc || pr_scene_check(sc, 0) != PR_OK) return 0;
-    total = pr__layout_for(sc->n, pr__cis_count(sc), sc->stability).total;
+    total = pr__layout_for(sc->n, pr__cis_count(sc), sc->stability, sc->free).total;
     return total > PHOTOROD__SIZE_BAD - 16u ? 0 : total + 16; /* + 16: room to align the block */
 }
 
@@ -2712,7 +2911,7 @@ PHOTOROD_DEF pr_sim *pr_sim_init(void *mem, size_t bytes, const pr_scene *sc, in
     if (pr_sim_size(sc) == 0 || bytes < pr_sim_size(sc)) { *err = PR_ERR_MEMORY; return 0; }
     base = (unsigned char *)mem;
     base += (16u - ((size_t)base & 15u)) & 15u;
-    L = pr__layout_for(sc->n, pr__cis_count(sc), sc->stability);
+    L = pr__layout_for(sc->n, pr__cis_count(sc), sc->stability, sc->free);
     memset(base, 0, L.total);
     s = (pr_sim *)(void *)base;
     s->sc = *sc;
@@ -2756,6 +2955,7 @@ PHOTOROD_DEF pr_sim *pr_sim_init(void *mem, size_t bytes, const pr_scene *sc, in
     s->ipiv = PHOTOROD__AT(int, L.ipiv);
     s->ek = PHOTOROD__AT(pr_real, L.ek);
     s->ew = PHOTOROD__AT(pr_real, L.ew);
+    s->bB = PHOTOROD__AT(pr_real, L.bB);
 #undef PHOTOROD__AT
     pr__set_straight(s);
     return s;
@@ -3267,6 +3467,29 @@ PHOTOROD__NOINLINE static void pr__term_drag(pr_sim *s, const pr__ctx *cx, int j
     }
 }
 
+/* The fiber's drag against spinning about its own axis (PHYSICS.md section
+ * 12.1), in free swimmers only: a torque -c_s omega_3 e3 per segment, body
+ * components, c_s = 4 pi mu R^2 h (a Stokes cylinder turning about its axis,
+ * R the area-equivalent radius). RFT has no such term; between clamps the
+ * clamps hold the spin, but a free body can turn the whole fiber about its
+ * axis while its shape stands still (the turn mode of section 11), and
+ * then nothing else resists. Its Jacobian takes d omega / d theta = cv I
+ * (the leading term; Newton only converges a little slower). */
+PHOTOROD__NOINLINE static void pr__term_spin_drag(pr_sim *s, const pr__ctx *cx, int jac)
+{
+    const pr__coef *c = &cx->c;
+    pr_real cs, cv;
+    int i;
+    if (!s->sc.free || !c->dynamic) return;
+    cs = PHOTOROD_R(4) * PHOTOROD_PI * s->sc.mu * s->area / PHOTOROD_PI * s->h; /* 4 pi mu R^2 h, R^2 = A / pi */
+    cv = c->a2 / (c->dt * c->b2);
+    for (i = 0; i < s->n; i++) {
+        pr_vec3 wn = pr__new_omega(s, c, i);
+        s->Tnew[i].z -= cs * wn.z;
+        if (jac) *pr__jac_at(s, PHOTOROD__ITH(i) + 2, PHOTOROD__ITH(i) + 2) -= s->sT * c->b2 * cs * cv;
+    }
+}
+
 /* Rotational inertia (PHYSICS.md section 3): J omega' = T - omega x J omega
  * in the body frame; the gyroscopic torque joins the elastic ones in Tnew. */
 PHOTOROD__NOINLINE static void pr__term_rot_inertia(pr_sim *s, const pr__ctx *cx, int jac)
@@ -3435,7 +3658,7 @@ static void pr__assemble(pr_sim *s, const pr__ctx *cx, int jac)
     for (i = 0; i <= s->n; i++) s->Fnew[i] = pr_v3(0, 0, 0);
     for (i = 0; i < s->n; i++) s->Tnew[i] = pr_v3(0, 0, 0);
     if (t & PR__TERM_CONSTRAINTS) pr__term_constraints(s, cx, jac);
-    if (t & PR__TERM_DRAG) pr__term_drag(s, cx, jac);
+    if (t & PR__TERM_DRAG) { pr__term_drag(s, cx, jac); pr__term_spin_drag(s, cx, jac); }
     if (t & PR__TERM_ROT_INERTIA) pr__term_rot_inertia(s, cx, jac);
     if (jac) pr__static_regularisation(s, cx);
     if (t & PR__TERM_ELASTIC) pr__term_elastic(s, cx, jac);
@@ -3443,6 +3666,367 @@ static void pr__assemble(pr_sim *s, const pr__ctx *cx, int jac)
     if (t & PR__TERM_BODY_FORCES) pr__term_body_forces(s, cx);
     if (t & PR__TERM_TRANS_INERTIA) pr__term_trans_inertia(s, cx, jac);
     if (t & PR__TERM_ENDS) pr__term_ends(s, cx, jac);
+}
+
+/* ==== the free swimmer's body (PHYSICS.md section 12) ======================
+ * A rigid body carries both clamps: a bead of radius a whose centre C sits
+ * a behind the s = 0 clamp (along that clamp's tangent at the moment the body
+ * is set), and a massless, drag-free frame that holds the s = L clamp where
+ * the pre-stress left it. Its 6 unknowns (the centre, scaled like the
+ * positions, and a body rotation vector of its frame Q, Q <- Q exp(theta/2))
+ * border the band: the held-node rows x_e = C + R(Q) p_e and the clamp
+ * joints' torques depend on them, and its two balance rows (force, torque
+ * about C) on the rod's unknowns near both ends. The step solves the
+ * bordered system by block elimination (pr__body_factor, pr__body_solve). */
+
+/* is the body part of this solve: a free scene's dynamic step */
+static int pr__body_on(const pr_sim *s, const pr__ctx *cx) { return s->sc.free && cx->c.dynamic; }
+
+static pr_real pr__body_drag_t(const pr_sim *s) { return PHOTOROD_R(6) * PHOTOROD_PI * s->sc.mu * s->sc.bead_radius; }
+static pr_real pr__body_drag_r(const pr_sim *s)
+{
+    pr_real a = s->sc.bead_radius;
+    return PHOTOROD_R(8) * PHOTOROD_PI * s->sc.mu * a * a * a;
+}
+
+/* the clamps a body at (c, q) holds: positions and frames */
+static void pr__body_clamps(const pr_sim *s, pr_vec3 c, pr_quat q, pr_vec3 *xc, pr_quat *qc)
+{
+    int e;
+    for (e = 0; e < 2; e++) {
+        xc[e] = pr_v3_add(c, pr_q_rotate(q, s->hd->bp[e]));
+        qc[e] = pr_q_normalize(pr_q_mul(q, s->hd->bqc[e]));
+    }
+}
+
+/* Set the body on the clamps where they are (after the pre-stress): the
+ * bead centre a behind the s = 0 clamp along its tangent, the body frame
+ * the identity, at rest. */
+static void pr__body_init(pr_sim *s)
+{
+    pr__head *hd = s->hd;
+    pr_quat one;
+    int e;
+    one.w = PHOTOROD_R(1); one.x = one.y = one.z = PHOTOROD_R(0);
+    hd->bc = pr_v3_sub(hd->xc[0], pr_v3_scale(pr_q_rotate(hd->qc[0], pr_v3(0, 0, 1)), s->sc.bead_radius));
+    hd->bc1 = hd->bc0 = hd->bc;
+    hd->bq = hd->bq1 = one;
+    hd->bv = hd->bw = hd->bF = hd->bT = hd->bM = pr_v3(0, 0, 0);
+    for (e = 0; e < 2; e++) { hd->bp[e] = pr_v3_sub(hd->xc[e], hd->bc); hd->bqc[e] = hd->qc[e]; }
+    hd->body_set = 1;
+}
+
+/* the centre's velocity at the new time: the method's x-equation (as pr__new_velocity) */
+static pr_vec3 pr__body_velocity(const pr_sim *s, const pr__coef *c)
+{
+    const pr__head *hd = s->hd;
+    pr_vec3 u = pr_v3_add(pr_v3_scale(s->btc, c->a2), pr_v3_scale(hd->bc, c->a1));
+    if (c->a0 != PHOTOROD_R(0)) u = pr_v3_add(u, pr_v3_scale(hd->bc1, c->a0));
+    u = pr_v3_sub(u, pr_v3_scale(hd->bv, c->dt * c->b1));
+    return pr_v3_scale(u, PHOTOROD_R(1) / (c->dt * c->b2));
+}
+
+/* the body's angular velocity at the new time, body components: the chart
+ * of PHYSICS.md section 14.3 (as pr__new_omega) */
+static pr_vec3 pr__body_omega(const pr_sim *s, const pr__coef *c)
+{
+    const pr__head *hd = s->hd;
+    pr_vec3 y = pr_q_rotvec(pr_q_mul(pr_q_conj(hd->bq), s->btq)), u, yu;
+    u = pr_v3_scale(y, c->a2);
+    if (c->a0 != PHOTOROD_R(0)) u = pr_v3_add(u, pr_v3_scale(pr_q_rotvec(pr_q_mul(pr_q_conj(hd->bq), hd->bq1)), c->a0));
+    u = pr_v3_sub(u, pr_v3_scale(hd->bw, c->dt * c->b1));
+    u = pr_v3_scale(u, PHOTOROD_R(1) / (c->dt * c->b2));
+    yu = pr_v3_cross(y, u);
+    return pr_v3_add(pr_v3_sub(u, pr_v3_scale(yu, PHOTOROD_R(0.5))),
+                     pr_v3_scale(pr_v3_cross(y, yu), PHOTOROD_R(1) / PHOTOROD_R(6)));
+}
+
+/* What the body rows read at the trial state (xt, qt, lt, btc, btq). */
+typedef struct pr__body_eval {
+    pr_vec3 F, T;     /* the body's force balance and torque balance about C [N], [N m] (lab) */
+    pr_vec3 T0, T1;   /* the clamp joints' torques on segments 0 and n-1 (their body components) */
+    pr_vec3 M;        /* the clamp joints' moment on the body (lab), new state */
+    pr_vec3 Fb, Tb;   /* the bead's drag force and torque, new state */
+    pr_real magF, magT; /* the largest terms of F and T (rounding floors) */
+} pr__body_eval;
+
+/* The force end node i (0 or n) passes to the body: its multiplier, its
+ * share of the drag (b2 new + b1 old, as in a node row), its weight, minus
+ * its momentum change (the held node moves with the body). */
+static pr_vec3 pr__body_node_load(const pr_sim *s, const pr__ctx *cx, int i, pr_real *mag)
+{
+    const pr__coef *c = &cx->c;
+    const int seg = i == 0 ? 0 : s->n - 1;
+    pr_vec3 d3 = pr_q_rotate(s->qt[seg], pr_v3(0, 0, 1)), f, lam;
+    pr_vec3 vbar = pr_v3_scale(pr_v3_add(pr__new_velocity(s, c, seg), pr__new_velocity(s, c, seg + 1)), PHOTOROD_R(0.5));
+    f = pr_v3_scale(pr__segment_drag(s, vbar, d3), PHOTOROD_R(0.5) * c->b2);
+    if (c->b1 != PHOTOROD_R(0)) f = pr_v3_add(f, pr_v3_scale(s->Fnc[i], c->b1));
+    lam = i == 0 ? s->lt[0] : pr_v3_scale(s->lt[s->n - 1], -1);
+    *mag = pr_v3_norm(lam) + pr_v3_norm(f);
+    f = pr_v3_add(f, lam);
+    if (s->has_body_forces) f = pr_v3_add(f, pr__node_body_force(s, i));
+    if (s->mline > PHOTOROD_R(0)) {
+        pr_real M = pr__node_mass(s, i);
+        pr_vec3 dp = pr_v3_add(pr_v3_scale(pr__new_velocity(s, c, i), c->a2), pr_v3_scale(s->v[i], c->a1));
+        if (c->a0 != PHOTOROD_R(0)) dp = pr_v3_add(dp, pr_v3_scale(s->v1[i], c->a0));
+        f = pr_v3_sub(f, pr_v3_scale(dp, M / c->dt));
+    }
+    return f;
+}
+
+/* The body's balance at the trial state (PHYSICS.md section 12):
+ *   F = F_0 + F_n + b2 F_bead + b1 F_bead(t) + F_ext = 0,
+ *   T = (x_0 - C) x F_0 + (x_n - C) x F_n + b2 (M + T_bead) + b1 (M + T_bead)(t) + T_ext = 0,
+ * F_e the end nodes' loads, M the clamp joints' moment on the clamp frames,
+ * F_bead = -6 pi mu a V, T_bead = -8 pi mu a^3 Omega. */
+static void pr__body_eval_at(const pr_sim *s, const pr__ctx *cx, pr__body_eval *o)
+{
+    const pr__coef *c = &cx->c;
+    const pr__head *hd = s->hd;
+    const int n = s->n;
+    pr_vec3 xc[2], F0, Fn, V, W, a0, an;
+    pr_quat qc[2];
+    pr__joint j0, jn;
+    pr_real m0, mn;
+    pr__body_clamps(s, s->btc, s->btq, xc, qc);
+    F0 = pr__body_node_load(s, cx, 0, &m0);
+    Fn = pr__body_node_load(s, cx, n, &mn);
+    pr__joint_eval(s, qc[0], s->qt[0], PHOTOROD_R(0.5) * s->h, cx->k0[0], 0, &j0);
+    pr__joint_eval(s, s->qt[n - 1], qc[1], PHOTOROD_R(0.5) * s->h, cx->k0[n], 0, &jn);
+    o->T0 = j0.Tb;
+    o->T1 = jn.Ta;
+    o->M = pr_v3_add(pr_q_rotate(qc[0], j0.Ta), pr_q_rotate(qc[1], jn.Tb));
+    V = pr__body_velocity(s, c);
+    W = pr_q_rotate(s->btq, pr__body_omega(s, c));
+    o->Fb = pr_v3_scale(V, -pr__body_drag_t(s));
+    o->Tb = pr_v3_scale(W, -pr__body_drag_r(s));
+    o->F = pr_v3_add(pr_v3_add(F0, Fn), pr_v3_add(pr_v3_scale(o->Fb, c->b2), s->bFext));
+    a0 = pr_v3_sub(s->xt[0], s->btc);
+    an = pr_v3_sub(s->xt[n], s->btc);
+    o->T = pr_v3_add(pr_v3_cross(a0, F0), pr_v3_cross(an, Fn));
+    o->T = pr_v3_add(o->T, pr_v3_add(pr_v3_scale(pr_v3_add(o->M, o->Tb), c->b2), s->bText));
+    if (c->b1 != PHOTOROD_R(0)) {
+        o->F = pr_v3_add(o->F, pr_v3_scale(hd->bF, c->b1));
+        o->T = pr_v3_add(o->T, pr_v3_scale(pr_v3_add(hd->bM, hd->bT), c->b1));
+    }
+    o->magF = m0 + mn + pr_v3_norm(o->Fb) + pr_v3_norm(s->bFext);
+    o->magT = pr_v3_norm(a0) * m0 + pr_v3_norm(an) * mn + pr_v3_norm(o->M) + pr_v3_norm(o->Tb) + pr_v3_norm(s->bText) +
+              s->B[0] * PHOTOROD_R(4) / s->h;
+}
+
+/* the body rows' residual (scaled: force rows like node rows, torque rows
+ * like torque rows) into br, their rounding floors into rmag */
+static void pr__body_residual(pr_sim *s, const pr__body_eval *o)
+{
+    s->br[0] = s->sF * o->F.x; s->br[1] = s->sF * o->F.y; s->br[2] = s->sF * o->F.z;
+    s->br[3] = s->sT * o->T.x; s->br[4] = s->sT * o->T.y; s->br[5] = s->sT * o->T.z;
+    if (s->sF * o->magF > s->rmag[0]) s->rmag[0] = s->sF * o->magF;
+    if (s->sT * o->magT > s->rmag[1]) s->rmag[1] = s->sT * o->magT;
+}
+
+/* the rod columns the body rows reach, each once, in increasing order */
+static void pr__body_columns(pr_sim *s)
+{
+    const int n = s->n;
+    const int lo[4] = {PHOTOROD__IX(0), PHOTOROD__IX(1), PHOTOROD__IX(n - 1), PHOTOROD__IX(n)};
+    const int len[4] = {9, 3, 9, 3};
+    int r, k;
+    s->bCn = 0;
+    for (r = 0; r < 4; r++)
+        for (k = lo[r]; k < lo[r] + len[r]; k++)
+            if (s->bCn == 0 || k > s->bCc[s->bCn - 1]) s->bCc[s->bCn++] = k;
+}
+
+/* Move the trial state along scaled unknown `col` by d (col < N: a rod
+ * unknown; N + k: the body's k-th), the Newton's sign convention. */
+static void pr__body_nudge(pr_sim *s, int col, pr_real d)
+{
+    int kind, comp;
+    pr_real v[3] = {0, 0, 0};
+    if (col >= s->N) {
+        comp = (col - s->N) % 3;
+        v[comp] = d;
+        if (col - s->N < 3) s->btc = pr_v3_add(s->btc, pr_v3_scale(pr_v3(v[0], v[1], v[2]), s->cX));
+        else s->btq = pr_q_update(s->btq, pr_v3(v[0], v[1], v[2]));
+        return;
+    }
+    kind = (col % PR_SEGMENT_UNKNOWNS) / 3;
+    comp = col % 3;
+    v[comp] = d;
+    if (kind == 0) s->xt[col / PR_SEGMENT_UNKNOWNS] = pr_v3_add(s->xt[col / PR_SEGMENT_UNKNOWNS], pr_v3_scale(pr_v3(v[0], v[1], v[2]), s->cX));
+    else if (kind == 1) s->qt[col / PR_SEGMENT_UNKNOWNS] = pr_q_update(s->qt[col / PR_SEGMENT_UNKNOWNS], pr_v3(v[0], v[1], v[2]));
+    else s->lt[col / PR_SEGMENT_UNKNOWNS] = pr_v3_add(s->lt[col / PR_SEGMENT_UNKNOWNS], pr_v3_scale(pr_v3(v[0], v[1], v[2]), s->cL));
+}
+
+/* The bordered Jacobian (Jacobian only: the residual is exact). The
+ * held-node rows in the body columns are exact: x_e - C - R(Q) p_e has the
+ * derivatives -I (centre) and R(Q) [p_e]x (rotation). Everything else the
+ * body touches is a few local terms (two segments' drag, two joints, the
+ * bead), differentiated by forward differences of pr__body_eval_at column
+ * by column (step sqrt(eps) in the scaled unknowns): O(1) work, no O(n). */
+static void pr__body_jacobian(pr_sim *s, const pr__ctx *cx, const pr__body_eval *o0)
+{
+    const int N = s->N, n = s->n;
+    const pr_real d = PHOTOROD_SQRT(PHOTOROD_EPS), w = s->sT * cx->c.b2;
+    pr__m3 R, P, RP;
+    int e, k, m, col;
+    memset(s->bB, 0, (size_t)N * 6u * sizeof(pr_real));
+    R = pr__m3_rot(s->btq);
+    for (e = 0; e < 2; e++) {
+        const int ix = PHOTOROD__IX(e == 0 ? 0 : n);
+        pr__m3_skew_to(&P, s->hd->bp[e]);
+        pr__m3_mul_to(&RP, &R, &P);
+        for (k = 0; k < 3; k++) {
+            s->bB[(size_t)k * (size_t)N + (size_t)(ix + k)] = -s->sG * s->cX;
+            for (m = 0; m < 3; m++) s->bB[(size_t)(3 + m) * (size_t)N + (size_t)(ix + k)] = s->sG * RP.a[k][m];
+        }
+    }
+    pr__body_columns(s);
+    for (col = 0; col < s->bCn + 6; col++) {
+        const int u = col < s->bCn ? s->bCc[col] : N + col - s->bCn;
+        const int seg = u < N ? u / PR_SEGMENT_UNKNOWNS : 0, kind = u < N ? (u % PR_SEGMENT_UNKNOWNS) / 3 : 0;
+        pr_vec3 x0 = u < N && seg <= n ? s->xt[seg] : s->btc, l0 = pr_v3(0, 0, 0);
+        pr_quat q0 = u < N && seg < n ? s->qt[seg] : s->btq;
+        pr_vec3 c0 = s->btc;
+        pr_quat b0 = s->btq;
+        pr__body_eval o;
+        pr_real g[12];
+        if (u < N && kind == 2) l0 = s->lt[seg];
+        pr__body_nudge(s, u, d);
+        pr__body_eval_at(s, cx, &o);
+        /* restore exactly (not by subtracting: no drift) */
+        if (u >= N) { s->btc = c0; s->btq = b0; }
+        else if (kind == 0) s->xt[seg] = x0;
+        else if (kind == 1) s->qt[seg] = q0;
+        else s->lt[seg] = l0;
+        g[0] = s->sF * (o.F.x - o0->F.x); g[1] = s->sF * (o.F.y - o0->F.y); g[2] = s->sF * (o.F.z - o0->F.z);
+        g[3] = s->sT * (o.T.x - o0->T.x); g[4] = s->sT * (o.T.y - o0->T.y); g[5] = s->sT * (o.T.z - o0->T.z);
+        g[6] = w * (o.T0.x - o0->T0.x); g[7] = w * (o.T0.y - o0->T0.y); g[8] = w * (o.T0.z - o0->T0.z);
+        g[9] = w * (o.T1.x - o0->T1.x); g[10] = w * (o.T1.y - o0->T1.y); g[11] = w * (o.T1.z - o0->T1.z);
+        for (k = 0; k < 12; k++) g[k] /= d;
+        if (u < N) { for (k = 0; k < 6; k++) s->bCv[k][col] = g[k]; continue; }
+        for (k = 0; k < 6; k++) s->bS[k][u - N] = g[k];
+        /* the body's rotation turns the clamp frames: the clamp joints' torques on the end segments */
+        if (u - N >= 3)
+            for (k = 0; k < 3; k++) {
+                s->bB[(size_t)(u - N) * (size_t)N + (size_t)(PHOTOROD__ITH(0) + k)] += g[6 + k];
+                s->bB[(size_t)(u - N) * (size_t)N + (size_t)(PHOTOROD__ITH(n - 1) + k)] += g[9 + k];
+            }
+    }
+}
+
+/* The body's part of one assembly: the clamps where the trial body holds
+ * them (into *cb, the context the rod terms read), after the rod's terms
+ * the body rows, and with jac their Jacobian. */
+static void pr__body_clamps_of_trial(const pr_sim *s, pr__ctx *cb)
+{
+    pr__body_clamps(s, s->btc, s->btq, cb->xc, cb->qc);
+}
+static void pr__body_rows(pr_sim *s, const pr__ctx *cb, int jac)
+{
+    pr__body_eval o;
+    pr__body_eval_at(s, cb, &o);
+    pr__body_residual(s, &o);
+    if (jac) pr__body_jacobian(s, cb, &o);
+}
+
+/* The Newton system's assembly: the rod's terms, bordered by the body's rows
+ * and columns in a free dynamic step. */
+static void pr__assemble_system(pr_sim *s, const pr__ctx *cx, int jac)
+{
+    pr__ctx cb;
+    if (!pr__body_on(s, cx)) { pr__assemble(s, cx, jac); return; }
+    cb = *cx;
+    pr__body_clamps_of_trial(s, &cb);
+    pr__assemble(s, &cb, jac);
+    pr__body_rows(s, &cb, jac);
+}
+
+/* 6 x 6 LU with partial pivoting in place; PR_ERR_SINGULAR on a zero pivot */
+static int pr__dense6_factor(pr_real a[6][6], int *piv)
+{
+    int j, i, k;
+    for (j = 0; j < 6; j++) {
+        int p = j;
+        for (i = j + 1; i < 6; i++)
+            if (PHOTOROD_FABS(a[i][j]) > PHOTOROD_FABS(a[p][j])) p = i;
+        piv[j] = p;
+        if (!(a[p][j] != PHOTOROD_R(0)) || !pr__finite(a[p][j])) return PR_ERR_SINGULAR;
+        if (p != j)
+            for (k = 0; k < 6; k++) { pr_real t = a[j][k]; a[j][k] = a[p][k]; a[p][k] = t; }
+        for (i = j + 1; i < 6; i++) {
+            a[i][j] /= a[j][j];
+            for (k = j + 1; k < 6; k++) a[i][k] -= a[i][j] * a[j][k];
+        }
+    }
+    return PR_OK;
+}
+static void pr__dense6_solve(pr_real a[6][6], const int *piv, pr_real *b)
+{
+    int i, k;
+    for (i = 0; i < 6; i++) {
+        pr_real t = b[piv[i]]; b[piv[i]] = b[i]; b[i] = t;
+        for (k = 0; k < i; k++) b[i] -= a[i][k] * b[k];
+    }
+    for (i = 5; i >= 0; i--) {
+        for (k = i + 1; k < 6; k++) b[i] -= a[i][k] * b[k];
+        b[i] /= a[i][i];
+    }
+}
+
+/* Block elimination of the bordered system [A B; C D] (PHYSICS.md section
+ * 12.3), after A's band LU: Z = A^-1 B (six band solves, into bB) and the
+ * Schur complement S = D - C Z (6 x 6, factored). O(n). */
+static int pr__body_factor(pr_sim *s)
+{
+    int rc, j, k, m;
+    rc = pr_band_solve(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, s->bB, s->N, 6);
+    if (rc != PR_OK) return rc;
+    for (j = 0; j < 6; j++)
+        for (k = 0; k < 6; k++)
+            for (m = 0; m < s->bCn; m++) s->bS[j][k] -= s->bCv[j][m] * s->bB[(size_t)k * (size_t)s->N + (size_t)s->bCc[m]];
+    return pr__dense6_factor(s->bS, s->bpiv);
+}
+
+/* the bordered solve: r, br (the residuals) become the corrections
+ * z - Z y and y = S^-1 (br - C z), z = A^-1 r */
+static int pr__body_solve(pr_sim *s)
+{
+    int rc, j, m, k;
+    rc = pr_band_solve(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, s->r, s->N, 1);
+    if (rc != PR_OK) return rc;
+    for (j = 0; j < 6; j++)
+        for (m = 0; m < s->bCn; m++) s->br[j] -= s->bCv[j][m] * s->r[s->bCc[m]];
+    pr__dense6_solve(s->bS, s->bpiv, s->br);
+    for (k = 0; k < 6; k++)
+        for (j = 0; j < s->N; j++) s->r[j] -= s->bB[(size_t)k * (size_t)s->N + (size_t)j] * s->br[k];
+    return PR_OK;
+}
+
+/* The linear algebra of one Newton iteration (factor unless a chord step,
+ * then solve): the band alone, or bordered by the body. */
+static int pr__newton_solve(pr_sim *s, const pr__ctx *cx, int factor)
+{
+    int rc;
+    if (factor) {
+        rc = pr_band_factor_tol(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, PHOTOROD_R(0));
+        if (rc != PR_OK) return rc;
+        if (pr__body_on(s, cx) && (rc = pr__body_factor(s)) != PR_OK) return rc;
+    }
+    if (pr__body_on(s, cx)) return pr__body_solve(s);
+    return pr_band_solve(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, s->r, s->N, 1);
+}
+
+/* the body rows' residual in the Newton's stopping test (rows of kind 0, 1) */
+static void pr__body_residual_max(const pr_sim *s, const pr__ctx *cx, pr_real *rmax, pr_real *worst)
+{
+    int k;
+    if (!pr__body_on(s, cx)) return;
+    for (k = 0; k < 6; k++) {
+        pr_real a = PHOTOROD_FABS(s->br[k]);
+        if (a > rmax[k / 3]) rmax[k / 3] = a;
+        if (a > *worst) *worst = a;
+    }
 }
 
 /* The symmetric KKT form of the static Newton matrix just assembled, entry
@@ -3478,6 +4062,17 @@ PHOTOROD_DEF pr_vec3 pr_light_direction(const pr_scene *sc)
     if (!sc) return pr_v3(0, 0, 0);
     return pr_v3(PHOTOROD_COS(sc->psi1), PHOTOROD_SIN(sc->psi1) * PHOTOROD_COS(sc->psi2),
                  PHOTOROD_SIN(sc->psi1) * PHOTOROD_SIN(sc->psi2));
+}
+
+PHOTOROD_DEF pr_vec3 pr_light_direction_at(const pr_scene *sc, pr_real t)
+{
+    pr_real p1, p2;
+    if (!sc) return pr_v3(0, 0, 0);
+    if (sc->schedule[PR_SCHEDULE_PSI1].count == 0 && sc->schedule[PR_SCHEDULE_PSI2].count == 0)
+        return pr_light_direction(sc);
+    p1 = pr_schedule_value(sc, PR_SCHEDULE_PSI1, t);
+    p2 = pr_schedule_value(sc, PR_SCHEDULE_PSI2, t);
+    return pr_v3(PHOTOROD_COS(p1), PHOTOROD_SIN(p1) * PHOTOROD_COS(p2), PHOTOROD_SIN(p1) * PHOTOROD_SIN(p2));
 }
 
 PHOTOROD_DEF pr_real pr_light_factor(const pr_scene *sc, pr_real t, pr_real s)
@@ -3577,7 +4172,7 @@ static int pr__joint_light(const pr_sim *s, int j, pr_vec3 eL, pr_real tmid, pr_
     pr_vec3 eb;
     if (!pr__joint_slot(s, s->q, s->hd->qc, j, &qa, &qb, &ia, &ib, &ell)) return 0;
     eb = pr_q_rotate_T(pr__joint_frame(qa, qb), eL);
-    bl->g = pr_light_factor(&s->sc, tmid, pr__joint_s(s, j)) * s->sc.intensity;
+    bl->g = pr_light_factor(&s->sc, tmid, pr__joint_s(s, j)) * pr_schedule_value(&s->sc, PR_SCHEDULE_INTENSITY, tmid);
     bl->l0 = pr_v3(eb.x, eb.y, 0);
     bl->l1 = bl->l0;
     if (s->hd->have_light && s->hd->dt_prev > PHOTOROD_R(0))
@@ -3623,7 +4218,7 @@ static pr_vec3 pr__photo_full(pr_sim *s, int j, const pr__body_light *bl, pr_rea
 PHOTOROD__NOINLINE static void pr__photo_predict(pr_sim *s, pr_real dt)
 {
     const pr_scene *sc = &s->sc;
-    pr_vec3 eL = pr_light_direction(sc);
+    pr_vec3 eL = pr_light_direction_at(sc, s->hd->t); /* the light of l(t), section 4.5 */
     pr_real tmid = s->hd->t + PHOTOROD_R(0.5) * dt;
     pr_real E = PHOTOROD_EXP(-dt / sc->tau), one_m_E = -PHOTOROD_EXPM1(-dt / sc->tau);
     int j;
@@ -3665,10 +4260,12 @@ static void pr__trial_from_state(pr_sim *s)
     memcpy(s->xt, s->x, (size_t)(s->n + 1) * sizeof(pr_vec3));
     memcpy(s->qt, s->q, (size_t)s->n * sizeof(pr_quat));
     memcpy(s->lt, s->lam, (size_t)s->n * sizeof(pr_vec3));
+    s->btc = s->hd->bc; s->btq = s->hd->bq; /* the free swimmer's body, if any */
 }
 
-/* apply the scaled Newton correction -r (r holds the solution of J d = r) */
-static int pr__apply_update(pr_sim *s, pr_real *step_out)
+/* apply the scaled Newton correction -r (r holds the solution of J d = r;
+ * br the body's, when it is part of the solve) */
+static int pr__apply_update(pr_sim *s, const pr__ctx *cx, pr_real *step_out)
 {
     int i, k;
     pr_real step = PHOTOROD_R(0), rot = PHOTOROD_R(0), damp = PHOTOROD_R(1);
@@ -3683,9 +4280,21 @@ static int pr__apply_update(pr_sim *s, pr_real *step_out)
             pr_real a = PHOTOROD_FABS(s->r[PHOTOROD__ITH(i) + k]);
             if (a > rot) rot = a;
         }
+    if (pr__body_on(s, cx))
+        for (k = 0; k < 6; k++) {
+            pr_real a = PHOTOROD_FABS(s->br[k]);
+            if (!pr__finite(s->br[k])) return PR_ERR_NONFINITE;
+            if (a > step) step = a;
+            if (k >= 3 && a > rot) rot = a;
+        }
     /* a guard for the first iterations of a large load step: never rotate a
      * frame by more than rot_max at once (scaling keeps the direction) */
     if (rot > rot_max) damp = rot_max / rot;
+    if (pr__body_on(s, cx)) {
+        const pr_real *d = s->br;
+        s->btc = pr_v3_sub(s->btc, pr_v3_scale(pr_v3(d[0], d[1], d[2]), damp * s->cX));
+        s->btq = pr_q_update(s->btq, pr_v3(-damp * d[3], -damp * d[4], -damp * d[5]));
+    }
     for (i = 0; i <= s->n; i++) {
         const pr_real *d = s->r + PHOTOROD__IX(i);
         s->xt[i] = pr_v3_sub(s->xt[i], pr_v3_scale(pr_v3(d[0], d[1], d[2]), damp * s->cX));
@@ -3764,7 +4373,7 @@ static int pr__newton(pr_sim *s, const pr__ctx *cx, int *iters)
         /* the work of one pr_step is bounded, however it sub-steps */
         if (s->st.newton_iters >= cx->budget) return PR_ERR_BUDGET;
         chord = c->dynamic && have_lu && last_step < PHOTOROD_R(1e-2);
-        pr__assemble(s, cx, !chord);
+        pr__assemble_system(s, cx, !chord);
         rmax[0] = rmax[1] = rmax[2] = PHOTOROD_R(0);
         for (k = 0; k < s->N; k++) {
             pr_real a = PHOTOROD_FABS(s->r[k]);
@@ -3772,6 +4381,7 @@ static int pr__newton(pr_sim *s, const pr__ctx *cx, int *iters)
             if (a > rmax[(k % PR_SEGMENT_UNKNOWNS) / 3]) rmax[(k % PR_SEGMENT_UNKNOWNS) / 3] = a;
             if (a > worst) worst = a;
         }
+        pr__body_residual_max(s, cx, rmax, &worst);
         /* Converged at rounding level: each kind of row is a sum of terms no
          * larger than rmag[kind], so a residual below eps rmag is certainly
          * rounding noise; one below rtol rmag (a few eps: the bound is
@@ -3791,15 +4401,11 @@ static int pr__newton(pr_sim *s, const pr__ctx *cx, int *iters)
         *iters = it + 1;
         s->st.newton_iters++;
         s->st.total_newton++;
-        if (!chord) {
-            rc = pr_band_factor_tol(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, PHOTOROD_R(0));
-            if (rc != PR_OK) return rc;
-            have_lu = 1;
-        }
-        rc = pr_band_solve(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, s->r, s->N, 1);
+        rc = pr__newton_solve(s, cx, !chord);
         if (rc != PR_OK) return rc;
+        have_lu = 1;
         if (!c->dynamic && cx->F_imp == PHOTOROD_R(0)) pr__project_out_null_mode(s, cx);
-        rc = pr__apply_update(s, &step);
+        rc = pr__apply_update(s, cx, &step);
         PHOTOROD_TRACE_NEWTON(-1, step, PHOTOROD_R(0), s->tol);
         if (rc < 0) return rc;
         if (rc == PR_OK && step < s->tol) return PR_OK;
@@ -3826,12 +4432,14 @@ PHOTOROD__NOINLINE static void pr__clamps_at(const pr_sim *s, const pr__span *sp
     }
 }
 
-/* the bead (PHYSICS.md section 6): V = -F / C_b, trapezoidal in time */
+/* the bead (PHYSICS.md section 6): V = -F / C_b, trapezoidal in time; a
+ * free swimmer's bead is its body's centre (section 12) */
 static void pr__bead_advance(pr_sim *s, pr_real dt)
 {
     pr_vec3 F0 = pr_v3(0, 0, 0), F1 = pr_v3(0, 0, 0);
     pr_real Cb = pr_bead_drag(&s->sc);
     int i;
+    if (s->sc.free) { s->hd->bead = pr_v3_sub(s->hd->bc, s->hd->bc0); return; }
     for (i = 0; i <= s->n; i++) { F0 = pr_v3_add(F0, s->Fnc[i]); F1 = pr_v3_add(F1, s->Fnew[i]); }
     if (Cb > PHOTOROD_R(0))
         s->hd->bead = pr_v3_sub(s->hd->bead, pr_v3_scale(pr_v3_add(F0, F1), PHOTOROD_R(0.5) * dt / Cb));
@@ -3901,6 +4509,9 @@ static int pr__state_finite(const pr_sim *s)
 {
     int i;
     if (!pr__v3_finite(s->hd->bead) || !pr__finite(s->hd->t)) return 0;
+    if (!pr__v3_finite(s->hd->bc) || !pr__v3_finite(s->hd->bv) || !pr__v3_finite(s->hd->bw) ||
+        !pr__finite(s->hd->bq.w) || !pr__finite(s->hd->bq.x) || !pr__finite(s->hd->bq.y) || !pr__finite(s->hd->bq.z))
+        return 0;
     for (i = 0; i <= s->n; i++)
         if (!pr__v3_finite(s->x[i]) || !pr__v3_finite(s->v[i])) return 0;
     for (i = 0; i < s->n; i++)
@@ -3922,6 +4533,44 @@ PHOTOROD__NOINLINE static void pr__predict_motion(pr_sim *s, const pr__ctx *cx, 
     if (s->end[0].pos_fixed) s->xt[0] = cx->xc[0];
     if (s->end[1].pos_fixed) s->xt[s->n] = cx->xc[1];
     for (i = 0; i < s->n; i++) s->qt[i] = pr_q_update(s->q[i], pr_v3_scale(s->w[i], dt));
+}
+
+/* The free body at the start of a step (PHYSICS.md section 12): set on the
+ * clamps at the first step, then carried on at its velocities like the rod
+ * (pr__predict_motion), the held nodes on the clamps it carries. */
+PHOTOROD__NOINLINE static void pr__body_predict(pr_sim *s, pr_real dt)
+{
+    pr_vec3 xc[2];
+    pr_quat qc[2];
+    if (!s->hd->body_set) pr__body_init(s);
+    s->btc = s->hd->bc; s->btq = s->hd->bq;
+    if (s->hd->have_prev) {
+        s->btc = pr_v3_add(s->hd->bc, pr_v3_scale(s->hd->bv, dt));
+        s->btq = pr_q_update(s->hd->bq, pr_v3_scale(s->hd->bw, dt));
+    }
+    pr__body_clamps(s, s->btc, s->btq, xc, qc);
+    s->xt[0] = xc[0]; s->xt[s->n] = xc[1];
+}
+
+/* Accept the body's Newton solution (before the rod's history moves on:
+ * its velocities read the old state): shift its history, keep the bead's
+ * drag and the clamp moment for the b1 terms of the next step, and put the
+ * clamps where it holds them (into cx, which the commit stores). */
+PHOTOROD__NOINLINE static void pr__body_commit(pr_sim *s, pr__ctx *cx)
+{
+    pr__head *hd = s->hd;
+    pr__body_eval o;
+    pr_vec3 V, w;
+    int e;
+    pr__body_clamps_of_trial(s, cx);
+    pr__body_eval_at(s, cx, &o);
+    V = pr__body_velocity(s, &cx->c);
+    w = pr__body_omega(s, &cx->c);
+    hd->bc1 = hd->bc; hd->bq1 = hd->bq;
+    hd->bc = s->btc; hd->bq = s->btq;
+    hd->bv = V; hd->bw = w;
+    hd->bF = o.Fb; hd->bT = o.Tb; hd->bM = o.M;
+    for (e = 0; e < 2; e++) { s->xc_to[e] = cx->xc[e]; s->qc_to[e] = cx->qc[e]; }
 }
 
 /* Newton from the trial state, and once more from the committed state with
@@ -3954,8 +4603,10 @@ PHOTOROD__NOINLINE static int pr__try_step(pr_sim *s, const pr__span *sp, pr_rea
     cx.k0 = s->kt;
     pr__trial_from_state(s);
     pr__predict_motion(s, &cx, dt);
+    if (pr__body_on(s, &cx)) pr__body_predict(s, dt);
     rc = pr__solve_with_retry(s, &cx, &it);
     if (rc != PR_OK) return rc;
+    if (pr__body_on(s, &cx)) pr__body_commit(s, &cx);
     pr__photo_commit(s); /* before the frames move on: lb_now is l(t) */
     pr__commit_dynamic(s, &cx);
     s->st.total_steps++;
@@ -4314,6 +4965,7 @@ PHOTOROD_DEF int pr_end_reactions(const pr_sim *s, pr_vec3 *F0, pr_vec3 *M0, pr_
 PHOTOROD_DEF int pr_set_clamp(pr_sim *s, int end, pr_vec3 pos, pr_quat q)
 {
     if (!s || end < 0 || end > 1) return PR_ERR_ARG;
+    if (s->sc.free) return pr__fail(s, PR_ERR_BC, "pr_set_clamp: a free swimmer's body carries its clamps");
     if (!pr__v3_finite(pos) || !pr__finite(q.w) || !pr__finite(q.x) || !pr__finite(q.y) || !pr__finite(q.z) ||
         !(pr_q_norm(q) > PHOTOROD_R(0)))
         return pr__fail(s, PR_ERR_VALUE, "pr_set_clamp: position or frame not finite");
@@ -4426,9 +5078,90 @@ PHOTOROD_DEF int pr_bead(const pr_sim *s, pr_vec3 *position, pr_vec3 *velocity)
     pr_propulsive_force(s, &F);
     Cb = pr_bead_drag(&s->sc);
     V = Cb > PHOTOROD_R(0) ? pr_v3_scale(F, -PHOTOROD_R(1) / Cb) : pr_v3(0, 0, 0);
+    if (s->sc.free) V = s->hd->bv;
     if (position) *position = s->hd->bead;
     if (velocity) *velocity = V;
     return pr__v3_finite(V) && pr__v3_finite(s->hd->bead) ? PR_OK : PR_ERR_NONFINITE;
+}
+
+/* ==== the free swimmer (PHYSICS.md section 12) ============================= */
+/* the body as pr__body_init will set it, if it is not set yet */
+static void pr__body_pose(const pr_sim *s, pr_vec3 *c, pr_quat *q)
+{
+    if (s->hd->body_set) { *c = s->hd->bc; *q = s->hd->bq; return; }
+    *c = pr_v3_sub(s->hd->xc[0], pr_v3_scale(pr_q_rotate(s->hd->qc[0], pr_v3(0, 0, 1)), s->sc.bead_radius));
+    q->w = PHOTOROD_R(1); q->x = q->y = q->z = PHOTOROD_R(0);
+}
+
+PHOTOROD_DEF int pr_body(const pr_sim *s, pr_vec3 *centre, pr_quat *frame, pr_vec3 *velocity, pr_vec3 *omega)
+{
+    pr_vec3 c;
+    pr_quat q;
+    if (!s) return PR_ERR_ARG;
+    if (!s->sc.free) return PR_ERR_BC;
+    pr__body_pose(s, &c, &q);
+    if (centre) *centre = c;
+    if (frame) *frame = q;
+    if (velocity) *velocity = s->hd->body_set ? s->hd->bv : pr_v3(0, 0, 0);
+    if (omega) *omega = s->hd->body_set ? pr_q_rotate(s->hd->bq, s->hd->bw) : pr_v3(0, 0, 0);
+    return PR_OK;
+}
+
+PHOTOROD_DEF int pr_body_load(pr_sim *s, pr_vec3 F, pr_vec3 T)
+{
+    if (!s) return PR_ERR_ARG;
+    if (!s->sc.free) return pr__fail(s, PR_ERR_BC, "pr_body_load: the scene is not free");
+    if (!pr__v3_finite(F) || !pr__v3_finite(T)) return pr__fail(s, PR_ERR_VALUE, "pr_body_load: not finite");
+    s->bFext = F; s->bText = T;
+    return PR_OK;
+}
+
+/* the rigid motion x -> c1 + R (x - c0) on a lab point, R v on a lab vector */
+static pr_vec3 pr__rigid_point(pr_vec3 x, pr_vec3 c0, pr_vec3 c1, pr_quat R)
+{
+    return pr_v3_add(c1, pr_q_rotate(R, pr_v3_sub(x, c0)));
+}
+
+PHOTOROD_DEF int pr_body_place(pr_sim *s, pr_vec3 centre, pr_quat frame)
+{
+    pr__head *hd;
+    pr_vec3 c0;
+    pr_quat q0, R;
+    int i, e;
+    if (!s) return PR_ERR_ARG;
+    if (!s->sc.free) return pr__fail(s, PR_ERR_BC, "pr_body_place: the scene is not free");
+    if (!pr__v3_finite(centre) || !pr__finite(frame.w) || !pr__finite(frame.x) || !pr__finite(frame.y) ||
+        !pr__finite(frame.z) || !(pr_q_norm(frame) > PHOTOROD_R(0)))
+        return pr__fail(s, PR_ERR_VALUE, "pr_body_place: centre or frame not finite");
+    hd = s->hd;
+    if (!hd->body_set) pr__body_init(s);
+    c0 = hd->bc; q0 = hd->bq;
+    R = pr_q_normalize(pr_q_mul(pr_q_normalize(frame), pr_q_conj(q0)));
+    /* lab points and vectors turn and move; body components (omega, the
+     * segment torques, the body light) stay as they are */
+    for (i = 0; i <= s->n; i++) {
+        s->x[i] = pr__rigid_point(s->x[i], c0, centre, R);
+        s->x1[i] = pr__rigid_point(s->x1[i], c0, centre, R);
+        s->v[i] = pr_q_rotate(R, s->v[i]); s->v1[i] = pr_q_rotate(R, s->v1[i]);
+        s->Fnc[i] = pr_q_rotate(R, s->Fnc[i]);
+    }
+    for (i = 0; i < s->n; i++) {
+        s->q[i] = pr_q_normalize(pr_q_mul(R, s->q[i])); s->q1[i] = pr_q_normalize(pr_q_mul(R, s->q1[i]));
+        s->lam[i] = pr_q_rotate(R, s->lam[i]);
+    }
+    for (e = 0; e < 2; e++) {
+        hd->xc[e] = pr__rigid_point(hd->xc[e], c0, centre, R); hd->qc[e] = pr_q_normalize(pr_q_mul(R, hd->qc[e]));
+        s->xc_to[e] = hd->xc[e]; s->qc_to[e] = hd->qc[e];
+    }
+    hd->bc1 = pr__rigid_point(hd->bc1, c0, centre, R);
+    hd->bc0 = pr__rigid_point(hd->bc0, c0, centre, R);
+    hd->bc = centre;
+    hd->bq = pr_q_normalize(frame);
+    hd->bq1 = pr_q_normalize(pr_q_mul(R, hd->bq1));
+    hd->bv = pr_q_rotate(R, hd->bv);
+    hd->bF = pr_q_rotate(R, hd->bF); hd->bT = pr_q_rotate(R, hd->bT); hd->bM = pr_q_rotate(R, hd->bM);
+    hd->bead = pr_v3_sub(hd->bc, hd->bc0);
+    return PR_OK;
 }
 
 /* ==== the flow the fiber drives (PHYSICS.md section 13) ==================== */
