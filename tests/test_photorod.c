@@ -3389,6 +3389,309 @@ static void test_prop_thrust_grows_with_intensity_and_frequency(void)
 
 
 /* ======================================================================== */
+/* ---- light schedules (PHYSICS.md section 4.5) and the free swimmer (section 12) ---- */
+
+/* The interpolation of "0:30,5:30,5.5:150" for psi1 against the closed form, constant outside;
+ * each malformed text refused with its named fault and the scene untouched; a plain number
+ * clears the schedule; pr_scene_check refuses an unsorted schedule written into the struct. */
+static void test_light_schedule_values_and_errors(void)
+{
+    pr_scene sc = pr_scene_default(), before;
+    const double deg = M_PI / 180;
+    const char *why = 0;
+    pr_schedule sch;
+    const char *field = 0;
+    struct { const char *text, *why; } bad[] = {
+        {"5:30,1:40", "schedule: times not increasing"}, {"0:30,0:40", "schedule: times not increasing"},
+        {"0:1,1:1,2:1,3:1,4:1,5:1,6:1,7:1,8:1", "schedule: more than PR_SCHEDULE_KNOTS knots"},
+        {"0:abc", "schedule: a malformed or out-of-range value"}, {"0:400", "schedule: a malformed or out-of-range value"},
+        {"x:30", "schedule: a malformed time"}, {":30", "schedule: a malformed time"},
+        {"0:30,", "schedule: a knot without ':'"}, {"0:30,5", "schedule: a knot without ':'"},
+        {"0:30,1e99:40", "schedule: a malformed time"}};
+    int i;
+    CHECK(pr_scene_set(&sc, "psi1", "0:30,5:30,5.5:150") == PR_OK);
+    CHECK(sc.schedule[PR_SCHEDULE_PSI1].count == 3);
+    CHECK_NEAR(pr_schedule_value(&sc, PR_SCHEDULE_PSI1, -1), 30 * deg, TOL(1e-15, 1e-7));
+    CHECK_NEAR(pr_schedule_value(&sc, PR_SCHEDULE_PSI1, 2), 30 * deg, TOL(1e-15, 1e-7));
+    CHECK_NEAR(pr_schedule_value(&sc, PR_SCHEDULE_PSI1, (pr_real)5.25), 90 * deg, TOL(1e-14, 1e-6));
+    CHECK_NEAR(pr_schedule_value(&sc, PR_SCHEDULE_PSI1, (pr_real)5.1), (30 + 120 * 0.2) * deg, TOL(1e-14, 1e-6));
+    CHECK_NEAR(pr_schedule_value(&sc, PR_SCHEDULE_PSI1, 9), 150 * deg, TOL(1e-15, 1e-7));
+    /* the other fields keep their plain values */
+    CHECK(pr_schedule_value(&sc, PR_SCHEDULE_PSI2, 3) == sc.psi2);
+    CHECK(pr_schedule_value(&sc, PR_SCHEDULE_INTENSITY, 3) == sc.intensity);
+    {   /* the direction at t: from the interpolated angles */
+        pr_vec3 e = pr_light_direction_at(&sc, (pr_real)5.25);
+        CHECK_NEAR(e.x, cos(90 * deg), TOL(1e-14, 1e-6));
+        CHECK_NEAR(e.y, sin(90 * deg) * cos((double)sc.psi2), TOL(1e-14, 1e-6));
+    }
+    before = sc;
+    for (i = 0; i < (int)(sizeof bad / sizeof bad[0]); i++) {
+        CHECK(pr_scene_set(&sc, "psi1", bad[i].text) == PR_ERR_VALUE);
+        CHECK(memcmp(&sc, &before, sizeof sc) == 0);
+        why = 0;
+        CHECK(pr_schedule_parse("psi1", bad[i].text, &sch, &why) == PR_ERR_VALUE);
+        CHECK(why && strcmp(why, bad[i].why) == 0);
+        if (why && strcmp(why, bad[i].why)) printf("  '%s': '%s', expected '%s'\n", bad[i].text, why, bad[i].why);
+    }
+    CHECK(pr_schedule_parse("mu", "0:1", &sch, &why) == PR_ERR_KEY);
+    CHECK(pr_scene_set(&sc, "mu", "0:1") == PR_ERR_VALUE); /* no schedule for other keys */
+    CHECK(pr_scene_set(&sc, "intensity", "0:0,1:500") == PR_OK);
+    CHECK_NEAR(pr_schedule_value(&sc, PR_SCHEDULE_INTENSITY, (pr_real)0.25), 125, TOL(1e-12, 1e-4));
+    CHECK(pr_scene_set(&sc, "intensity", "0:-1") == PR_ERR_VALUE); /* below the field's range */
+    CHECK(pr_scene_check(&sc, 0) == PR_OK);
+    sc.schedule[PR_SCHEDULE_PSI2].count = 2;
+    sc.schedule[PR_SCHEDULE_PSI2].t[0] = 1; sc.schedule[PR_SCHEDULE_PSI2].t[1] = 1;
+    CHECK(pr_scene_check(&sc, &field) == PR_ERR_SCENE && field && strcmp(field, "psi2") == 0);
+    sc.schedule[PR_SCHEDULE_PSI2].count = PR_SCHEDULE_KNOTS + 1;
+    CHECK(pr_scene_check(&sc, &field) == PR_ERR_SCENE);
+    CHECK(pr_scene_set(&sc, "psi2", "20") == PR_OK); /* a plain number clears it */
+    CHECK(sc.schedule[PR_SCHEDULE_PSI2].count == 0 && pr_scene_check(&sc, 0) == PR_OK);
+    CHECK(pr_scene_set(&sc, "psi1", "45") == PR_OK && sc.schedule[PR_SCHEDULE_PSI1].count == 0);
+}
+
+/* the nodes after `steps` steps of a scene (pre-stressed), into xyz (3 (n+1) values) */
+static int ts_nodes_after(pr_scene sc, int steps, pr_real *xyz)
+{
+    pr_sim *s = tp_make(&sc, 1);
+    int k, ok = s != 0;
+    for (k = 0; ok && k < steps; k++) ok = pr_step(s, sc.dt) == PR_OK;
+    if (ok) pr_nodes(s, xyz);
+    pr_sim_destroy(s);
+    return ok;
+}
+
+/* A schedule that is constant (one knot, or equal knots) is the plain key bit for bit, in a
+ * clamped scene and in a free one; a schedule that changes does change the motion. */
+static void test_light_schedule_constant_is_the_plain_key(void)
+{
+    pr_scene a = pr_scene_default(), b, c;
+    pr_real xa[3 * 13], xb[3 * 13], xc[3 * 13];
+    int fr;
+    a.n = 12;
+    for (fr = 0; fr < 2; fr++) {
+        if (fr) { CHECK(pr_scene_set(&a, "free", "1") == PR_OK); CHECK(pr_scene_set(&a, "bead_radius", "20e-6") == PR_OK); }
+        b = a; c = a;
+        CHECK(pr_scene_set(&b, "psi1", "0:30") == PR_OK);
+        CHECK(pr_scene_set(&b, "psi2", "-1:20,7:20") == PR_OK);
+        CHECK(pr_scene_set(&b, "intensity", "0.01:300,0.02:300,0.5:300") == PR_OK);
+        CHECK(pr_scene_set(&c, "psi1", "0:30,0.02:30,0.03:150") == PR_OK);
+        CHECK(ts_nodes_after(a, 60, xa) && ts_nodes_after(b, 60, xb) && ts_nodes_after(c, 60, xc));
+        CHECK(memcmp(xa, xb, sizeof xa) == 0);
+        CHECK(memcmp(xa, xc, sizeof xa) != 0);
+    }
+}
+
+/* the free swimmer of the tests: the seed's Fig. 6 spatial scene (phi 120, Lb 0.95,
+ * 500 W/m^2, psi1 30, psi2 0) on a bead of radius a, no inertia (Stokes) */
+static pr_scene ts_free_scene(int n, const char *a)
+{
+    pr_scene sc = pr_scene_default();
+    sc.n = n;
+    CHECK(pr_scene_set(&sc, "free", "1") == PR_OK);
+    CHECK(pr_scene_set(&sc, "bead_radius", a) == PR_OK);
+    CHECK(pr_scene_set(&sc, "inertia", "none") == PR_OK);
+    CHECK(pr_scene_set(&sc, "Lb", "0.95") == PR_OK);
+    CHECK(pr_scene_set(&sc, "phi", "120") == PR_OK);
+    CHECK(pr_scene_set(&sc, "intensity", "500") == PR_OK);
+    CHECK(pr_scene_set(&sc, "psi1", "30") == PR_OK);
+    CHECK(pr_scene_set(&sc, "psi2", "0") == PR_OK);
+    return sc;
+}
+
+/* resistive-force coefficients of the scene, from PHYSICS.md section 6 (double) */
+static void ts_rft(const pr_scene *sc, double *Cn, double *Ct, double *cs)
+{
+    double A = sc->section == PR_SECTION_CIRCLE ? M_PI * (double)sc->D * (double)sc->D / 4
+               : (double)sc->thickness * (double)(sc->section == PR_SECTION_SQUARE ? sc->thickness : sc->width);
+    double D = sqrt(4 * A / M_PI), mu = (double)sc->mu, lnr = log((double)sc->L / D); /* area-equivalent D */
+    *Cn = 4 * M_PI * mu / (lnr + 0.84);
+    *Ct = 2 * M_PI * mu / (lnr - 0.2);
+    *cs = 4 * M_PI * mu * (D / 2) * (D / 2); /* spin drag per length, section 12.1 */
+}
+
+/* The external force and torque on fiber plus body (about the bead centre), summed from the
+ * accessors: the fiber's RFT drag at each node, its spin drag, the bead's Stokes drag; and the
+ * largest single contribution. */
+static void ts_free_totals(const pr_sim *s, double *Fres, double *Tres, double *Fbig, double *Tbig)
+{
+    const pr_scene *sc = pr_sim_scene(s);
+    int n = pr_segments(s), i;
+    pr_real *x = malloc(sizeof(pr_real) * 3 * (size_t)(n + 1)), *w = malloc(sizeof(pr_real) * 3 * (size_t)n);
+    pr_quat *q = malloc(sizeof(pr_quat) * (size_t)n);
+    pr_vec3 C, V, W;
+    double F[3] = {0, 0, 0}, T[3] = {0, 0, 0}, Cn, Ct, cs, a = (double)sc->bead_radius, mu = (double)sc->mu;
+    double h = (double)sc->L / n;
+    *Fbig = *Tbig = 0;
+    pr_nodes(s, x);
+    pr_frames(s, q);
+    pr_angular_velocities(s, w);
+    pr_body(s, &C, 0, &V, &W);
+    ts_rft(sc, &Cn, &Ct, &cs);
+    for (i = 0; i <= n; i++) { /* the node loads the step used (Fnc) */
+        double f[3] = {(double)s->Fnc[i].x, (double)s->Fnc[i].y, (double)s->Fnc[i].z};
+        double r[3] = {(double)x[3 * i] - (double)C.x, (double)x[3 * i + 1] - (double)C.y, (double)x[3 * i + 2] - (double)C.z};
+        double t[3] = {r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2], r[0] * f[1] - r[1] * f[0]};
+        int k;
+        for (k = 0; k < 3; k++) { F[k] += f[k]; T[k] += t[k]; }
+        if (sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]) > *Fbig) *Fbig = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+        if (sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]) > *Tbig) *Tbig = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+    }
+    for (i = 0; i < n; i++) { /* spin drag -cs h w3 d3 */
+        pr_vec3 d3 = pr_q_rotate(q[i], pr_v3(0, 0, 1));
+        double m = -cs * h * (double)w[3 * i + 2];
+        T[0] += m * (double)d3.x; T[1] += m * (double)d3.y; T[2] += m * (double)d3.z;
+        if (fabs(m) > *Tbig) *Tbig = fabs(m);
+    }
+    {   /* the bead */
+        double Fb[3] = {-6 * M_PI * mu * a * (double)V.x, -6 * M_PI * mu * a * (double)V.y, -6 * M_PI * mu * a * (double)V.z};
+        double Tb[3] = {-8 * M_PI * mu * a * a * a * (double)W.x, -8 * M_PI * mu * a * a * a * (double)W.y,
+                        -8 * M_PI * mu * a * a * a * (double)W.z};
+        int k;
+        for (k = 0; k < 3; k++) { F[k] += Fb[k]; T[k] += Tb[k]; }
+        if (sqrt(Fb[0] * Fb[0] + Fb[1] * Fb[1] + Fb[2] * Fb[2]) > *Fbig) *Fbig = sqrt(Fb[0] * Fb[0] + Fb[1] * Fb[1] + Fb[2] * Fb[2]);
+        if (sqrt(Tb[0] * Tb[0] + Tb[1] * Tb[1] + Tb[2] * Tb[2]) > *Tbig) *Tbig = sqrt(Tb[0] * Tb[0] + Tb[1] * Tb[1] + Tb[2] * Tb[2]);
+    }
+    *Fres = sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]);
+    *Tres = sqrt(T[0] * T[0] + T[1] * T[1] + T[2] * T[2]);
+    free(x); free(w); free(q);
+}
+
+/* Free body: the total external force and torque on fiber plus body are zero at every step,
+ * relative to the largest single drag contribution (the Stokes regime: no inertia). The
+ * balance is that of the converged equations, so Newton runs to its rounding floor
+ * (newton_tol 1e-13; at the default 1e-9 on the scaled update it is 1.3e-8 and 1e-7, the
+ * pre-stress's internal forces being 1e4 times the drag of a node). In float the floor of the
+ * sums is set by that ratio: the bound is 64 eps max|lambda| / (largest drag), measured. */
+static void test_free_force_and_torque_zero(void)
+{
+    pr_scene sc = ts_free_scene(16, "20e-6");
+    pr_sim *s;
+    double worstF = 0, worstT = 0, floor_f = 0;
+    int k, i;
+    if (!TU_IS_FLOAT) sc.newton_tol = (pr_real)1e-13;
+    s = tp_make(&sc, 1);
+    if (!s) return;
+    for (k = 0; k < 300; k++) {
+        double Fr, Tr, Fb, Tb, lmax = 0;
+        if (pr_step(s, sc.dt) != PR_OK) { CHECK(0); break; }
+        ts_free_totals(s, &Fr, &Tr, &Fb, &Tb);
+        for (i = 0; i < sc.n; i++) if ((double)pr_v3_norm(s->lam[i]) > lmax) lmax = (double)pr_v3_norm(s->lam[i]);
+        if (64 * (double)PHOTOROD_EPS * lmax / Fb > floor_f) floor_f = 64 * (double)PHOTOROD_EPS * lmax / Fb;
+        if (Fr / Fb > worstF) worstF = Fr / Fb;
+        if (Tr / Tb > worstT) worstT = Tr / Tb;
+    }
+    printf("  300 steps: worst |sum F| %.2e, |sum T| %.2e of the largest single contribution (float bound %.2e)\n",
+           worstF, worstT, floor_f);
+    CHECK(worstF < (TU_IS_FLOAT ? floor_f : 1e-10));
+    CHECK(worstT < (TU_IS_FLOAT ? floor_f : 1e-10));
+    pr_sim_destroy(s);
+}
+
+/* Solve the dense n x n system A x = b (partial pivoting, double), in place */
+static void ts_dense_solve(double *A, double *b, int n)
+{
+    int i, j, k;
+    for (j = 0; j < n; j++) {
+        int p = j;
+        for (i = j + 1; i < n; i++) if (fabs(A[i * n + j]) > fabs(A[p * n + j])) p = i;
+        for (k = 0; k < n; k++) { double t = A[j * n + k]; A[j * n + k] = A[p * n + k]; A[p * n + k] = t; }
+        { double t = b[j]; b[j] = b[p]; b[p] = t; }
+        for (i = j + 1; i < n; i++) {
+            double m = A[i * n + j] / A[j * n + j];
+            for (k = j; k < n; k++) A[i * n + k] -= m * A[j * n + k];
+            b[i] -= m * b[j];
+        }
+    }
+    for (i = n - 1; i >= 0; i--) {
+        for (k = i + 1; k < n; k++) b[i] -= A[i * n + k] * b[k];
+        b[i] /= A[i * n + i];
+    }
+}
+
+/* Rigid-body mobility: with the light off, a constant external force and torque on the body of
+ * a stiff pre-stressed swimmer make it move as one rigid body; its velocity and angular
+ * velocity solve R (V, Omega) = -(F, T), R the 6 x 6 resistance of RFT on the fiber (node
+ * velocities V + Omega x (x - C), the segments' lumped drag and spin drag) plus the Stokes
+ * bead, built here from the nodes and frames. */
+static void test_free_rigid_mobility(void)
+{
+    pr_scene sc = ts_free_scene(16, "20e-6");
+    pr_sim *s;
+    const int n = 16;
+    pr_real x[3 * 17];
+    pr_quat q[16];
+    pr_vec3 C, V, W;
+    double R[36], b[6], Cn, Ct, cs, h = (double)sc.L / n, a = (double)sc.bead_radius, mu = (double)sc.mu, err = 0, big = 0;
+    /* float: a load 1e-7 N, so that the drag is not lost in the rounding of the pre-stress's
+     * internal forces (4e-3 N in this stiff fiber), with steps of 1 ms to keep Omega dt small */
+    double load = TU_IS_FLOAT ? 1e-7 : 1e-12, dt = TU_IS_FLOAT ? 1e-3 : 1e-2;
+    int k, col, i;
+    CHECK(pr_scene_set(&sc, "light_model", "off") == PR_OK);
+    CHECK(pr_scene_set(&sc, "E", "1e12") == PR_OK); /* stiff: the drag barely bends it, and it relaxes fast */
+    /* not round: a round rod has the zero-energy turn mode (PHYSICS.md section 11), in which the
+     * body turns about the axis while the shape stands still and only the spin drag resists */
+    CHECK(pr_scene_set(&sc, "section", "rect") == PR_OK);
+    CHECK(pr_scene_set(&sc, "width", "22e-6") == PR_OK);
+    s = tp_make(&sc, 1);
+    if (!s) return;
+    CHECK(pr_body_load(s, pr_v3((pr_real)load, (pr_real)(2 * load), (pr_real)(-1.5 * load)),
+                       pr_v3((pr_real)(4e-3 * load), (pr_real)(-3e-3 * load), (pr_real)(5e-3 * load))) == PR_OK);
+    /* 12 steps: the stiff fiber's own relaxation (under 1 ms) is over; in double steps of 10 ms,
+     * so that Newton's tolerance on the positions (tol L) is a velocity error of only tol L / dt */
+    for (k = 0; k < 12; k++) CHECK(pr_step(s, (pr_real)dt) == PR_OK);
+    pr_nodes(s, x);
+    pr_frames(s, q);
+    pr_body(s, &C, 0, &V, &W);
+    ts_rft(&sc, &Cn, &Ct, &cs);
+    for (col = 0; col < 6; col++) {
+        double U[3] = {0, 0, 0}, O[3] = {0, 0, 0}, F[3] = {0, 0, 0}, T[3] = {0, 0, 0}, vn[17][3];
+        if (col < 3) U[col] = 1; else O[col - 3] = 1;
+        for (i = 0; i <= n; i++) {
+            double r[3] = {(double)x[3 * i] - (double)C.x, (double)x[3 * i + 1] - (double)C.y, (double)x[3 * i + 2] - (double)C.z};
+            vn[i][0] = U[0] + O[1] * r[2] - O[2] * r[1];
+            vn[i][1] = U[1] + O[2] * r[0] - O[0] * r[2];
+            vn[i][2] = U[2] + O[0] * r[1] - O[1] * r[0];
+        }
+        for (i = 0; i < n; i++) {
+            pr_vec3 dq = pr_q_rotate(q[i], pr_v3(0, 0, 1));
+            double d3[3] = {(double)dq.x, (double)dq.y, (double)dq.z}, vb[3], vt, f[3], m;
+            int e, j;
+            for (j = 0; j < 3; j++) vb[j] = 0.5 * (vn[i][j] + vn[i + 1][j]);
+            vt = vb[0] * d3[0] + vb[1] * d3[1] + vb[2] * d3[2];
+            for (j = 0; j < 3; j++) f[j] = -h * (Cn * vb[j] + (Ct - Cn) * vt * d3[j]);
+            for (e = 0; e < 2; e++) { /* half to each node */
+                double r[3] = {(double)x[3 * (i + e)] - (double)C.x, (double)x[3 * (i + e) + 1] - (double)C.y,
+                               (double)x[3 * (i + e) + 2] - (double)C.z};
+                for (j = 0; j < 3; j++) F[j] += 0.5 * f[j];
+                T[0] += 0.5 * (r[1] * f[2] - r[2] * f[1]);
+                T[1] += 0.5 * (r[2] * f[0] - r[0] * f[2]);
+                T[2] += 0.5 * (r[0] * f[1] - r[1] * f[0]);
+            }
+            m = -cs * h * (O[0] * d3[0] + O[1] * d3[1] + O[2] * d3[2]);
+            for (j = 0; j < 3; j++) T[j] += m * d3[j];
+        }
+        for (i = 0; i < 3; i++) { F[i] -= 6 * M_PI * mu * a * U[i]; T[i] -= 8 * M_PI * mu * a * a * a * O[i]; }
+        for (i = 0; i < 3; i++) { R[i * 6 + col] = F[i]; R[(i + 3) * 6 + col] = T[i]; }
+    }
+    b[0] = -load; b[1] = -2 * load; b[2] = 1.5 * load; b[3] = -4e-3 * load; b[4] = 3e-3 * load; b[5] = -5e-3 * load;
+    ts_dense_solve(R, b, 6);
+    {
+        double got[6] = {(double)V.x, (double)V.y, (double)V.z, (double)W.x, (double)W.y, (double)W.z};
+        double sv = sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]), sw = sqrt(b[3] * b[3] + b[4] * b[4] + b[5] * b[5]);
+        for (i = 0; i < 6; i++) {
+            double e = fabs(got[i] - b[i]) / (i < 3 ? sv : sw);
+            if (getenv("TS_DEBUG")) printf("  %d: got %.6e expected %.6e\n", i, got[i], b[i]);
+            if (e > err) err = e;
+        }
+        big = sv;
+    }
+    printf("  |V| %.3e m/s, |Omega| %.3e rad/s: largest difference from the resistance matrix %.2e (relative)\n", big,
+           sqrt(b[3] * b[3] + b[4] * b[4] + b[5] * b[5]), err);
+    CHECK(err < TOL(1e-6, 3e-3));
+    pr_sim_destroy(s);
+}
+
+/* ======================================================================== */
 /* ---- stability: the lowest eigenvalue of the constrained Hessian --------- */
 
 /* The dense reference on the same constrained Hessian (pr_stability): the
@@ -4685,6 +4988,8 @@ static const tu_test tu_tests[] = {
     T(test_eig_hessian_is_geodesic_second_derivative), T(test_eig_leaves_state_and_errors),
     T(test_flow_divergence_free), T(test_flow_far_field), T(test_flow_wall_no_slip), T(test_flow_sphere_resistance),
     T(test_flow_line_is_the_limit_of_points), T(test_flow_rft_consistency), T(test_flow_args),
+    T(test_light_schedule_values_and_errors), T(test_light_schedule_constant_is_the_plain_key),
+    T(test_free_force_and_torque_zero), T(test_free_rigid_mobility),
 };
 
 /* `--quick` (make check) runs only these: a few fast tests of every area, about
