@@ -2618,12 +2618,14 @@ typedef struct pr__head {
     pr_quat qc[2];      /* clamp frames at s = 0, L */
     /* the free swimmer's body (scene.free, PHYSICS.md section 12) */
     int body_set;       /* the body carries the clamps (set at the first step, pr__body_init) */
-    pr_vec3 bc, bc1;    /* [m] bead centre, now and one step back */
+    pr_vec3 bc, bc1;    /* [m] the body's reference point, the s = 0 clamp, now and one step back (a
+                           point near the fiber: a far bead centre would round the clamps in float) */
     pr_quat bq, bq1;    /* body frame, now and one step back (the identity when the body was set) */
-    pr_vec3 bv;         /* [m/s] velocity of the bead centre (lab) */
+    pr_vec3 bv;         /* [m/s] velocity of the reference point (lab) */
+    pr_vec3 bcb;        /* [m] the bead centre from the reference point, body components */
     pr_vec3 bw;         /* [rad/s] angular velocity of the body (body components) */
     pr_vec3 bc0;        /* [m] bead centre when the body was set: the trail is bc - bc0 */
-    pr_vec3 bp[2];      /* [m] the clamps' positions from the bead centre, body components */
+    pr_vec3 bp[2];      /* [m] the clamps' positions from the reference point, body components */
     pr_quat bqc[2];     /* the clamps' frames relative to the body frame */
     pr_vec3 bF, bT, bM; /* [N], [N m] of the last step: the bead's drag force and torque, the clamp
                            joints' moment on the body (lab; the b1 terms of the body rows) */
@@ -2682,7 +2684,7 @@ struct pr_sim {
     int *ipiv;
     pr_real *ek;         /* stability: the symmetric KKT matrix, 12 diagonals (see pr__eig_build) */
     /* free swimmer (PHYSICS.md section 12): the body's trial state and its bordered Newton system */
-    pr_vec3 btc;         /* [m] trial bead centre */
+    pr_vec3 btc;         /* [m] trial reference point of the body */
     pr_quat btq;         /* trial body frame */
     pr_vec3 bFext, bText; /* [N], [N m] external load on the body (pr_body_load; 0) */
     pr_real *bB;         /* N x 6: the body's columns of the rod rows, then A^-1 of them */
@@ -3708,15 +3710,19 @@ static void pr__body_init(pr_sim *s)
     pr_quat one;
     int e;
     one.w = PHOTOROD_R(1); one.x = one.y = one.z = PHOTOROD_R(0);
-    hd->bc = pr_v3_sub(hd->xc[0], pr_v3_scale(pr_q_rotate(hd->qc[0], pr_v3(0, 0, 1)), s->sc.bead_radius));
-    hd->bc1 = hd->bc0 = hd->bc;
+    hd->bc = hd->bc1 = hd->xc[0];
+    hd->bcb = pr_v3_scale(pr_q_rotate(hd->qc[0], pr_v3(0, 0, 1)), -s->sc.bead_radius);
+    hd->bc0 = pr_v3_add(hd->bc, hd->bcb);
     hd->bq = hd->bq1 = one;
     hd->bv = hd->bw = hd->bF = hd->bT = hd->bM = pr_v3(0, 0, 0);
     for (e = 0; e < 2; e++) { hd->bp[e] = pr_v3_sub(hd->xc[e], hd->bc); hd->bqc[e] = hd->qc[e]; }
     hd->body_set = 1;
 }
 
-/* the centre's velocity at the new time: the method's x-equation (as pr__new_velocity) */
+/* the bead centre of a body at (c, q) */
+static pr_vec3 pr__body_centre(const pr_sim *s, pr_vec3 c, pr_quat q) { return pr_v3_add(c, pr_q_rotate(q, s->hd->bcb)); }
+
+/* the reference point's velocity at the new time: the method's x-equation (as pr__new_velocity) */
 static pr_vec3 pr__body_velocity(const pr_sim *s, const pr__coef *c)
 {
     const pr__head *hd = s->hd;
@@ -3784,7 +3790,7 @@ static void pr__body_eval_at(const pr_sim *s, const pr__ctx *cx, pr__body_eval *
     const pr__coef *c = &cx->c;
     const pr__head *hd = s->hd;
     const int n = s->n;
-    pr_vec3 xc[2], F0, Fn, V, W, a0, an;
+    pr_vec3 xc[2], F0, Fn, V, W, a0, an, C;
     pr_quat qc[2];
     pr__joint j0, jn;
     pr_real m0, mn;
@@ -3796,13 +3802,14 @@ static void pr__body_eval_at(const pr_sim *s, const pr__ctx *cx, pr__body_eval *
     o->T0 = j0.Tb;
     o->T1 = jn.Ta;
     o->M = pr_v3_add(pr_q_rotate(qc[0], j0.Ta), pr_q_rotate(qc[1], jn.Tb));
-    V = pr__body_velocity(s, c);
     W = pr_q_rotate(s->btq, pr__body_omega(s, c));
+    C = pr__body_centre(s, s->btc, s->btq);
+    V = pr_v3_add(pr__body_velocity(s, c), pr_v3_cross(W, pr_v3_sub(C, s->btc))); /* the centre's */
     o->Fb = pr_v3_scale(V, -pr__body_drag_t(s));
     o->Tb = pr_v3_scale(W, -pr__body_drag_r(s));
     o->F = pr_v3_add(pr_v3_add(F0, Fn), pr_v3_add(pr_v3_scale(o->Fb, c->b2), s->bFext));
-    a0 = pr_v3_sub(s->xt[0], s->btc);
-    an = pr_v3_sub(s->xt[n], s->btc);
+    a0 = pr_v3_sub(pr_v3_sub(s->xt[0], s->btc), pr_v3_sub(C, s->btc)); /* arms from the centre, */
+    an = pr_v3_sub(pr_v3_sub(s->xt[n], s->btc), pr_v3_sub(C, s->btc)); /* short differences first */
     o->T = pr_v3_add(pr_v3_cross(a0, F0), pr_v3_cross(an, Fn));
     o->T = pr_v3_add(o->T, pr_v3_add(pr_v3_scale(pr_v3_add(o->M, o->Tb), c->b2), s->bText));
     if (c->b1 != PHOTOROD_R(0)) {
@@ -4439,7 +4446,7 @@ static void pr__bead_advance(pr_sim *s, pr_real dt)
     pr_vec3 F0 = pr_v3(0, 0, 0), F1 = pr_v3(0, 0, 0);
     pr_real Cb = pr_bead_drag(&s->sc);
     int i;
-    if (s->sc.free) { s->hd->bead = pr_v3_sub(s->hd->bc, s->hd->bc0); return; }
+    if (s->sc.free) { s->hd->bead = pr_v3_sub(pr__body_centre(s, s->hd->bc, s->hd->bq), s->hd->bc0); return; }
     for (i = 0; i <= s->n; i++) { F0 = pr_v3_add(F0, s->Fnc[i]); F1 = pr_v3_add(F1, s->Fnew[i]); }
     if (Cb > PHOTOROD_R(0))
         s->hd->bead = pr_v3_sub(s->hd->bead, pr_v3_scale(pr_v3_add(F0, F1), PHOTOROD_R(0.5) * dt / Cb));
@@ -5078,7 +5085,7 @@ PHOTOROD_DEF int pr_bead(const pr_sim *s, pr_vec3 *position, pr_vec3 *velocity)
     pr_propulsive_force(s, &F);
     Cb = pr_bead_drag(&s->sc);
     V = Cb > PHOTOROD_R(0) ? pr_v3_scale(F, -PHOTOROD_R(1) / Cb) : pr_v3(0, 0, 0);
-    if (s->sc.free) V = s->hd->bv;
+    if (s->sc.free) pr_body(s, 0, 0, &V, 0);
     if (position) *position = s->hd->bead;
     if (velocity) *velocity = V;
     return pr__v3_finite(V) && pr__v3_finite(s->hd->bead) ? PR_OK : PR_ERR_NONFINITE;
@@ -5088,7 +5095,7 @@ PHOTOROD_DEF int pr_bead(const pr_sim *s, pr_vec3 *position, pr_vec3 *velocity)
 /* the body as pr__body_init will set it, if it is not set yet */
 static void pr__body_pose(const pr_sim *s, pr_vec3 *c, pr_quat *q)
 {
-    if (s->hd->body_set) { *c = s->hd->bc; *q = s->hd->bq; return; }
+    if (s->hd->body_set) { *c = pr__body_centre(s, s->hd->bc, s->hd->bq); *q = s->hd->bq; return; }
     *c = pr_v3_sub(s->hd->xc[0], pr_v3_scale(pr_q_rotate(s->hd->qc[0], pr_v3(0, 0, 1)), s->sc.bead_radius));
     q->w = PHOTOROD_R(1); q->x = q->y = q->z = PHOTOROD_R(0);
 }
@@ -5102,8 +5109,14 @@ PHOTOROD_DEF int pr_body(const pr_sim *s, pr_vec3 *centre, pr_quat *frame, pr_ve
     pr__body_pose(s, &c, &q);
     if (centre) *centre = c;
     if (frame) *frame = q;
-    if (velocity) *velocity = s->hd->body_set ? s->hd->bv : pr_v3(0, 0, 0);
-    if (omega) *omega = s->hd->body_set ? pr_q_rotate(s->hd->bq, s->hd->bw) : pr_v3(0, 0, 0);
+    if (s->hd->body_set) {
+        pr_vec3 W = pr_q_rotate(s->hd->bq, s->hd->bw);
+        if (velocity) *velocity = pr_v3_add(s->hd->bv, pr_v3_cross(W, pr_v3_sub(c, s->hd->bc)));
+        if (omega) *omega = W;
+    } else {
+        if (velocity) *velocity = pr_v3(0, 0, 0);
+        if (omega) *omega = pr_v3(0, 0, 0);
+    }
     return PR_OK;
 }
 
@@ -5135,7 +5148,7 @@ PHOTOROD_DEF int pr_body_place(pr_sim *s, pr_vec3 centre, pr_quat frame)
         return pr__fail(s, PR_ERR_VALUE, "pr_body_place: centre or frame not finite");
     hd = s->hd;
     if (!hd->body_set) pr__body_init(s);
-    c0 = hd->bc; q0 = hd->bq;
+    c0 = pr__body_centre(s, hd->bc, hd->bq); q0 = hd->bq;
     R = pr_q_normalize(pr_q_mul(pr_q_normalize(frame), pr_q_conj(q0)));
     /* lab points and vectors turn and move; body components (omega, the
      * segment torques, the body light) stay as they are */
@@ -5155,12 +5168,12 @@ PHOTOROD_DEF int pr_body_place(pr_sim *s, pr_vec3 centre, pr_quat frame)
     }
     hd->bc1 = pr__rigid_point(hd->bc1, c0, centre, R);
     hd->bc0 = pr__rigid_point(hd->bc0, c0, centre, R);
-    hd->bc = centre;
+    hd->bc = pr__rigid_point(hd->bc, c0, centre, R);
     hd->bq = pr_q_normalize(frame);
     hd->bq1 = pr_q_normalize(pr_q_mul(R, hd->bq1));
     hd->bv = pr_q_rotate(R, hd->bv);
     hd->bF = pr_q_rotate(R, hd->bF); hd->bT = pr_q_rotate(R, hd->bT); hd->bM = pr_q_rotate(R, hd->bM);
-    hd->bead = pr_v3_sub(hd->bc, hd->bc0);
+    hd->bead = pr_v3_sub(centre, hd->bc0);
     return PR_OK;
 }
 

@@ -3691,6 +3691,39 @@ static void test_free_rigid_mobility(void)
     pr_sim_destroy(s);
 }
 
+
+/* Limit of a large bead: with a = 1 m the body barely moves (V ~ F / (6 pi mu a) ~ 5e-4 of
+ * the fiber's speeds), so the fiber's motion is the clamped scene's: the whirl frequency within
+ * 1e-3 and the mean thrust (mean F_x, along the swim axis) within 1e-2. The mean F_y, F_z are
+ * 0.3% of the force's amplitude and move with the same 5e-4 relative perturbation, so the whole
+ * mean vector differs by 1.2e-2 of |mean F| (printed): bounded here by 1e-3 of the amplitude.
+ * Inertia as in the clamped scene (full). */
+static void test_free_large_bead_recovers_clamped(void)
+{
+    pr_scene cl = ts_free_scene(16, "1"), fr;
+    pr_motion_result rc, rf;
+    double dF, dFx, ampc, ampf;
+    CHECK(pr_scene_set(&cl, "inertia", "full") == PR_OK);
+    cl.t_end = (pr_real)3.5;
+    fr = cl;
+    CHECK(pr_scene_set(&cl, "free", "0") == PR_OK);
+    rc = tp_run_force(cl, 1.5, &ampc);
+    rf = tp_run_force(fr, 1.5, &ampf);
+    dF = (double)pr_v3_norm(pr_v3_sub(rf.mean_quantity, rc.mean_quantity));
+    dFx = fabs((double)(rf.mean_quantity.x - rc.mean_quantity.x)) / fabs((double)rc.mean_quantity.x);
+    printf("  clamped %.5f Hz, mean F (%.4g, %.4g, %.4g) nN; free a = 1 m %.5f Hz, (%.4g, %.4g, %.4g) nN:\n"
+           "  frequency %.2e, mean F_x %.2e, |mean F| %.2e relative (%.2e of the amplitude %.0f nN)\n",
+           (double)rc.frequency, 1e9 * (double)rc.mean_quantity.x, 1e9 * (double)rc.mean_quantity.y,
+           1e9 * (double)rc.mean_quantity.z, (double)rf.frequency, 1e9 * (double)rf.mean_quantity.x,
+           1e9 * (double)rf.mean_quantity.y, 1e9 * (double)rf.mean_quantity.z,
+           fabs((double)(rf.frequency - rc.frequency)) / (double)rc.frequency, dFx,
+           dF / (double)pr_v3_norm(rc.mean_quantity), dF / ampc, 1e9 * ampc);
+    CHECK(rc.periods >= 3 && rf.periods >= 3);
+    CHECK(fabs((double)(rf.frequency - rc.frequency)) < 1e-3 * (double)rc.frequency);
+    CHECK(dFx < 1e-2);
+    CHECK(dF < 1e-3 * ampc);
+}
+
 /* ======================================================================== */
 /* ---- stability: the lowest eigenvalue of the constrained Hessian --------- */
 
@@ -4989,7 +5022,7 @@ static const tu_test tu_tests[] = {
     T(test_flow_divergence_free), T(test_flow_far_field), T(test_flow_wall_no_slip), T(test_flow_sphere_resistance),
     T(test_flow_line_is_the_limit_of_points), T(test_flow_rft_consistency), T(test_flow_args),
     T(test_light_schedule_values_and_errors), T(test_light_schedule_constant_is_the_plain_key),
-    T(test_free_force_and_torque_zero), T(test_free_rigid_mobility),
+    T(test_free_force_and_torque_zero), T(test_free_rigid_mobility), T(test_free_large_bead_recovers_clamped),
 };
 
 /* `--quick` (make check) runs only these: a few fast tests of every area, about
