@@ -3724,6 +3724,90 @@ static void test_free_large_bead_recovers_clamped(void)
     CHECK(dF < 1e-3 * ampc);
 }
 
+
+/* the trail of a free scene after `steps` steps, and its body's axis (the body frame's X) */
+static int ts_trail(pr_scene sc, int steps, pr_vec3 *trail, pr_vec3 *axis)
+{
+    pr_sim *s = tp_make(&sc, 1);
+    pr_quat q;
+    int k, ok = s != 0;
+    for (k = 0; ok && k < steps; k++) ok = pr_step(s, sc.dt) == PR_OK;
+    if (ok) { pr_bead(s, trail, 0); pr_body(s, 0, &q, 0, 0); *axis = pr_q_rotate(q, pr_v3(1, 0, 0)); }
+    pr_sim_destroy(s);
+    return ok;
+}
+
+/* Invariance: turning the whole pre-stressed swimmer (and moving it) together with the light
+ * turns its trail: trail' = R trail to 1e-9 of its length. */
+static void test_free_rotated_scene_rotates_the_trail(void)
+{
+    pr_scene sa = ts_free_scene(12, "20e-6"), sb;
+    pr_quat R = pr_q_axis_angle(pr_v3((pr_real)0.26726, (pr_real)0.53452, (pr_real)0.80178), (pr_real)0.87);
+    pr_vec3 eL = pr_q_rotate(R, pr_light_direction(&sa)), ta, tb, ax, C;
+    pr_quat q;
+    pr_sim *s;
+    double err, len;
+    int k, ok = 1;
+    sb = sa;
+    sb.psi1 = (pr_real)acos((double)eL.x);
+    sb.psi2 = (pr_real)atan2((double)eL.z, (double)eL.y);
+    CHECK(ts_trail(sa, 150, &ta, &ax));
+    s = tp_make(&sb, 1);
+    if (!s) return;
+    CHECK(pr_body(s, &C, &q, 0, 0) == PR_OK);
+    CHECK(pr_body_place(s, pr_v3((pr_real)1e-3, (pr_real)-2e-3, (pr_real)5e-4), pr_q_mul(R, q)) == PR_OK);
+    for (k = 0; ok && k < 150; k++) ok = pr_step(s, sb.dt) == PR_OK;
+    CHECK(ok);
+    pr_bead(s, &tb, 0);
+    err = (double)pr_v3_norm(pr_v3_sub(tb, pr_q_rotate(R, ta)));
+    len = (double)pr_v3_norm(ta);
+    printf("  trail %.3e m; turned and moved scene: |trail' - R trail| = %.2e of it\n", len, err / len);
+    CHECK(len > 0 && err < TOL(1e-9, 1e-3) * len);
+    pr_sim_destroy(s);
+}
+
+/* Invariance: (psi1, psi2) -> (180 - psi1, -psi2) reverses the swimming direction along the
+ * swim axis X (the light mirrored front to back; the bead makes the swimmer only nearly
+ * symmetric, so the sign is the claim). Steering: a schedule that turns the light that way at
+ * 0.4 s reverses it mid-run. */
+static void test_free_reversed_light_reverses_the_swimmer(void)
+{
+    pr_scene sa = ts_free_scene(12, "50e-6"), sb, sc;
+    pr_vec3 ta, tb, tc, t0, ax;
+    double half;
+    sb = sa;
+    CHECK(pr_scene_set(&sb, "psi1", "150") == PR_OK);
+    CHECK(pr_scene_set(&sb, "psi2", "-0") == PR_OK);
+    CHECK(ts_trail(sa, 1000, &ta, &ax) && ts_trail(sb, 1000, &tb, &ax));
+    printf("  1 s: psi1 30 moves the bead %.3e m along X, psi1 150 %.3e m\n", (double)ta.x, (double)tb.x);
+    CHECK(ta.x * tb.x < 0);
+    /* the reversing schedule: psi1 30 until 0.4 s, 150 from 0.5 s */
+    sc = sa;
+    CHECK(pr_scene_set(&sc, "psi1", "0:30,0.4:30,0.5:150") == PR_OK);
+    CHECK(ts_trail(sa, 400, &t0, &ax) && ts_trail(sc, 1400, &tc, &ax));
+    half = (double)(tc.x - t0.x);
+    printf("  reversing schedule: %.3e m along X by 0.4 s, then %.3e m by 1.4 s\n", (double)t0.x, half);
+    CHECK(t0.x * half < 0);
+}
+
+/* Steering: a schedule that tilts the light from psi1 30 to 60 deg at 0.3 s turns the
+ * swimmer's heading (the body axis) differently from the steady light: the angle between the
+ * two headings after 1.5 s, measured, against the steady light's own turn. */
+static void test_free_turning_schedule_turns_the_heading(void)
+{
+    pr_scene sa = ts_free_scene(12, "50e-6"), sb;
+    pr_vec3 ta, tb, aa, ab;
+    double turn_a, between;
+    sb = sa;
+    CHECK(pr_scene_set(&sb, "psi1", "0:30,0.3:30,0.4:60") == PR_OK);
+    CHECK(ts_trail(sa, 1500, &ta, &aa) && ts_trail(sb, 1500, &tb, &ab));
+    turn_a = acos(fmin(1.0, (double)aa.x));
+    between = acos(fmin(1.0, (double)pr_v3_dot(aa, ab)));
+    printf("  1.5 s: steady light turns the heading by %.3e rad; the schedule's heading is %.3e rad from it\n", turn_a,
+           between);
+    CHECK(between > 0.5 * turn_a && between > 1e-3);
+}
+
 /* ======================================================================== */
 /* ---- stability: the lowest eigenvalue of the constrained Hessian --------- */
 
@@ -5023,6 +5107,8 @@ static const tu_test tu_tests[] = {
     T(test_flow_line_is_the_limit_of_points), T(test_flow_rft_consistency), T(test_flow_args),
     T(test_light_schedule_values_and_errors), T(test_light_schedule_constant_is_the_plain_key),
     T(test_free_force_and_torque_zero), T(test_free_rigid_mobility), T(test_free_large_bead_recovers_clamped),
+    T(test_free_rotated_scene_rotates_the_trail), T(test_free_reversed_light_reverses_the_swimmer),
+    T(test_free_turning_schedule_turns_the_heading),
 };
 
 /* `--quick` (make check) runs only these: a few fast tests of every area, about
