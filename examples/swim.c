@@ -64,6 +64,14 @@
  *   build/swim --swimmer planar          only one (the keys then carry no prefix)
  *   build/swim --phi 60                  one swimmer with this twist
  *   build/swim --bead_radius 1e-4        a Stokes sphere of radius 0.1 mm as the bead
+ *   build/swim --free 1                  the FREE swimmer (PHYSICS.md section 12): the bead
+ *                                        (20 um unless --bead_radius) and a rigid frame carry
+ *                                        both clamps; fiber plus body are force- and torque-free
+ *   build/swim --free 1 --swimmer spatial --psi1 0:30,3:30,3.5:150
+ *                                        steering: the light reversed front to back at 3 s
+ *                                        (a light schedule, t:value pairs), the swimmer turns back
+ *   build/swim --free 1 --swimmer spatial --psi1 0:30,3:30,3.5:60
+ *                                        steering: the light tilted, the heading turns
  *   build/swim --help                    every parameter
  *
  * Output: key=value lines on stdout, the scene first, then each swimmer's
@@ -481,6 +489,198 @@ static void swim(const pr_scene *scene, const char *name, double phi, double t_t
     put_real("wall_s", ex_clock() - wall0);
 }
 
+/* ---- the free swimmer (--free 1, PHYSICS.md section 12) ------------------------------------ */
+
+/* The whirl angle of node i about the body's axis, in the body frame: atan2(z_b, y_b) of the
+ * node seen from the s = 0 clamp in body components (the body frame is the lab's at t = 0). */
+static double body_whirl_angle(const pr_real *xyz, int i, pr_vec3 clamp0, pr_quat q)
+{
+    pr_vec3 r = pr_q_rotate_T(q, pr_v3(xyz[3 * i] - clamp0.x, xyz[3 * i + 1] - clamp0.y, xyz[3 * i + 2] - clamp0.z));
+    return atan2((double)r.z, (double)r.y);
+}
+/* unwrap angle a to within pi of the previous value prev */
+static double unwrap(double a, double prev)
+{
+    while (a - prev > EX_PI) a -= 2 * EX_PI;
+    while (a - prev < -EX_PI) a += 2 * EX_PI;
+    return a;
+}
+
+/* A free swimmer: the body carries both clamps, fiber plus body are force- and torque-free.
+ * Step to t_end, print its keys and, with out, its CSV and SVG (trail, force). The means are
+ * over (t_transient, t_end]:
+ *   speed = |C(t_end) - C(t_transient)| / (t_end - t_transient), C the bead centre;
+ *   body rotation rate = the mean of the body's angular velocity Omega (lab; its component
+ *     along the body axis at t_end is the roll);
+ *   whirl rates of the midpoint about the body axis: relative to the body (its angle in the
+ *     body frame, unwrapped) and to the lab (that plus the body's roll);
+ *   thrust = the mean of F = int f_drag ds (the fiber's drag, which the bead's drag balances);
+ *   efficiency (Lighthill-style) = R_tow |V|^2 / P_mech: the power to tow the whole swimmer at
+ *     its mean velocity V, with R_tow = 6 pi mu a + C_t L (the bead plus the fiber towed
+ *     lengthwise as a straight rod), over the mean mechanical power the swimmer puts into the
+ *     fluid (the fiber's RFT and spin drag, pr_flow_power plus sum c_s omega_3^2, and the
+ *     bead's 6 pi mu a |V_b|^2 + 8 pi mu a^3 |Omega|^2). */
+static void swim_free(const pr_scene *scene, const char *name, double phi, double t_transient, const char *out)
+{
+    double wall0 = ex_clock();
+    pr_scene sc = *scene;
+    sc.phi = (pr_real)phi;
+    int n = sc.n, mid = n / 2, err, c;
+    long nsteps = ex_steps((double)sc.t_end, (double)sc.dt), step;
+    long row_every = (nsteps + MAX_SERIES_ROWS - 1) / MAX_SERIES_ROWS;
+    int rows_max = (int)(nsteps / row_every) + 2;
+    double a = (double)sc.bead_radius, mu = (double)sc.mu, L = (double)sc.L;
+    pr_sim *sim = pr_sim_create(&sc, &err);
+    ex_check(sim, err, "pr_sim_create");
+    ex_check(sim, pr_prestress(sim), "pr_prestress");
+    pr_section_props props;
+    memset(&props, 0, sizeof props);
+    ex_check(sim, pr_sim_section(sim, NULL, &props, NULL), "pr_sim_section");
+    double cs = 4 * mu * (double)props.area * L / n; /* [N m s] spin drag of a segment, 4 pi mu R^2 h */
+    double lnr = log(L / sqrt(4 * (double)props.area / EX_PI)), Ct = 2 * EX_PI * mu / (lnr - 0.2);
+    pr_real *xyz = ex_alloc(3 * (size_t)(n + 1), sizeof *xyz), *w = ex_alloc(3 * (size_t)n, sizeof *w);
+    swim_series s;
+    memset(&s, 0, sizeof s);
+    s.t = ex_alloc((size_t)rows_max, sizeof *s.t);
+    for (c = 0; c < 3; c++) {
+        s.F[c] = ex_alloc((size_t)rows_max, sizeof *s.F[c]);
+        s.bead[c] = ex_alloc((size_t)rows_max, sizeof *s.bead[c]);
+    }
+    s.t_transient = t_transient;
+    s.planar_lost = -1;
+    char file[64];
+    snprintf(file, sizeof file, "series_%s.csv", name);
+    FILE *csv = out ? ex_open(out, file, "t,Fx,Fy,Fz,bead_x,bead_y,bead_z,V_x,V_y,V_z,Omega_x,Omega_y,Omega_z,"
+                                         "axis_x,axis_y,axis_z,whirl_body_rad,power_W") : NULL;
+    pr_motion m;
+    ex_check(sim, pr_motion_init(&m, sim, mid, (pr_real)t_transient), "pr_motion_init");
+    pr_vec3 F = pr_v3(0, 0, 0), C, V, W, trail = pr_v3(0, 0, 0), C_tr = pr_v3(0, 0, 0), clamp0;
+    pr_quat q, q_start = {1, 0, 0, 0};
+    double t = 0, t_tr = -1, ang = 0, ang_tr = 0, P_int = 0, t_prev = 0, P_prev = 0, F_int[3] = {0, 0, 0};
+    double x_half = 0, rot_int[3] = {0, 0, 0}; /* [rad] int Omega dt after the transient */
+    pr_vec3 W_prev = pr_v3(0, 0, 0);
+    int have_half = 0;
+    ex_check(sim, pr_body(sim, &C, &q, NULL, NULL), "pr_body");
+    ex_check(sim, pr_nodes(sim, xyz), "pr_nodes");
+    clamp0 = pr_v3(xyz[0], xyz[1], xyz[2]);
+    ang = body_whirl_angle(xyz, mid, clamp0, q);
+    for (step = 0; step <= nsteps; step++) {
+        double P = 0;
+        if (step > 0) ex_check(sim, pr_step(sim, sc.dt), "pr_step");
+        t = (double)pr_time(sim);
+        ex_check(sim, pr_propulsive_force(sim, &F), "pr_propulsive_force");
+        ex_check(sim, pr_bead(sim, &trail, NULL), "pr_bead");
+        ex_check(sim, pr_body(sim, &C, &q, &V, &W), "pr_body");
+        ex_check(sim, pr_nodes(sim, xyz), "pr_nodes");
+        ex_check(sim, pr_motion_update(&m, sim, &F), "pr_motion_update");
+        if (step == 0) q_start = q;
+        clamp0 = pr_v3(xyz[0], xyz[1], xyz[2]);
+        ang = unwrap(body_whirl_angle(xyz, mid, clamp0, q), ang);
+        if (step > 0) { /* the mechanical power into the fluid */
+            pr_real Pf = 0;
+            int i;
+            ex_check(sim, pr_flow_power(sim, &Pf), "pr_flow_power");
+            ex_check(sim, pr_angular_velocities(sim, w), "pr_angular_velocities");
+            P = (double)Pf + 6 * EX_PI * mu * a * (double)pr_v3_dot(V, V) + 8 * EX_PI * mu * a * a * a * (double)pr_v3_dot(W, W);
+            for (i = 0; i < n; i++) P += cs * (double)w[3 * i + 2] * (double)w[3 * i + 2];
+        }
+        if (t >= t_transient && t_tr < 0) {
+            t_tr = t; C_tr = C; ang_tr = ang;
+            s.mark_transient[0] = trail.x; s.mark_transient[1] = trail.y; s.mark_transient[2] = trail.z;
+        } else if (t_tr >= 0) {
+            P_int += 0.5 * (P + P_prev) * (t - t_prev);
+            for (c = 0; c < 3; c++) {
+                F_int[c] += comp(F, c) * (t - t_prev);
+                rot_int[c] += 0.5 * (comp(W, c) + comp(W_prev, c)) * (t - t_prev);
+            }
+        }
+        if (!have_half && t >= 0.5 * (double)sc.t_end) { x_half = (double)trail.x; have_half = 1; }
+        t_prev = t; P_prev = P; W_prev = W;
+        if (step % row_every == 0 || step == nsteps) {
+            pr_vec3 ax = pr_q_rotate(q, pr_v3(1, 0, 0));
+            if (csv)
+                fprintf(csv, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", t,
+                        (double)F.x, (double)F.y, (double)F.z, (double)trail.x, (double)trail.y, (double)trail.z,
+                        (double)V.x, (double)V.y, (double)V.z, (double)W.x, (double)W.y, (double)W.z, (double)ax.x,
+                        (double)ax.y, (double)ax.z, ang, P);
+            if (s.rows < rows_max) {
+                s.t[s.rows] = (pr_real)t;
+                for (c = 0; c < 3; c++) s.F[c][s.rows] = (pr_real)(1e9 * comp(F, c));
+                s.bead[0][s.rows] = trail.x; s.bead[1][s.rows] = trail.y; s.bead[2][s.rows] = trail.z;
+                s.rows++;
+            }
+        }
+    }
+    if (csv) ex_close(csv);
+
+    /* ---- the means after the transient ---- */
+    pr_motion_result res = {0};
+    pr_stats st = {0};
+    ex_check(sim, pr_motion_get(&m, &res), "pr_motion_get");
+    ex_check(sim, pr_get_stats(sim, &st), "pr_get_stats");
+    double T = t - t_tr, Vm[3], speed, mean[3];
+    for (c = 0; c < 3; c++) { Vm[c] = (comp(C, c) - comp(C_tr, c)) / T; mean[c] = F_int[c] / T; }
+    speed = sqrt(Vm[0] * Vm[0] + Vm[1] * Vm[1] + Vm[2] * Vm[2]);
+    pr_vec3 axis = pr_q_rotate(q, pr_v3(1, 0, 0)), axis0 = pr_q_rotate(q_start, pr_v3(1, 0, 0));
+    double Om[3] = {rot_int[0] / T, rot_int[1] / T, rot_int[2] / T}; /* the mean angular velocity */
+    double roll = Om[0] * (double)axis.x + Om[1] * (double)axis.y + Om[2] * (double)axis.z;
+    double whirl_body = (ang - ang_tr) / T, whirl_lab = whirl_body + roll;
+    double body_length = (double)sc.Lb * L + 2 * a; /* [m] the swimmer's extent along its axis */
+    double P_mean = P_int / T, R_tow = 6 * EX_PI * mu * a + Ct * L;
+    double thrust = speed > 0 ? (mean[0] * Vm[0] + mean[1] * Vm[1] + mean[2] * Vm[2]) / speed : 0;
+    double cosh = (double)pr_v3_dot(axis, axis0);
+
+    put_real("phi_deg", phi / EX_DEG);
+    put_real("bead_radius_m", a);
+    put_str("fiber_motion", pr_motion_name(res.motion));
+    put_real("fiber_frequency_lab_hz", (double)res.frequency); /* the midpoint about the lab X axis */
+    put_real("speed_um_s", 1e6 * speed);
+    put_real("speed_body_lengths_s", speed / body_length);
+    put_real("velocity_x_um_s", 1e6 * Vm[0]);
+    put_real("velocity_y_um_s", 1e6 * Vm[1]);
+    put_real("velocity_z_um_s", 1e6 * Vm[2]);
+    put_real("body_rotation_rate_rad_s", sqrt(Om[0] * Om[0] + Om[1] * Om[1] + Om[2] * Om[2]));
+    put_real("body_roll_rate_rad_s", roll); /* about its own axis, right-handed */
+    put_real("whirl_rate_body_rad_s", whirl_body);
+    put_real("whirl_rate_lab_rad_s", whirl_lab);
+    put_real("heading_change_rad", acos(cosh > 1 ? 1 : cosh < -1 ? -1 : cosh));
+    put_real("mean_Fx_N", mean[0]);
+    put_real("mean_Fy_N", mean[1]);
+    put_real("mean_Fz_N", mean[2]);
+    put_real("thrust_N", -thrust); /* the fluid's push on the fiber along the swimming direction */
+    put_real("decoupled_speed_um_s", 1e6 * sqrt(mean[0] * mean[0] + mean[1] * mean[1] + mean[2] * mean[2]) /
+                                         (6 * EX_PI * mu * a)); /* V = F / (6 pi mu a), the seed's bead */
+    put_real("power_W", P_mean);
+    put_real("efficiency", P_mean > 0 ? R_tow * speed * speed / P_mean : 0);
+    put_real("trail_x_half_m", x_half);
+    put_real("trail_x_end_m", (double)trail.x);
+    put_int("steps", nsteps);
+    put_int("newton_iters", st.total_newton);
+    if (out) {
+        char c1[200], c2[200], l[6][160];
+        const char *caption[6];
+        int k;
+        snprintf(c1, sizeof c1, "free swimmer, bead a = %g um: Lb %g, phi %g deg, %g W/m^2, psi1 %g, psi2 %g deg",
+                 1e6 * a, (double)sc.Lb, phi / EX_DEG, (double)sc.intensity, (double)sc.psi1 / EX_DEG,
+                 (double)sc.psi2 / EX_DEG);
+        snprintf(c2, sizeof c2, "means after t = %g s; the bead's drag balances this force", t_transient);
+        plot_force(out, name, &s, mean, c1, c2);
+        snprintf(l[0], sizeof l[0], "free %s swimmer, bead a = %g um", name, 1e6 * a);
+        snprintf(l[1], sizeof l[1], "%g W/m^2, psi1 %g deg, psi2 %g deg (t = 0)", (double)sc.intensity,
+                 (double)sc.psi1 / EX_DEG, (double)sc.psi2 / EX_DEG);
+        snprintf(l[2], sizeof l[2], "speed %.3g um/s = %.3g body lengths/s", 1e6 * speed, speed / body_length);
+        snprintf(l[3], sizeof l[3], "body rolls at %.3g rad/s", roll);
+        snprintf(l[4], sizeof l[4], "whirl %.3g rad/s in the body, %.3g in the lab", whirl_body, whirl_lab);
+        snprintf(l[5], sizeof l[5], "efficiency %.3g (Lighthill-style)", P_mean > 0 ? R_tow * speed * speed / P_mean : 0);
+        for (k = 0; k < 6; k++) caption[k] = l[k];
+        plot_trail(out, name, &s, caption);
+    }
+    for (c = 0; c < 3; c++) { free(s.F[c]); free(s.bead[c]); }
+    free(s.t); free(xyz); free(w);
+    pr_sim_destroy(sim);
+    put_real("wall_s", ex_clock() - wall0);
+}
+
 int main(int argc, char **argv)
 {
     double wall0 = ex_clock();
@@ -507,6 +707,9 @@ int main(int argc, char **argv)
         {NULL, 0, NULL, NULL, 0, 0}};
     int i, phi_given = 0;
     for (i = 1; i < argc; i++) if (strcmp(argv[i], "--phi") == 0) phi_given = 1;
+    /* --free 1: the free swimmer (PHYSICS.md section 12) on a bead of 20 um unless --bead_radius */
+    for (i = 1; i + 1 < argc; i++)
+        if (strcmp(argv[i], "--free") == 0 && strcmp(argv[i + 1], "1") == 0) sc.bead_radius = PHOTOROD_R(20e-6);
     ex_parse(argc, argv, &sc, opts,
              "Light a buckled fiber clamped to a bead in water and measure how it pushes (the seed's Fig. 6):\n"
              "the planar swimmer (phi 0, flapping) and the spatial one (phi 120, whirling).");
@@ -538,17 +741,18 @@ int main(int argc, char **argv)
     ex_put_real("psi2_deg", (double)sc.psi2 / EX_DEG);
     ex_put_real("mu_Pa_s", (double)sc.mu);
     ex_put_real("bead_drag_N_s_m", (double)pr_bead_drag(&sc)); /* C_b */
+    if (sc.free) ex_put_int("free", 1);
     ex_put_real("t_transient", t_transient);
     ex_put_str("swimmers", both ? "planar,spatial" : run_planar ? "planar" : "spatial");
 
     /* ---- the swimmers, one after the other ---- */
     if (run_planar) {
         key_prefix = both ? "planar_" : "";
-        swim(&sc, "planar", phi_given ? (double)sc.phi : phi_planar, t_transient, out);
+        (sc.free ? swim_free : swim)(&sc, "planar", phi_given ? (double)sc.phi : phi_planar, t_transient, out);
     }
     if (run_spatial) {
         key_prefix = both ? "spatial_" : "";
-        swim(&sc, "spatial", phi_given ? (double)sc.phi : phi_spatial, t_transient, out);
+        (sc.free ? swim_free : swim)(&sc, "spatial", phi_given ? (double)sc.phi : phi_spatial, t_transient, out);
     }
     key_prefix = "";
     if (out) ex_put_str("out", out);
