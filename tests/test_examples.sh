@@ -260,5 +260,32 @@ run "$B/whirl" $Q --light_model off
 check "whirl with the light off: the speed ratios are none, not nan" \
     eval 'is 0 && has "radial_speed_ratio=none" && has "axial_speed_ratio=none" && no_nan'
 
+# ---- the free swimmer (issue 15): swim --free 1, light schedules ---------------------------
+FQ="--free 1 --swimmer spatial --n 8 --dt 0.002 --t_end 2 --t_transient 1"
+run "$B/swim" --free 1 --bead_radius 0 $Q
+check "swim --free 1 --bead_radius 0 (no bead to carry the clamps) exits 2 naming bead_radius" \
+    eval 'refused && says "bead_radius"'
+run "$B/swim" --free 1 --mu 0 $Q
+check "swim --free 1 --mu 0 (nothing to swim in) exits 2 naming mu" eval 'refused && says "mu"'
+run "$B/swim" $Q --psi1 5:30,1:40
+check "swim --psi1 5:30,1:40 (times not increasing) exits 2" refused
+run "$B/swim" $Q --psi1 0:30,1:400
+check "swim --psi1 0:30,1:400 (a value out of range) exits 2" refused
+run "$B/swim" $FQ
+check "swim --free 1: runs, a speed and an efficiency, no nan" \
+    eval 'is 0 && has "free=1" && no_nan && [ -n "$(val speed_um_s)" ] && [ -n "$(val efficiency)" ]'
+steady_x=$(val trail_x_end_m); steady_turn=$(val heading_change_rad)
+run "$B/swim" $FQ --psi1 0:30,1:30,1.1:150
+check "swim --free 1: a schedule reversing the light at 1 s reverses the swimmer along X" \
+    awk -v h="$(val trail_x_half_m)" -v e="$(val trail_x_end_m)" -v s="$steady_x" \
+        'BEGIN { exit !(h * (e - h) < 0 && (s - h) * (e - h) < 0) }'
+run "$B/swim" $FQ --psi1 0:30,1:30,1.1:60
+check "swim --free 1: a schedule tilting the light at 1 s turns the heading (more than twice the steady turn)" \
+    awk -v t="$(val heading_change_rad)" -v s="$steady_turn" 'BEGIN { exit !(t > 2 * s && s >= 0) }'
+rm -rf "$dir/fo"
+run "$B/swim" $FQ --out "$dir/fo"
+check "swim --free 1 --out: the series, the force and the trail" \
+    eval 'is 0 && [ -s "$dir/fo/series_spatial.csv" ] && [ -s "$dir/fo/trail_spatial.svg" ] && [ -s "$dir/fo/force_spatial.svg" ]'
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
