@@ -3747,10 +3747,19 @@ static pr_vec3 pr__body_omega(const pr_sim *s, const pr__coef *c)
                      pr_v3_scale(pr_v3_cross(y, yu), PHOTOROD_R(1) / PHOTOROD_R(6)));
 }
 
+/* What one end passes to the body at the trial state: the end node's load
+ * F, the clamp joint's moment M on the clamp frame (lab), the joint's torque
+ * on the end segment (its body components: what the body's rotation changes
+ * in the rod rows), the arm from the bead centre to the end node. */
+typedef struct pr__body_end { pr_vec3 F, M, Tseg, arm; pr_real mag; } pr__body_end;
+
 /* What the body rows read at the trial state (xt, qt, lt, btc, btq). */
 typedef struct pr__body_eval {
+    pr_vec3 xc[2];    /* [m] the clamps the trial body holds */
+    pr_quat qc[2];    /* their frames */
+    pr_vec3 C;        /* [m] the bead centre */
+    pr__body_end end[2];
     pr_vec3 F, T;     /* the body's force balance and torque balance about C [N], [N m] (lab) */
-    pr_vec3 T0, T1;   /* the clamp joints' torques on segments 0 and n-1 (their body components) */
     pr_vec3 M;        /* the clamp joints' moment on the body (lab), new state */
     pr_vec3 Fb, Tb;   /* the bead's drag force and torque, new state */
     pr_real magF, magT; /* the largest terms of F and T (rounding floors) */
@@ -3780,45 +3789,62 @@ static pr_vec3 pr__body_node_load(const pr_sim *s, const pr__ctx *cx, int i, pr_
     return f;
 }
 
-/* The body's balance at the trial state (PHYSICS.md section 12):
+/* end e (0: s = 0, 1: s = L) of the trial state, the clamps and centre in o;
+ * the clamp joint only with joint (a change of positions or multipliers
+ * leaves it as it was) */
+static void pr__body_end_at(const pr_sim *s, const pr__ctx *cx, int e, const pr__body_eval *o, pr__body_end *d, int joint)
+{
+    const int n = s->n, i = e == 0 ? 0 : n;
+    pr__joint jt;
+    d->F = pr__body_node_load(s, cx, i, &d->mag);
+    d->arm = pr_v3_sub(pr_v3_sub(s->xt[i], s->btc), pr_v3_sub(o->C, s->btc)); /* from the centre, short differences first */
+    if (!joint) return;
+    if (e == 0) {
+        pr__joint_eval(s, o->qc[0], s->qt[0], PHOTOROD_R(0.5) * s->h, cx->k0[0], 0, &jt);
+        d->M = pr_q_rotate(o->qc[0], jt.Ta); d->Tseg = jt.Tb;
+    } else {
+        pr__joint_eval(s, s->qt[n - 1], o->qc[1], PHOTOROD_R(0.5) * s->h, cx->k0[n], 0, &jt);
+        d->M = pr_q_rotate(o->qc[1], jt.Tb); d->Tseg = jt.Ta;
+    }
+}
+
+/* The body's balance from its two ends and the bead (PHYSICS.md section 12):
  *   F = F_0 + F_n + b2 F_bead + b1 F_bead(t) + F_ext = 0,
  *   T = (x_0 - C) x F_0 + (x_n - C) x F_n + b2 (M + T_bead) + b1 (M + T_bead)(t) + T_ext = 0,
  * F_e the end nodes' loads, M the clamp joints' moment on the clamp frames,
  * F_bead = -6 pi mu a V, T_bead = -8 pi mu a^3 Omega. */
-static void pr__body_eval_at(const pr_sim *s, const pr__ctx *cx, pr__body_eval *o)
+static void pr__body_balance(const pr_sim *s, const pr__ctx *cx, pr__body_eval *o)
 {
     const pr__coef *c = &cx->c;
     const pr__head *hd = s->hd;
-    const int n = s->n;
-    pr_vec3 xc[2], F0, Fn, V, W, a0, an, C;
-    pr_quat qc[2];
-    pr__joint j0, jn;
-    pr_real m0, mn;
-    pr__body_clamps(s, s->btc, s->btq, xc, qc);
-    F0 = pr__body_node_load(s, cx, 0, &m0);
-    Fn = pr__body_node_load(s, cx, n, &mn);
-    pr__joint_eval(s, qc[0], s->qt[0], PHOTOROD_R(0.5) * s->h, cx->k0[0], 0, &j0);
-    pr__joint_eval(s, s->qt[n - 1], qc[1], PHOTOROD_R(0.5) * s->h, cx->k0[n], 0, &jn);
-    o->T0 = j0.Tb;
-    o->T1 = jn.Ta;
-    o->M = pr_v3_add(pr_q_rotate(qc[0], j0.Ta), pr_q_rotate(qc[1], jn.Tb));
-    W = pr_q_rotate(s->btq, pr__body_omega(s, c));
-    C = pr__body_centre(s, s->btc, s->btq);
-    V = pr_v3_add(pr__body_velocity(s, c), pr_v3_cross(W, pr_v3_sub(C, s->btc))); /* the centre's */
-    o->Fb = pr_v3_scale(V, -pr__body_drag_t(s));
-    o->Tb = pr_v3_scale(W, -pr__body_drag_r(s));
-    o->F = pr_v3_add(pr_v3_add(F0, Fn), pr_v3_add(pr_v3_scale(o->Fb, c->b2), s->bFext));
-    a0 = pr_v3_sub(pr_v3_sub(s->xt[0], s->btc), pr_v3_sub(C, s->btc)); /* arms from the centre, */
-    an = pr_v3_sub(pr_v3_sub(s->xt[n], s->btc), pr_v3_sub(C, s->btc)); /* short differences first */
-    o->T = pr_v3_add(pr_v3_cross(a0, F0), pr_v3_cross(an, Fn));
+    const pr__body_end *d0 = &o->end[0], *dn = &o->end[1];
+    o->M = pr_v3_add(d0->M, dn->M);
+    o->F = pr_v3_add(pr_v3_add(d0->F, dn->F), pr_v3_add(pr_v3_scale(o->Fb, c->b2), s->bFext));
+    o->T = pr_v3_add(pr_v3_cross(d0->arm, d0->F), pr_v3_cross(dn->arm, dn->F));
     o->T = pr_v3_add(o->T, pr_v3_add(pr_v3_scale(pr_v3_add(o->M, o->Tb), c->b2), s->bText));
     if (c->b1 != PHOTOROD_R(0)) {
         o->F = pr_v3_add(o->F, pr_v3_scale(hd->bF, c->b1));
         o->T = pr_v3_add(o->T, pr_v3_scale(pr_v3_add(hd->bM, hd->bT), c->b1));
     }
-    o->magF = m0 + mn + pr_v3_norm(o->Fb) + pr_v3_norm(s->bFext);
-    o->magT = pr_v3_norm(a0) * m0 + pr_v3_norm(an) * mn + pr_v3_norm(o->M) + pr_v3_norm(o->Tb) + pr_v3_norm(s->bText) +
-              s->B[0] * PHOTOROD_R(4) / s->h;
+    o->magF = d0->mag + dn->mag + pr_v3_norm(o->Fb) + pr_v3_norm(s->bFext);
+    o->magT = pr_v3_norm(d0->arm) * d0->mag + pr_v3_norm(dn->arm) * dn->mag + pr_v3_norm(o->M) + pr_v3_norm(o->Tb) +
+              pr_v3_norm(s->bText) + s->B[0] * PHOTOROD_R(4) / s->h;
+}
+
+/* everything the body rows read, at the trial state */
+static void pr__body_eval_at(const pr_sim *s, const pr__ctx *cx, pr__body_eval *o)
+{
+    const pr__coef *c = &cx->c;
+    pr_vec3 V, W;
+    pr__body_clamps(s, s->btc, s->btq, o->xc, o->qc);
+    W = pr_q_rotate(s->btq, pr__body_omega(s, c));
+    o->C = pr__body_centre(s, s->btc, s->btq);
+    V = pr_v3_add(pr__body_velocity(s, c), pr_v3_cross(W, pr_v3_sub(o->C, s->btc))); /* the centre's */
+    o->Fb = pr_v3_scale(V, -pr__body_drag_t(s));
+    o->Tb = pr_v3_scale(W, -pr__body_drag_r(s));
+    pr__body_end_at(s, cx, 0, o, &o->end[0], 1);
+    pr__body_end_at(s, cx, 1, o, &o->end[1], 1);
+    pr__body_balance(s, cx, o);
 }
 
 /* the body rows' residual (scaled: force rows like node rows, torque rows
@@ -3896,11 +3922,16 @@ static void pr__body_jacobian(pr_sim *s, const pr__ctx *cx, const pr__body_eval 
         pr_quat q0 = u < N && seg < n ? s->qt[seg] : s->btq;
         pr_vec3 c0 = s->btc;
         pr_quat b0 = s->btq;
-        pr__body_eval o;
+        pr__body_eval o = *o0;
         pr_real g[12];
         if (u < N && kind == 2) l0 = s->lt[seg];
         pr__body_nudge(s, u, d);
-        pr__body_eval_at(s, cx, &o);
+        if (u >= N) pr__body_eval_at(s, cx, &o); /* the body moves the clamps: everything */
+        else {  /* a rod unknown near one end (near both for n = 2): only that end's terms */
+            if (u < PHOTOROD__IX(2)) pr__body_end_at(s, cx, 0, &o, &o.end[0], kind == 1);
+            if (u >= PHOTOROD__IX(n - 1)) pr__body_end_at(s, cx, 1, &o, &o.end[1], kind == 1);
+            pr__body_balance(s, cx, &o);
+        }
         /* restore exactly (not by subtracting: no drift) */
         if (u >= N) { s->btc = c0; s->btq = b0; }
         else if (kind == 0) s->xt[seg] = x0;
@@ -3908,8 +3939,9 @@ static void pr__body_jacobian(pr_sim *s, const pr__ctx *cx, const pr__body_eval 
         else s->lt[seg] = l0;
         g[0] = s->sF * (o.F.x - o0->F.x); g[1] = s->sF * (o.F.y - o0->F.y); g[2] = s->sF * (o.F.z - o0->F.z);
         g[3] = s->sT * (o.T.x - o0->T.x); g[4] = s->sT * (o.T.y - o0->T.y); g[5] = s->sT * (o.T.z - o0->T.z);
-        g[6] = w * (o.T0.x - o0->T0.x); g[7] = w * (o.T0.y - o0->T0.y); g[8] = w * (o.T0.z - o0->T0.z);
-        g[9] = w * (o.T1.x - o0->T1.x); g[10] = w * (o.T1.y - o0->T1.y); g[11] = w * (o.T1.z - o0->T1.z);
+        g[6] = w * (o.end[0].Tseg.x - o0->end[0].Tseg.x); g[7] = w * (o.end[0].Tseg.y - o0->end[0].Tseg.y);
+        g[8] = w * (o.end[0].Tseg.z - o0->end[0].Tseg.z); g[9] = w * (o.end[1].Tseg.x - o0->end[1].Tseg.x);
+        g[10] = w * (o.end[1].Tseg.y - o0->end[1].Tseg.y); g[11] = w * (o.end[1].Tseg.z - o0->end[1].Tseg.z);
         for (k = 0; k < 12; k++) g[k] /= d;
         if (u < N) { for (k = 0; k < 6; k++) s->bCv[k][col] = g[k]; continue; }
         for (k = 0; k < 6; k++) s->bS[k][u - N] = g[k];
