@@ -652,7 +652,8 @@ PHOTOROD_DEF int pr_energies(const pr_sim *sim, pr_real *elastic, pr_real *kinet
 /* Replace positions, frames and velocities (3(n+1), n, 3(n+1), 3n values;
  * v and w may be NULL for rest); the frames are renormalised, the history of
  * the multistep method is reset. Positions must satisfy the constraints to
- * the caller's accuracy (they are not projected). */
+ * the caller's accuracy (they are not projected). A free swimmer's body
+ * stays where it is; its clamps hold nodes 0 and n from the next step. */
 PHOTOROD_DEF int pr_set_state(pr_sim *sim, const pr_real *xyz, const pr_quat *q, const pr_real *v, const pr_real *w);
 /* body angular velocities [rad/s], 3n values */
 PHOTOROD_DEF int pr_angular_velocities(const pr_sim *sim, pr_real *w);
@@ -4525,6 +4526,22 @@ PHOTOROD__NOINLINE static void pr__commit_dynamic(pr_sim *s, const pr__ctx *cx)
     s->hd->qc[0] = cx->qc[0]; s->hd->qc[1] = cx->qc[1];
 }
 
+/* A static solve leaves a free swimmer's body at rest where it is (it holds
+ * the clamps the solve held): no velocity, no history, and the clamp moment
+ * of the static state for the b1 terms of the next step. */
+static void pr__body_rest(pr_sim *s)
+{
+    pr__head *hd = s->hd;
+    pr__joint j0, jn;
+    const int n = s->n;
+    if (!hd->body_set) return;
+    hd->bv = hd->bw = hd->bF = hd->bT = pr_v3(0, 0, 0);
+    hd->bc1 = hd->bc; hd->bq1 = hd->bq;
+    pr__joint_eval(s, hd->qc[0], s->q[0], PHOTOROD_R(0.5) * s->h, s->kappa0[0], 0, &j0);
+    pr__joint_eval(s, s->q[n - 1], hd->qc[1], PHOTOROD_R(0.5) * s->h, s->kappa0[n], 0, &jn);
+    hd->bM = pr_v3_add(pr_q_rotate(hd->qc[0], j0.Ta), pr_q_rotate(hd->qc[1], jn.Tb));
+}
+
 /* accept a static solution: at rest, no history */
 static void pr__commit_static(pr_sim *s, const pr__ctx *cx)
 {
@@ -4542,6 +4559,7 @@ static void pr__commit_static(pr_sim *s, const pr__ctx *cx)
     s->hd->have_prev = 0;
     s->hd->xc[0] = cx->xc[0]; s->hd->xc[1] = cx->xc[1];
     s->hd->qc[0] = cx->qc[0]; s->hd->qc[1] = cx->qc[1];
+    if (s->sc.free) pr__body_rest(s);
 }
 
 static int pr__state_finite(const pr_sim *s)
