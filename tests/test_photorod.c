@@ -3808,6 +3808,54 @@ static void test_free_turning_schedule_turns_the_heading(void)
     CHECK(between > 0.5 * turn_a && between > 1e-3);
 }
 
+
+/* The free swimmer's scene checks name the field at fault; the calls that make no sense for it
+ * are refused; a step that fails leaves the state (body included) byte for byte as it was. */
+static void test_free_errors_and_failed_step(void)
+{
+    pr_scene sc = ts_free_scene(8, "20e-6"), bad;
+    const char *field = 0;
+    pr_sim *s, *c;
+    unsigned char *copy;
+    pr_vec3 C0, C1;
+    pr_quat zq = {0, 0, 0, 0};
+    int k;
+    bad = sc; bad.bead_radius = 0;
+    CHECK(pr_scene_check(&bad, &field) == PR_ERR_SCENE && field && strcmp(field, "bead_radius") == 0);
+    bad = sc; bad.mu = 0;
+    CHECK(pr_scene_check(&bad, &field) == PR_ERR_SCENE && field && strcmp(field, "mu") == 0);
+    bad = sc; bad.bc = PR_BC_CLAMPED_FREE;
+    CHECK(pr_scene_check(&bad, &field) == PR_ERR_SCENE && field && strcmp(field, "bc") == 0);
+    CHECK(pr_scene_set(&bad, "free", "2") == PR_ERR_VALUE);
+    s = tp_make(&sc, 1);
+    if (!s) return;
+    CHECK(pr_set_clamp(s, 1, pr_v3(0, 0, 0), pr__q_reference()) == PR_ERR_BC);
+    CHECK(pr_body_load(s, pr_v3((pr_real)NAN, 0, 0), pr_v3(0, 0, 0)) == PR_ERR_VALUE);
+    CHECK(pr_body_place(s, pr_v3(0, 0, 0), zq) == PR_ERR_VALUE);
+    {   /* a clamped scene has no body */
+        pr_scene cl = pr_scene_default();
+        cl.n = 8;
+        c = tp_make(&cl, 0);
+        if (c) {
+            CHECK(pr_body(c, &C0, 0, 0, 0) == PR_ERR_BC);
+            CHECK(pr_body_load(c, pr_v3(0, 0, 0), pr_v3(0, 0, 0)) == PR_ERR_BC);
+            pr_sim_destroy(c);
+        }
+    }
+    for (k = 0; k < 20; k++) CHECK(pr_step(s, sc.dt) == PR_OK);
+    CHECK(pr_body(s, &C0, 0, 0, 0) == PR_OK);
+    copy = malloc(s->state_bytes);
+    memcpy(copy, s->state, s->state_bytes);
+    s->sc.newton_max = 1; s->sc.substep_max = 0; /* one iteration, no halving: the step cannot converge */
+    CHECK(pr_step(s, (pr_real)0.05) == PR_ERR_NEWTON);
+    CHECK(memcmp(copy, s->state, s->state_bytes) == 0);
+    CHECK(pr_body(s, &C1, 0, 0, 0) == PR_OK && memcmp(&C0, &C1, sizeof C0) == 0);
+    s->sc.newton_max = 25; s->sc.substep_max = 8;
+    CHECK(pr_step(s, sc.dt) == PR_OK);
+    free(copy);
+    pr_sim_destroy(s);
+}
+
 /* ======================================================================== */
 /* ---- stability: the lowest eigenvalue of the constrained Hessian --------- */
 
@@ -5108,7 +5156,7 @@ static const tu_test tu_tests[] = {
     T(test_light_schedule_values_and_errors), T(test_light_schedule_constant_is_the_plain_key),
     T(test_free_force_and_torque_zero), T(test_free_rigid_mobility), T(test_free_large_bead_recovers_clamped),
     T(test_free_rotated_scene_rotates_the_trail), T(test_free_reversed_light_reverses_the_swimmer),
-    T(test_free_turning_schedule_turns_the_heading),
+    T(test_free_turning_schedule_turns_the_heading), T(test_free_errors_and_failed_step),
 };
 
 /* `--quick` (make check) runs only these: a few fast tests of every area, about
@@ -5141,6 +5189,7 @@ static const char *const tu_quick[] = {
     "test_photo_pulse_phase_of_many_periods", "test_rod_time_is_exact",        /* 0.01 0.15 */
     "test_rod_step_work_is_bounded", "test_motion_needs_data_and_a_sane_threshold", /* 0.30 0.03 */
     "test_flow_wall_no_slip", "test_flow_args",                                /* 0.2 0.2 */
+    "test_light_schedule_values_and_errors", "test_free_errors_and_failed_step", /* 0.01 0.03 */
     NULL
 };
 
