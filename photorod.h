@@ -41,7 +41,8 @@
  *
  * API BY TASK
  *     describe  pr_scene_default, pr_scene_set (text keys), pr_scene_check,
- *               pr_scene_keys, pr_scene_field_info (the scene table), pr_error_string
+ *               pr_scene_keys, pr_scene_field_info (the scene table), pr_error_string,
+ *               pr_schedule_parse / pr_schedule_value (light schedules in time)
  *     create    pr_sim_size + pr_sim_init (your memory), or pr_sim_create /
  *               pr_sim_destroy; pr_prestress (buckle, twist, clamp), pr_set_state,
  *               pr_set_kappa0, pr_set_clamp (move an end)
@@ -56,6 +57,7 @@
  *               bulge), pr_radial_distance, pr_propulsive_force, pr_drag_force,
  *               pr_bead, pr_stability_analysis, pr_lowest_eigenvalue,
  *               pr_eigenvalues_below
+ *     swim free pr_body (the free swimmer's body), pr_body_load, pr_body_place
  *     parts     pr_v3_*, pr_q_* (unit quaternions), pr_band_* (band LU),
  *               pr_section_* (properties, quadrature, local intensity), pr_light_*
  *
@@ -554,9 +556,9 @@ PHOTOROD_DEF int pr_scene_set(pr_scene *sc, const char *key, const char *value);
  * "psi2" into *out: PR_OK, PR_ERR_KEY (another key) or PR_ERR_VALUE with
  * *why (if not NULL) naming the fault: "schedule: a malformed time",
  * "schedule: a malformed or out-of-range value", "schedule: times not
- * increasing", "schedule: more than PR_SCHEDULE_KNOTS knots", "schedule:
- * empty". *out is untouched on failure. pr_scene_set calls it for a text
- * with a ':'. */
+ * increasing", "schedule: more than PR_SCHEDULE_KNOTS knots", "schedule: a
+ * knot without ':'", "schedule: empty". *out is untouched on failure.
+ * pr_scene_set calls it for a text with a ':' (and returns its code). */
 PHOTOROD_DEF int pr_schedule_parse(const char *key, const char *text, pr_schedule *out, const char **why);
 /* The value of schedule field f (PR_SCHEDULE_*) of the scene at time t: the
  * plain field when its schedule is empty, else the piecewise-linear
@@ -3833,7 +3835,7 @@ static void pr__body_balance(const pr_sim *s, const pr__ctx *cx, pr__body_eval *
 }
 
 /* everything the body rows read, at the trial state */
-static void pr__body_eval_at(const pr_sim *s, const pr__ctx *cx, pr__body_eval *o)
+PHOTOROD__NOINLINE static void pr__body_eval_at(const pr_sim *s, const pr__ctx *cx, pr__body_eval *o)
 {
     const pr__coef *c = &cx->c;
     pr_vec3 V, W;
@@ -3898,7 +3900,7 @@ static void pr__body_nudge(pr_sim *s, int col, pr_real d)
  * body touches is a few local terms (two segments' drag, two joints, the
  * bead), differentiated by forward differences of pr__body_eval_at column
  * by column (step sqrt(eps) in the scaled unknowns): O(1) work, no O(n). */
-static void pr__body_jacobian(pr_sim *s, const pr__ctx *cx, const pr__body_eval *o0)
+PHOTOROD__NOINLINE static void pr__body_jacobian(pr_sim *s, const pr__ctx *cx, const pr__body_eval *o0)
 {
     const int N = s->N, n = s->n;
     const pr_real d = PHOTOROD_SQRT(PHOTOROD_EPS), w = s->sT * cx->c.b2;
@@ -3962,7 +3964,7 @@ static void pr__body_clamps_of_trial(const pr_sim *s, pr__ctx *cb)
 {
     pr__body_clamps(s, s->btc, s->btq, cb->xc, cb->qc);
 }
-static void pr__body_rows(pr_sim *s, const pr__ctx *cb, int jac)
+PHOTOROD__NOINLINE static void pr__body_rows(pr_sim *s, const pr__ctx *cb, int jac)
 {
     pr__body_eval o;
     pr__body_eval_at(s, cb, &o);
@@ -3971,15 +3973,20 @@ static void pr__body_rows(pr_sim *s, const pr__ctx *cb, int jac)
 }
 
 /* The Newton system's assembly: the rod's terms, bordered by the body's rows
- * and columns in a free dynamic step. */
-static void pr__assemble_system(pr_sim *s, const pr__ctx *cx, int jac)
+ * and columns in a free dynamic step (not inlined: the context's copy and
+ * the body's work stay off the stack of a clamped scene's step, whose peak
+ * the microcontroller build bounds). */
+PHOTOROD__NOINLINE static void pr__assemble_bordered(pr_sim *s, const pr__ctx *cx, int jac)
 {
-    pr__ctx cb;
-    if (!pr__body_on(s, cx)) { pr__assemble(s, cx, jac); return; }
-    cb = *cx;
+    pr__ctx cb = *cx;
     pr__body_clamps_of_trial(s, &cb);
     pr__assemble(s, &cb, jac);
     pr__body_rows(s, &cb, jac);
+}
+static void pr__assemble_system(pr_sim *s, const pr__ctx *cx, int jac)
+{
+    if (pr__body_on(s, cx)) pr__assemble_bordered(s, cx, jac);
+    else pr__assemble(s, cx, jac);
 }
 
 /* 6 x 6 LU with partial pivoting in place; PR_ERR_SINGULAR on a zero pivot */
@@ -4017,7 +4024,7 @@ static void pr__dense6_solve(pr_real a[6][6], const int *piv, pr_real *b)
 /* Block elimination of the bordered system [A B; C D] (PHYSICS.md section
  * 12.3), after A's band LU: Z = A^-1 B (six band solves, into bB) and the
  * Schur complement S = D - C Z (6 x 6, factored). O(n). */
-static int pr__body_factor(pr_sim *s)
+PHOTOROD__NOINLINE static int pr__body_factor(pr_sim *s)
 {
     int rc, j, k, m;
     rc = pr_band_solve(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, s->bB, s->N, 6);
@@ -4030,7 +4037,7 @@ static int pr__body_factor(pr_sim *s)
 
 /* the bordered solve: r, br (the residuals) become the corrections
  * z - Z y and y = S^-1 (br - C z), z = A^-1 r */
-static int pr__body_solve(pr_sim *s)
+PHOTOROD__NOINLINE static int pr__body_solve(pr_sim *s)
 {
     int rc, j, m, k;
     rc = pr_band_solve(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, s->r, s->N, 1);
@@ -4529,7 +4536,7 @@ PHOTOROD__NOINLINE static void pr__commit_dynamic(pr_sim *s, const pr__ctx *cx)
 /* A static solve leaves a free swimmer's body at rest where it is (it holds
  * the clamps the solve held): no velocity, no history, and the clamp moment
  * of the static state for the b1 terms of the next step. */
-static void pr__body_rest(pr_sim *s)
+PHOTOROD__NOINLINE static void pr__body_rest(pr_sim *s)
 {
     pr__head *hd = s->hd;
     pr__joint j0, jn;
