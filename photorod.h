@@ -483,7 +483,8 @@ enum { PR_KINETICS_LINEAR = 0, PR_KINETICS_SATURATING = 1 };
     X(ENUM, kinetics, PR_KINETICS_LINEAR, 0, 0, 0, "linear|saturating", "-", "cis kinetics of light_model full") \
     X(INT, newton_max, 25, 1, 1000, 0, 0, "-", "Newton iterations per (sub-)step before it is split") \
     X(REAL, newton_tol, 0, 0, 1, 0, 0, "-", \
-      "Newton stops when the scaled update is below this; 0 = automatic (1e-9 double, 1e-6 float)") \
+      "Newton stops when the scaled update is below this; 0 = automatic (1e-9 double, 1e-6 float; " \
+      "1e-13 double for a free swimmer)") \
     X(INT, substep_max, 8, 0, 30, 0, 0, "-", "halvings of a failing step before PR_ERR_NEWTON") \
     X(INT, newton_budget, 5000, 1, 1000000000, 0, 0, "-", \
       "Newton iterations one pr_step or pr_equilibrium may spend in all (pr_prestress ten times that; then PR_ERR_BUDGET)") \
@@ -1030,6 +1031,12 @@ PHOTOROD_DEF int pr_eigenvalues_below(pr_sim *sim, const pr_stability_opts *opts
  *                                         / (B/L^2)) is below it; far below any discretisation
  *                                         error, and in float about 10 eps, the smallest
  *                                         update of O(1) unknowns that rounding resolves
+ *   PHOTOROD__TOL_NEWTON_FREE 1e-13 1e-6  the same for a free swimmer (PHYSICS.md section 12),
+ *                                         whose point is that fiber plus body are force- and
+ *                                         torque-free: at 1e-9 the sums are 1e-8 of a node's
+ *                                         drag (the pre-stress's internal forces are 1e4 times
+ *                                         larger), at 1e-13 at rounding (4e-11); Newton then
+ *                                         stops on its noise test, at 1% more iterations
  *   PHOTOROD__CREG         1e-10   1e-5   Jacobian-only compliance of the constraints on a
  *                                         retry (pr__term_constraints): it must exceed the
  *                                         rounding of an O(1) pivot (~1e6 eps in double,
@@ -1043,6 +1050,7 @@ PHOTOROD_DEF int pr_eigenvalues_below(pr_sim *sim, const pr_stability_opts *opts
  * factorisation's (kl + ku + 1) eps) are written where they are used. */
 #define PHOTOROD__BY_PRECISION(d, f) (PHOTOROD_EPS < PHOTOROD_R(1e-10) ? PHOTOROD_R(d) : PHOTOROD_R(f))
 #define PHOTOROD__TOL_NEWTON PHOTOROD__BY_PRECISION(1e-9, 1e-6)
+#define PHOTOROD__TOL_NEWTON_FREE PHOTOROD__BY_PRECISION(1e-13, 1e-6)
 #define PHOTOROD__CREG PHOTOROD__BY_PRECISION(1e-10, 1e-5)
 #define PHOTOROD__SREG PHOTOROD__BY_PRECISION(1e-8, 1e-4)
 #define PHOTOROD__TOL_EIGEN PHOTOROD__BY_PRECISION(1e-12, 2e-5)
@@ -2868,7 +2876,7 @@ static int pr__derive(pr_sim *s)
     s->sG = PHOTOROD_R(1) / sc->L;
     s->cX = sc->L;
     s->cL = Bref / (sc->L * sc->L);
-    s->tol = sc->newton_tol > PHOTOROD_R(0) ? sc->newton_tol : PHOTOROD__TOL_NEWTON;
+    s->tol = sc->newton_tol > PHOTOROD_R(0) ? sc->newton_tol : sc->free ? PHOTOROD__TOL_NEWTON_FREE : PHOTOROD__TOL_NEWTON;
     s->creg = PHOTOROD__CREG;
     s->sreg = PHOTOROD__SREG;
     s->rtol = PHOTOROD_R(8) * PHOTOROD_EPS;

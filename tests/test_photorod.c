@@ -3558,17 +3558,17 @@ static void ts_free_totals(const pr_sim *s, double *Fres, double *Tres, double *
 
 /* Free body: the total external force and torque on fiber plus body are zero at every step,
  * relative to the largest single drag contribution (the Stokes regime: no inertia). The
- * balance is that of the converged equations, so Newton runs to its rounding floor
- * (newton_tol 1e-13; at the default 1e-9 on the scaled update it is 1.3e-8 and 1e-7, the
- * pre-stress's internal forces being 1e4 times the drag of a node). In float the floor of the
- * sums is set by that ratio: the bound is 64 eps max|lambda| / (largest drag), measured. */
+ * balance is that of the converged equations; a free swimmer's Newton runs to its rounding
+ * floor by default (newton_tol 1e-13 in double; at the clamped default 1e-9 the sums would be
+ * 1.3e-8 and 1e-7, the pre-stress's internal forces being 1e4 times the drag of a node). In
+ * float the floor of the sums is set by that ratio: the bound is 64 eps max|lambda| / (largest
+ * drag), measured. */
 static void test_free_force_and_torque_zero(void)
 {
     pr_scene sc = ts_free_scene(16, "20e-6");
     pr_sim *s;
     double worstF = 0, worstT = 0, floor_f = 0;
     int k, i;
-    if (!TU_IS_FLOAT) sc.newton_tol = (pr_real)1e-13;
     s = tp_make(&sc, 1);
     if (!s) return;
     for (k = 0; k < 300; k++) {
