@@ -647,7 +647,7 @@ static void swim_free(const pr_scene *scene, const char *name, double phi, doubl
     put_real("mean_Fx_N", mean[0]);
     put_real("mean_Fy_N", mean[1]);
     put_real("mean_Fz_N", mean[2]);
-    put_real("thrust_N", -thrust); /* the fluid's push on the fiber along the swimming direction */
+    put_real("thrust_N", thrust); /* the fluid's mean push on the fiber along the swimming direction (> 0: forward; the bead's drag balances it) */
     put_real("decoupled_speed_um_s", 1e6 * sqrt(mean[0] * mean[0] + mean[1] * mean[1] + mean[2] * mean[2]) /
                                          (6 * EX_PI * mu * a)); /* V = F / (6 pi mu a), the seed's bead */
     put_real("power_W", P_mean);
