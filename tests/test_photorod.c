@@ -3680,7 +3680,6 @@ static void test_free_rigid_mobility(void)
         double sv = sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]), sw = sqrt(b[3] * b[3] + b[4] * b[4] + b[5] * b[5]);
         for (i = 0; i < 6; i++) {
             double e = fabs(got[i] - b[i]) / (i < 3 ? sv : sw);
-            if (getenv("TS_DEBUG")) printf("  %d: got %.6e expected %.6e\n", i, got[i], b[i]);
             if (e > err) err = e;
         }
         big = sv;
