@@ -80,6 +80,12 @@
  *   series_NAME.csv  t, F [N], bead position [m], midpoint [m], per step
  *   force_NAME.svg   Fx, Fy, Fz against time (Fig. 6 A, C)
  *   trail_NAME.svg   the bead's trail in the XY, XZ and YZ projections (Fig. 6 B, D)
+ * With --free 1 the summary has the free swimmer's keys instead (speed_um_s,
+ * speed_body_lengths_s, body_rotation_rate_rad_s, body_roll_rate_rad_s,
+ * whirl_rate_body_rad_s, whirl_rate_lab_rad_s, thrust_N, power_W, efficiency, ...;
+ * their definitions at swim_free) and series_NAME.csv has t, F, the bead centre's
+ * trail, its velocity V, the body's angular velocity Omega, the body axis, the
+ * midpoint's whirl angle in the body frame and the power into the fluid.
  * With --vtk DIR: a ParaView time series of each swimmer's fiber (in the frame of its
  * clamps) in DIR/NAME/ (series.pvd, frame_NNNNNN.vtp: examples/vtk.h). */
 #include "common.h"
