@@ -56,6 +56,10 @@
  *               bulge), pr_radial_distance, pr_propulsive_force, pr_drag_force,
  *               pr_bead, pr_stability_analysis, pr_lowest_eigenvalue,
  *               pr_eigenvalues_below
+ *     dynamics  pr_photostationary (the steady state under light, by Newton),
+ *               pr_steady_residual, pr_linear_stability (rightmost eigenvalues of
+ *               the linearised motion), pr_linear_stability_work_size,
+ *               pr_linear_state_size
  *     parts     pr_v3_*, pr_q_* (unit quaternions), pr_band_* (band LU),
  *               pr_section_* (properties, quadrature, local intensity), pr_light_*
  *
@@ -879,6 +883,103 @@ PHOTOROD_DEF int pr_lowest_eigenvalue(pr_sim *sim, pr_real *sigma, pr_real *mode
 /* How many eigenvalues of the same problem lie below sigma_below (as
  * sigma L^2 / (E I)): an inertia count, no iteration (opts may be NULL). */
 PHOTOROD_DEF int pr_eigenvalues_below(pr_sim *sim, const pr_stability_opts *opts, pr_real sigma_below, int *count);
+
+/* ---- steady states and their linear stability (PHYSICS.md section 16) -----
+ * The fiber as a dynamical system. Its state is the shape (nodes, frames), the
+ * velocities (with inertia) and the spontaneous curvature kappa0; a steady
+ * state is a shape at rest, in equilibrium, whose kappa0 equals its
+ * photo-stationary value on the rod's own frames:
+ *     kappa0_j = kappa_in_j + Gamma c_j Lambda,   c_j = (e_L . d2, -e_L . d1, 0)
+ * at each joint, d1, d2 of the joint's frame (PHYSICS.md 4; kappa_in's twist
+ * component is kept, its bending components are 0). The light is taken as it
+ * is at the sim's current time (time profile and spot frozen there).
+ *
+ * pr_photostationary solves the coupled steady problem by Newton from the
+ * current state: the static rows of PHYSICS.md 14.8 with kappa0 = kappa0*(q),
+ * the Jacobian including d kappa0* / d q, banded like the step's (O(n) per
+ * iteration). On success the sim is left at rest there (like pr_equilibrium)
+ * with kappa0 = kappa0*(q) (the full model: its cis field at its steady value
+ * alpha Lambda(y)), so pr_step continues from the steady state. Light models:
+ * reduced, full with linear kinetics, off (then it is pr_equilibrium). The
+ * saturating kinetics is refused (PR_ERR_SCENE). On error the state is left
+ * exactly as it was. */
+typedef struct pr_steady_opts {
+    int max_iter;          /* Newton iterations, 0 = 50 */
+    pr_real tol;           /* [-] largest scaled Newton correction to stop at, 0 = the scene's newton tol */
+} pr_steady_opts;
+typedef struct pr_steady {
+    pr_real residual;      /* [-] the largest scaled residual of the steady problem at the end:
+                              node forces in units of B/L^2, torques in B/L, constraints in L,
+                              kappa0 - kappa0*(q) in 1/L (B = min(E I1, E I2)) */
+    pr_real residual_force, residual_torque, residual_constraint, residual_kappa0; /* [-] its parts */
+    pr_real rounding;      /* [-] the rounding floor of the residual (eps times its largest term) */
+    int iterations;        /* Newton iterations (band factorisations) */
+} pr_steady;
+/* opts and res may be NULL. Returns PR_OK, PR_ERR_ARG, PR_ERR_BC (free-free),
+ * PR_ERR_SCENE (saturating kinetics), PR_ERR_NEWTON, PR_ERR_BUDGET,
+ * PR_ERR_NONFINITE, PR_ERR_SINGULAR; res holds the last iterate's figures. */
+PHOTOROD_DEF int pr_photostationary(pr_sim *sim, const pr_steady_opts *opts, pr_steady *res);
+/* The same residual at the current state, nothing changed (the velocities are
+ * not part of it: a moving fiber may have a small one). */
+PHOTOROD_DEF int pr_steady_residual(pr_sim *sim, pr_steady *res);
+
+/* LINEAR STABILITY of the current state taken as steady (at rest, its kappa0;
+ * call pr_photostationary first): the eigenvalues lambda [1/s] of the
+ * linearised first-order system  A y = lambda B y  (PHYSICS.md 16.2) whose
+ * state y holds, in this order (pr_linear_state_size(sim) = 17 n + 8 reals):
+ *     z   the 9 n + 3 Newton unknowns in their scaled units and band order
+ *         (dx / L, body rotations dtheta [rad], dlambda / (B/L^2))
+ *     u   3 (n+1) node velocities / L [1/s] (lab frame)
+ *     w   3 n body angular velocities [1/s]
+ *     k   2 (n+1): kappa0's bending components (1, 2) at each joint slot, times L
+ * The multipliers and held nodes are algebraic (B = 0 there); the pencil's
+ * infinite eigenvalues never show. Without inertia the velocities are slaved
+ * (drag), with light off kappa0 is fixed.
+ * Shift-invert Arnoldi: the eigenvalues nearest the real shift sigma, from
+ * the Krylov space of (A - sigma B)^-1 B, each solve one band LU of the
+ * 9 n + 3 system (the velocities and kappa0 eliminated, PHYSICS.md 16.3), and
+ * the Ritz values by a dense Hessenberg QR of the small projected matrix. They
+ * are returned in decreasing order of the real part; with sigma to the right
+ * of the spectrum (the default 1/tau is, for a state that is not unstable
+ * faster than that) they are the rightmost. */
+typedef struct pr_linear_opts {
+    int count;             /* eigenvalues wanted, 0 = 4 (1 .. 64); a cluster (kappa0's nearly
+                              degenerate relaxation at -1/tau) converges slowly: ask for more
+                              only with a larger krylov */
+    int krylov;            /* Arnoldi vectors, 0 = max(3 count + 10, 40), capped by the state size */
+    int restarts;          /* explicit restarts, 0 = 30 */
+    pr_real shift;         /* [1/s] sigma; 0 = 1 / tau */
+    pr_real tol;           /* [-] relative residual of a Ritz pair of the inverted operator;
+                              0 = 1e-12 (double), 2e-5 (float) */
+} pr_linear_opts;
+typedef struct pr_linear {
+    int count;             /* eigenvalues returned */
+    int converged;         /* of them converged to tol */
+    int unstable;          /* of them with a positive real part */
+    int restarts;          /* restarts used */
+    int solves;            /* band solves (operator applications) */
+    int state_size;        /* pr_linear_state_size */
+    pr_real residual;      /* [1/s] with modes: the largest |A y - lambda B y| / |B y| of the
+                              returned pairs (Euclidean norms of the state's rows), else 0 */
+    pr_real shift;         /* [1/s] the shift used */
+} pr_linear;
+/* Entries of the state y. */
+PHOTOROD_DEF int pr_linear_state_size(const pr_sim *sim);
+/* Bytes of caller memory pr_linear_stability needs for these options (0 for
+ * bad arguments). Nothing else is needed: the band LU uses the sim's own
+ * Newton work arrays (the state is not touched). */
+PHOTOROD_DEF size_t pr_linear_stability_work_size(const pr_sim *sim, const pr_linear_opts *opts);
+/* re, im (count entries each, may be NULL): the eigenvalues [1/s]; err (may
+ * be NULL): an error estimate of each [1/s] (the Ritz residual over |theta|^2);
+ * modes (may be NULL): 2 count state vectors, mode k's real part at
+ * modes + 2 k S, its imaginary part at modes + (2 k + 1) S (S the state size),
+ * unit Euclidean norm. Returns PR_OK, PR_ERR_ARG, PR_ERR_MEMORY (work too
+ * small), PR_ERR_BC (free-free), PR_ERR_SCENE (saturating kinetics),
+ * PR_ERR_SINGULAR (A - sigma B singular: try another shift), PR_ERR_EIGEN
+ * (not converged; the figures are the last Ritz values). The simulation's
+ * state is left exactly as it was. */
+PHOTOROD_DEF int pr_linear_stability(pr_sim *sim, const pr_linear_opts *opts, void *work, size_t work_bytes,
+                                     pr_linear *res, pr_real *re, pr_real *im, pr_real *err, pr_real *modes);
 
 #ifdef __cplusplus
 }
@@ -5615,6 +5716,993 @@ PHOTOROD_DEF int pr_eigenvalues_below(pr_sim *s, const pr_stability_opts *opts, 
     if (rc == PR_OK) rc = pr__eig_count(s, sigma_below, u, &c, 0, &nc);
     if (rc != PR_OK) return pr__fail(s, rc, "pr_eigenvalues_below: inertia count failed");
     *count = c;
+    return PR_OK;
+}
+
+/* ==== steady states and their linear stability (PHYSICS.md section 16) ====
+ * Photo-stationary states by Newton on the coupled steady problem, and the
+ * rightmost eigenvalues of the linearised motion about one by shift-invert
+ * Arnoldi. Both reuse the step's residual terms (pr__assemble) and band LU;
+ * what is new is the coupling of kappa0 to the frames (16.1) and the
+ * elimination of the velocities and kappa0 from the shifted pencil (16.3). */
+
+/* One joint's photo-stationary kappa0 and its derivatives (PHYSICS.md 16.1):
+ * kappa0* = (gamma1 g eb.y, -gamma2 g eb.x, kappa0_z), eb = e_L in the joint
+ * frame qm (pr__joint_frame: the normalised sum of its two frames), g the
+ * intensity now. With jac: Ca, Cb = d kappa0* / d theta of the frames below
+ * and above (rows 0, 1; row 2 is 0): a body rotation w of qm turns eb by
+ * d eb = eb x w, and w = (r_w I + [r_v]) theta / |qa + sg qb| with
+ * r = qm* qa (qm* sg qb for b); Ta_k, Tb_k = d T / d kappa0 of the joint's
+ * torques on the two frames (the moment m = B (kappa - kappa0)). */
+typedef struct pr__photo_joint {
+    pr_vec3 k0, eb;        /* [1/m] kappa0*; e_L in the joint's body frame */
+    pr__m3 Ca, Cb;         /* [1/m per rad] d kappa0* / d theta_a, d theta_b */
+    pr__m3 Ta_k, Tb_k;     /* [N m^2] d Ta / d kappa0, d Tb / d kappa0 */
+    int ia, ib;            /* segment indices, -1 = clamp frame */
+} pr__photo_joint;
+
+/* d kappa0* / d theta through one frame x (a or b), r = qm* x (sign applied) */
+static void pr__photo_frame_derivative(const pr_sim *s, pr_quat r, pr_real nrm, pr_vec3 eb, pr_real g, pr__m3 *C)
+{
+    pr__m3 W, Eb, D, I;
+    int k;
+    pr__m3_diag_to(&I, r.w, r.w, r.w);
+    pr__m3_skew_to(&W, pr_v3(r.x, r.y, r.z));
+    pr__m3_add_to(&W, &I, &W);
+    pr__m3_scale_to(&W, &W, PHOTOROD_R(1) / nrm);
+    pr__m3_skew_to(&Eb, eb);
+    pr__m3_mul_to(&D, &Eb, &W); /* d eb / d theta */
+    for (k = 0; k < 3; k++) {
+        C->a[0][k] = s->gamma1 * g * D.a[1][k];
+        C->a[1][k] = -s->gamma2 * g * D.a[0][k];
+        C->a[2][k] = PHOTOROD_R(0);
+    }
+}
+
+/* Joint slot j at frames q (clamp frames qc); 0 if the slot has no joint.
+ * With light off kappa0* is kappa0 itself and nothing couples. */
+static int pr__photo_joint_eval(const pr_sim *s, const pr_quat *q, const pr_quat *qc, int j, int jac,
+                                pr__photo_joint *o)
+{
+    pr_quat qa, qb, qm, p, sb;
+    pr_real ell, g, sg, nrm;
+    pr_vec3 pv;
+    pr__m3 A, Bd;
+    int k;
+    if (!pr__joint_slot(s, q, qc, j, &qa, &qb, &o->ia, &o->ib, &ell)) return 0;
+    qm = pr__joint_frame(qa, qb);
+    o->eb = pr_q_rotate_T(qm, pr_light_direction(&s->sc));
+    if (s->sc.light_model == PR_LIGHT_OFF) {
+        o->k0 = s->kappa0[j];
+        g = PHOTOROD_R(0);
+    } else {
+        g = pr_light_factor(&s->sc, s->hd->t, pr__joint_s(s, j)) * s->sc.intensity;
+        o->k0 = pr_v3(s->gamma1 * g * o->eb.y, -s->gamma2 * g * o->eb.x, s->kappa0[j].z);
+    }
+    if (!jac) return 1;
+    sg = qa.w * qb.w + qa.x * qb.x + qa.y * qb.y + qa.z * qb.z < PHOTOROD_R(0) ? PHOTOROD_R(-1) : PHOTOROD_R(1);
+    sb.w = sg * qb.w; sb.x = sg * qb.x; sb.y = sg * qb.y; sb.z = sg * qb.z;
+    p.w = qa.w + sb.w; p.x = qa.x + sb.x; p.y = qa.y + sb.y; p.z = qa.z + sb.z;
+    nrm = pr_q_norm(p);
+    pr__photo_frame_derivative(s, pr_q_mul(pr_q_conj(qm), qa), nrm, o->eb, g, &o->Ca);
+    pr__photo_frame_derivative(s, pr_q_mul(pr_q_conj(qm), sb), nrm, o->eb, g, &o->Cb);
+    /* the joint's torques (pr__joint_eval): Ta = pw m + pv x m, Tb = -pw m + pv x m
+     * with m = B (kappa - kappa0): d/d kappa0 is -(pw I + [pv]) B, (pw I - [pv]) B */
+    p = pr_q_mul(pr_q_conj(qa), qb);
+    if (p.w < PHOTOROD_R(0)) { p.w = -p.w; p.x = -p.x; p.y = -p.y; p.z = -p.z; }
+    pv = pr_v3(p.x, p.y, p.z);
+    pr__m3_diag_to(&Bd, s->B[0], s->B[1], s->B[2]);
+    pr__m3_skew_to(&A, pv);
+    o->Ta_k = A; o->Tb_k = A;
+    for (k = 0; k < 3; k++) { o->Ta_k.a[k][k] += p.w; o->Tb_k.a[k][k] -= p.w; }
+    pr__m3_mul_to(&A, &o->Ta_k, &Bd); pr__m3_scale_to(&o->Ta_k, &A, PHOTOROD_R(-1));
+    pr__m3_mul_to(&A, &o->Tb_k, &Bd); pr__m3_scale_to(&o->Tb_k, &A, PHOTOROD_R(-1));
+    return 1;
+}
+
+/* the light model is one the steady problem knows: reduced, off, or full with
+ * the linear law (whose steady cis field gives the reduced kappa0 exactly) */
+static int pr__steady_model_ok(const pr_sim *s)
+{
+    return s->sc.light_model != PR_LIGHT_FULL || s->sc.kinetics == PR_KINETICS_LINEAR;
+}
+
+/* Full model: the steady cis field of joint j, alpha Lambda(y) at each point
+ * (the linear law's fixed point), into n; the light g eb (PHYSICS.md 4) */
+static void pr__steady_cis(const pr_sim *s, int j, pr_vec3 eb, pr_real *n)
+{
+    pr_real g = pr_light_factor(&s->sc, s->hd->t, pr__joint_s(s, j)) * s->sc.intensity;
+    int k;
+    for (k = 0; k < s->npts; k++)
+        n[k] = s->sc.alpha * pr__section_intensity_at(&s->sec, s->sc.depth, s->qy1[k], s->qy2[k], g * eb.x, g * eb.y);
+}
+
+/* kappa0*(q) at every joint slot into k0 (a slot without a joint keeps its
+ * kappa0); the full model by quadrature of its steady cis field (in nct) */
+static void pr__steady_kappa0(pr_sim *s, const pr_quat *q, const pr_quat *qc, pr_vec3 *k0)
+{
+    int j;
+    for (j = 0; j <= s->n; j++) {
+        pr__photo_joint pj;
+        k0[j] = s->kappa0[j];
+        if (!pr__photo_joint_eval(s, q, qc, j, 0, &pj)) continue;
+        k0[j] = pj.k0;
+        if (s->npts > 0 && s->sc.light_model == PR_LIGHT_FULL) {
+            pr_real *nj = s->nct + (size_t)j * (size_t)s->npts;
+            pr__steady_cis(s, j, pj.eb, nj);
+            k0[j] = pr__kappa0_from_cis(s, nj);
+            k0[j].z = s->kappa0[j].z;
+        }
+    }
+}
+
+/* Add factor * d(torque rows)/d kappa0 * d kappa0* / d theta to the Newton
+ * matrix at the trial frames: the coupling of PHYSICS.md 16.1 (a joint couples
+ * its two neighbouring segments, inside the band). */
+static void pr__steady_coupling(pr_sim *s, const pr__ctx *cx, pr_real factor)
+{
+    const pr_real w = s->sT * cx->c.b2 * factor;
+    int j;
+    if (s->sc.light_model == PR_LIGHT_OFF) return;
+    for (j = 0; j <= s->n; j++) {
+        pr__photo_joint pj;
+        pr__m3 A;
+        if (!pr__photo_joint_eval(s, s->qt, cx->qc, j, 1, &pj)) continue;
+        if (pj.ia >= 0) {
+            pr__m3_mul_to(&A, &pj.Ta_k, &pj.Ca); pr__jadd(s, PHOTOROD__ITH(pj.ia), PHOTOROD__ITH(pj.ia), &A, w);
+            if (pj.ib >= 0) { pr__m3_mul_to(&A, &pj.Ta_k, &pj.Cb); pr__jadd(s, PHOTOROD__ITH(pj.ia), PHOTOROD__ITH(pj.ib), &A, w); }
+        }
+        if (pj.ib >= 0) {
+            pr__m3_mul_to(&A, &pj.Tb_k, &pj.Cb); pr__jadd(s, PHOTOROD__ITH(pj.ib), PHOTOROD__ITH(pj.ib), &A, w);
+            if (pj.ia >= 0) { pr__m3_mul_to(&A, &pj.Tb_k, &pj.Ca); pr__jadd(s, PHOTOROD__ITH(pj.ib), PHOTOROD__ITH(pj.ia), &A, w); }
+        }
+    }
+}
+
+/* the residual just assembled, per row kind, and its rounding floor */
+static void pr__steady_measure(const pr_sim *s, pr_steady *res)
+{
+    pr_real rmax[3] = {0, 0, 0};
+    int k;
+    for (k = 0; k < s->N; k++) {
+        pr_real a = PHOTOROD_FABS(s->r[k]);
+        int kind = (k % PR_SEGMENT_UNKNOWNS) / 3;
+        if (!(a <= rmax[kind])) rmax[kind] = a; /* a NaN sticks */
+    }
+    res->residual_force = rmax[0]; res->residual_torque = rmax[1]; res->residual_constraint = rmax[2];
+    res->rounding = PHOTOROD_EPS * (s->rmag[0] > s->rmag[1] ? (s->rmag[0] > s->rmag[2] ? s->rmag[0] : s->rmag[2])
+                                                           : (s->rmag[1] > s->rmag[2] ? s->rmag[1] : s->rmag[2]));
+    res->residual = rmax[0];
+    if (!(rmax[1] <= res->residual)) res->residual = rmax[1];
+    if (!(rmax[2] <= res->residual)) res->residual = rmax[2];
+    if (!(res->residual_kappa0 <= res->residual)) res->residual = res->residual_kappa0;
+}
+
+/* Newton on the coupled steady problem from the trial state: before each
+ * assembly kappa0 = kappa0*(qt) (into kt, which cx->k0 points to), the
+ * Jacobian with the coupling. It stops like pr__newton: a scaled correction
+ * below tol, or a residual at its rounding floor. */
+static int pr__steady_newton(pr_sim *s, pr__ctx *cx, int maxit, pr_real tol, int *iters)
+{
+    pr_real last = PHOTOROD_R(0), step = PHOTOROD_R(1);
+    int it, rc, k;
+    for (it = 0; it < maxit; it++) {
+        pr_real rmax[3] = {0, 0, 0}, worst = PHOTOROD_R(0);
+        int noise = 1;
+        if (s->st.newton_iters >= cx->budget) return PR_ERR_BUDGET;
+        pr__steady_kappa0(s, s->qt, cx->qc, s->kt);
+        pr__assemble(s, cx, 1);
+        pr__steady_coupling(s, cx, PHOTOROD_R(1.0));
+        for (k = 0; k < s->N; k++) {
+            pr_real a = PHOTOROD_FABS(s->r[k]);
+            if (!pr__finite(a)) return PR_ERR_NONFINITE;
+            if (a > rmax[(k % PR_SEGMENT_UNKNOWNS) / 3]) rmax[(k % PR_SEGMENT_UNKNOWNS) / 3] = a;
+            if (a > worst) worst = a;
+        }
+        for (k = 0; k < 3; k++)
+            if (rmax[k] > s->rtol * s->rmag[k]) noise = 0;
+        if (noise && it > 0 && worst > PHOTOROD_R(0.5) * last) return PR_OK;
+        for (k = 0; k < 3; k++)
+            if (rmax[k] > PHOTOROD_EPS * s->rmag[k]) noise = 0;
+        if (noise) return PR_OK;
+        last = worst;
+        (*iters)++;
+        s->st.newton_iters++;
+        s->st.total_newton++;
+        rc = pr_band_factor_tol(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, PHOTOROD_R(0));
+        if (rc == PR_OK) rc = pr_band_solve(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, s->r, s->N, 1);
+        if (rc != PR_OK) return rc;
+        pr__project_out_null_mode(s, cx); /* only in the dark: a circle of steady states */
+        rc = pr__apply_update(s, &step);
+        if (rc < 0) return rc;
+        if (rc == PR_OK && step < tol) return PR_OK;
+    }
+    return PR_ERR_NEWTON;
+}
+
+/* the residual of the trial state with kappa0 = k0 (cx->k0), and
+ * |kappa0 - kappa0*(qt)| L, into res; kt is overwritten */
+static void pr__steady_evaluate(pr_sim *s, const pr__ctx *cx, pr_steady *res)
+{
+    int j;
+    pr_real dk = PHOTOROD_R(0);
+    pr__steady_kappa0(s, s->qt, cx->qc, s->kt);
+    for (j = 0; j <= s->n; j++) {
+        pr_real a = PHOTOROD_FABS(cx->k0[j].x - s->kt[j].x), b = PHOTOROD_FABS(cx->k0[j].y - s->kt[j].y);
+        if (!(a <= dk)) dk = a;
+        if (!(b <= dk)) dk = b;
+    }
+    res->residual_kappa0 = dk * s->sc.L;
+    pr__assemble(s, cx, 0);
+    pr__steady_measure(s, res);
+}
+
+/* accept the steady state: at rest (pr__commit_static), kappa0 = kappa0*, the
+ * body light history at its steady value (the next step extrapolates no
+ * change), the full model's cis field at its fixed point */
+static void pr__steady_commit(pr_sim *s, const pr__ctx *cx)
+{
+    int j;
+    pr__commit_static(s, cx);
+    pr__steady_kappa0(s, s->q, s->hd->qc, s->kt);
+    memcpy(s->kappa0, s->kt, (size_t)(s->n + 1) * sizeof(pr_vec3));
+    if (s->sc.light_model == PR_LIGHT_OFF) return;
+    for (j = 0; j <= s->n; j++) {
+        pr__photo_joint pj;
+        s->lb_prev[j] = pr_v3(0, 0, 0);
+        if (!pr__photo_joint_eval(s, s->q, s->hd->qc, j, 0, &pj)) continue;
+        s->lb_prev[j] = pr_v3(pj.eb.x, pj.eb.y, 0);
+    }
+    if (s->npts > 0) memcpy(s->nc, s->nct, (size_t)(s->n + 1) * (size_t)s->npts * sizeof(pr_real));
+    s->hd->have_light = 1;
+}
+
+PHOTOROD_DEF int pr_photostationary(pr_sim *s, const pr_steady_opts *opts, pr_steady *res)
+{
+    pr_steady local;
+    pr__ctx cx;
+    int rc, it = 0, maxit = 50;
+    pr_real tol;
+    if (!res) res = &local;
+    memset(res, 0, sizeof *res);
+    if (!s) return PR_ERR_ARG;
+    tol = s->tol;
+    if (opts) {
+        if (opts->max_iter < 0 || opts->max_iter > 100000 || !pr__finite(opts->tol) || opts->tol < PHOTOROD_R(0))
+            return pr__fail(s, PR_ERR_ARG, "pr_photostationary: opts");
+        if (opts->max_iter > 0) maxit = opts->max_iter;
+        if (opts->tol > PHOTOROD_R(0)) tol = opts->tol;
+    }
+    if (pr__unanchored(s)) return pr__fail(s, PR_ERR_BC, "pr_photostationary: a free-free rod has no steady state");
+    if (!pr__steady_model_ok(s))
+        return pr__fail(s, PR_ERR_SCENE, "pr_photostationary: the saturating kinetics is not supported");
+    s->st.newton_iters = 0;
+    memcpy(s->backup, s->state, s->state_bytes);
+    cx = pr__ctx_static(s, s->xc_to, s->qc_to);
+    cx.k0 = s->kt;
+    pr__trial_from_state(s);
+    rc = pr__steady_newton(s, &cx, maxit, tol, &it);
+    if (rc != PR_OK && rc != PR_ERR_BUDGET) { /* once more with the tension regularised */
+        cx.soft_tension = 1;
+        pr__trial_from_state(s);
+        rc = pr__steady_newton(s, &cx, maxit, tol, &it);
+        cx.soft_tension = 0;
+    }
+    res->iterations = it;
+    if (rc == PR_OK) {
+        pr__steady_commit(s, &cx);
+        rc = pr__state_finite(s) ? PR_OK : PR_ERR_NONFINITE;
+    }
+    if (rc == PR_OK) {
+        pr__ctx ce = pr__ctx_static(s, s->hd->xc, s->hd->qc);
+        pr__trial_from_state(s);
+        pr__steady_evaluate(s, &ce, res);
+        s->err = PR_OK;
+        return PR_OK;
+    }
+    pr__steady_evaluate(s, &cx, res); /* the last iterate's figures */
+    memcpy(s->state, s->backup, s->state_bytes);
+    return pr__fail(s, rc, "pr_photostationary: Newton failed");
+}
+
+PHOTOROD_DEF int pr_steady_residual(pr_sim *s, pr_steady *res)
+{
+    pr__ctx cx;
+    if (!s || !res) return PR_ERR_ARG;
+    memset(res, 0, sizeof *res);
+    if (!pr__steady_model_ok(s))
+        return pr__fail(s, PR_ERR_SCENE, "pr_steady_residual: the saturating kinetics is not supported");
+    cx = pr__ctx_static(s, s->hd->xc, s->hd->qc);
+    pr__trial_from_state(s);
+    pr__steady_evaluate(s, &cx, res);
+    return PR_OK;
+}
+
+/* ---- linear stability of a steady state (PHYSICS.md 16.2, 16.3) ----------
+ * The pencil A y = lambda B y on the state y = [z, u, w, k] (pr_linear_state_size):
+ *   node rows (free node i):  A_x z + sF (D (L u))_i        = lambda sF L M_i u_i
+ *   held node rows:           A_x z (x_i = clamp)           = 0
+ *   torque rows (segment i):  A_th z + sT T_k k / L          = lambda sT J_i w_i
+ *   constraint rows:          A_la z                         = 0
+ *   u rows (free node i):     u_i                            = lambda x_i   (held: u_i = 0)
+ *   w rows (segment i):       w_i                            = lambda theta_i
+ *   k rows (joint j, lit):    -k_j + L C_j theta             = lambda tau k_j   (else -k_j = 0)
+ * A_* = the static Newton matrix without regularisation (scaled rows and
+ * columns, PHYSICS.md 14.5), D the drag at rest (linear in the velocity), T_k
+ * and C the coupling of pr__photo_joint. (A - sigma B) y = f is solved by
+ * eliminating u, w, k: u = f_u + sigma x, w = f_w + sigma theta,
+ * k = (L C theta - f_k) / (1 + sigma tau), which leaves the banded system
+ * K(sigma) z = rhs whose matrix is the step's Newton matrix with a2 / dt =
+ * sigma, b2 = 1 at rest (drag sigma D, inertia -sigma^2 M) plus the coupling
+ * over (1 + sigma tau). */
+typedef struct pr__lin {
+    pr_real sigma, tau;  /* [1/s] shift; [s] the cis lifetime */
+    int N, S, ou, ow, ok; /* Newton unknowns, state size, offsets of u, w, k in y */
+    int light;           /* kappa0 evolves (the light model is not off) */
+} pr__lin;
+
+PHOTOROD_DEF int pr_linear_state_size(const pr_sim *s)
+{
+    return s ? PR_SEGMENT_UNKNOWNS * s->n + 3 + 3 * (s->n + 1) + 3 * s->n + 2 * (s->n + 1) : 0;
+}
+
+static void pr__lin_setup(const pr_sim *s, pr_real sigma, pr__lin *ln)
+{
+    ln->sigma = sigma;
+    ln->tau = s->sc.tau;
+    ln->N = s->N;
+    ln->ou = s->N;
+    ln->ow = ln->ou + 3 * (s->n + 1);
+    ln->ok = ln->ow + 3 * s->n;
+    ln->S = ln->ok + 2 * (s->n + 1);
+    ln->light = s->sc.light_model != PR_LIGHT_OFF;
+}
+
+/* joint slot j carries a kappa0 that evolves */
+static int pr__lin_active(const pr_sim *s, const pr__lin *ln, int j)
+{
+    pr_quat qa, qb;
+    int ia, ib;
+    pr_real ell;
+    return ln->light && pr__joint_slot(s, s->q, s->hd->qc, j, &qa, &qb, &ia, &ib, &ell);
+}
+
+/* K(sigma) into ab at the state (coupling 0: without the kappa0 coupling,
+ * which at sigma = 0 leaves A's z block) */
+static void pr__lin_assemble(pr_sim *s, const pr__lin *ln, pr_real sigma, int coupling)
+{
+    pr__ctx cx = pr__ctx_static(s, s->hd->xc, s->hd->qc);
+    cx.regularise = 0;
+    cx.c.dynamic = 1; cx.c.dt = ln->tau; cx.c.b2 = PHOTOROD_R(1); cx.c.b1 = PHOTOROD_R(0);
+    cx.c.a2 = sigma * ln->tau; cx.c.a1 = -cx.c.a2; cx.c.a0 = PHOTOROD_R(0);
+    pr__trial_from_state(s);
+    pr__assemble(s, &cx, 1);
+    if (ln->light && coupling) pr__steady_coupling(s, &cx, PHOTOROD_R(1) / (PHOTOROD_R(1) + sigma * ln->tau));
+}
+
+/* y's B: f = B y */
+static void pr__lin_B(const pr_sim *s, const pr__lin *ln, const pr_real *y, pr_real *f)
+{
+    int i, c;
+    memset(f, 0, (size_t)ln->S * sizeof(pr_real));
+    for (i = 0; i <= s->n; i++) {
+        pr_real sm = s->sF * s->sc.L * pr__node_mass(s, i);
+        if (pr__node_held(s, i)) continue;
+        for (c = 0; c < 3; c++) {
+            f[PHOTOROD__IX(i) + c] = sm * y[ln->ou + 3 * i + c];
+            f[ln->ou + 3 * i + c] = y[PHOTOROD__IX(i) + c];
+        }
+    }
+    for (i = 0; i < s->n; i++)
+        for (c = 0; c < 3; c++) {
+            f[PHOTOROD__ITH(i) + c] = s->sT * s->jline[c] * s->h * y[ln->ow + 3 * i + c];
+            f[ln->ow + 3 * i + c] = y[PHOTOROD__ITH(i) + c];
+        }
+    for (i = 0; i <= s->n; i++)
+        if (pr__lin_active(s, ln, i))
+            for (c = 0; c < 2; c++) f[ln->ok + 2 * i + c] = ln->tau * y[ln->ok + 2 * i + c];
+}
+
+/* out (node rows of z) += scale sF (D (L u)): the drag at rest of node
+ * velocities L u (u in the layout of y's u part), free nodes only */
+static void pr__lin_drag(const pr_sim *s, const pr_real *u, pr_real scale, pr_real *out)
+{
+    int i;
+    if (!(s->Cn > PHOTOROD_R(0))) return;
+    for (i = 0; i < s->n; i++) {
+        pr_vec3 vb = pr_v3_scale(pr_v3(u[3 * i] + u[3 * i + 3], u[3 * i + 1] + u[3 * i + 4], u[3 * i + 2] + u[3 * i + 5]),
+                                 PHOTOROD_R(0.5) * s->sc.L);
+        pr_vec3 f = pr__segment_drag(s, vb, pr_q_rotate(s->q[i], pr_v3(0, 0, 1)));
+        pr_real w = PHOTOROD_R(0.5) * s->sF * scale;
+        if (!pr__node_held(s, i)) {
+            out[PHOTOROD__IX(i)] += w * f.x; out[PHOTOROD__IX(i) + 1] += w * f.y; out[PHOTOROD__IX(i) + 2] += w * f.z;
+        }
+        if (!pr__node_held(s, i + 1)) {
+            out[PHOTOROD__IX(i + 1)] += w * f.x; out[PHOTOROD__IX(i + 1) + 1] += w * f.y;
+            out[PHOTOROD__IX(i + 1) + 2] += w * f.z;
+        }
+    }
+}
+
+/* M v for a 3x3 block */
+static pr_vec3 pr__m3_apply(const pr__m3 *M, pr_vec3 v)
+{
+    return pr_v3(M->a[0][0] * v.x + M->a[0][1] * v.y + M->a[0][2] * v.z,
+                 M->a[1][0] * v.x + M->a[1][1] * v.y + M->a[1][2] * v.z,
+                 M->a[2][0] * v.x + M->a[2][1] * v.y + M->a[2][2] * v.z);
+}
+static pr_vec3 pr__v3_at(const pr_real *a) { return pr_v3(a[0], a[1], a[2]); }
+static void pr__v3_addto(pr_real *a, pr_vec3 v, pr_real scale) { a[0] += scale * v.x; a[1] += scale * v.y; a[2] += scale * v.z; }
+
+/* The coupling at the state's lit joints: if out, its torque rows +=
+ * scale sT T_k k / L (k in y's k layout); if kout, kout = L C theta with
+ * theta from z's rotations. */
+static void pr__lin_coupling(pr_sim *s, const pr__lin *ln, const pr_real *k, pr_real scale, pr_real *out,
+                             const pr_real *z, pr_real *kout)
+{
+    int j;
+    for (j = 0; j <= s->n; j++) {
+        pr__photo_joint pj;
+        if (!pr__lin_active(s, ln, j) || !pr__photo_joint_eval(s, s->q, s->hd->qc, j, 1, &pj)) continue;
+        if (out) {
+            pr_vec3 dk = pr_v3(k[2 * j] / s->sc.L, k[2 * j + 1] / s->sc.L, 0);
+            if (pj.ia >= 0) pr__v3_addto(out + PHOTOROD__ITH(pj.ia), pr__m3_apply(&pj.Ta_k, dk), scale * s->sT);
+            if (pj.ib >= 0) pr__v3_addto(out + PHOTOROD__ITH(pj.ib), pr__m3_apply(&pj.Tb_k, dk), scale * s->sT);
+        }
+        if (kout) {
+            pr_vec3 d = pr_v3(0, 0, 0);
+            if (pj.ia >= 0) d = pr_v3_add(d, pr__m3_apply(&pj.Ca, pr__v3_at(z + PHOTOROD__ITH(pj.ia))));
+            if (pj.ib >= 0) d = pr_v3_add(d, pr__m3_apply(&pj.Cb, pr__v3_at(z + PHOTOROD__ITH(pj.ib))));
+            kout[2 * j] = s->sc.L * d.x; kout[2 * j + 1] = s->sc.L * d.y;
+        }
+    }
+}
+
+/* f = A y (for checks: the dense pencil of the tests); ab is overwritten */
+static void pr__lin_A(pr_sim *s, const pr__lin *ln, const pr_real *y, pr_real *f)
+{
+    int i, j, c;
+    memset(f, 0, (size_t)ln->S * sizeof(pr_real));
+    pr__lin_assemble(s, ln, PHOTOROD_R(0), 0); /* the static matrix, no coupling */
+    for (i = 0; i < ln->N; i++) {
+        int lo = i - s->kl < 0 ? 0 : i - s->kl, hi = i + s->ku >= ln->N ? ln->N - 1 : i + s->ku;
+        pr_real sum = PHOTOROD_R(0);
+        for (j = lo; j <= hi; j++) sum += pr__jac_get(s, i, j) * y[j];
+        f[i] = sum;
+    }
+    pr__lin_drag(s, y + ln->ou, PHOTOROD_R(1), f);
+    pr__lin_coupling(s, ln, y + ln->ok, PHOTOROD_R(1), f, y, f + ln->ok); /* torques += T_k k / L; f_k = L C theta */
+    for (i = 0; i <= s->n; i++)
+        for (c = 0; c < 3; c++) f[ln->ou + 3 * i + c] = y[ln->ou + 3 * i + c];
+    for (i = 0; i < s->n; i++)
+        for (c = 0; c < 3; c++) f[ln->ow + 3 * i + c] = y[ln->ow + 3 * i + c];
+    for (j = 0; j <= s->n; j++)
+        for (c = 0; c < 2; c++) f[ln->ok + 2 * j + c] -= y[ln->ok + 2 * j + c];
+}
+
+/* yo = (A - sigma B)^-1 B yi with K(sigma) factorised in ab (PHYSICS.md
+ * 16.3); f (S reals) is scratch */
+static int pr__lin_op(pr_sim *s, const pr__lin *ln, const pr_real *yi, pr_real *yo, pr_real *f)
+{
+    const pr_real sg = ln->sigma, dk = PHOTOROD_R(1) / (PHOTOROD_R(1) + sg * ln->tau);
+    pr_real *r = s->r;
+    int i, c, rc;
+    pr__lin_B(s, ln, yi, f);
+    memcpy(r, f, (size_t)ln->N * sizeof(pr_real));
+    /* node rows: - sF (D - sigma M)(L f_u); torque rows: + sigma sT J f_w + T_k f_k / (L (1 + sigma tau)) */
+    pr__lin_drag(s, f + ln->ou, PHOTOROD_R(-1), r);
+    for (i = 0; i <= s->n; i++)
+        if (!pr__node_held(s, i))
+            pr__v3_addto(r + PHOTOROD__IX(i), pr__v3_at(f + ln->ou + 3 * i), sg * s->sF * s->sc.L * pr__node_mass(s, i));
+    for (i = 0; i < s->n; i++)
+        for (c = 0; c < 3; c++) r[PHOTOROD__ITH(i) + c] += sg * s->sT * s->jline[c] * s->h * f[ln->ow + 3 * i + c];
+    pr__lin_coupling(s, ln, f + ln->ok, dk, r, 0, 0);
+    rc = pr_band_solve(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, r, s->N, 1);
+    if (rc != PR_OK) return rc;
+    memcpy(yo, r, (size_t)ln->N * sizeof(pr_real));
+    for (i = 0; i <= s->n; i++)
+        for (c = 0; c < 3; c++)
+            yo[ln->ou + 3 * i + c] = f[ln->ou + 3 * i + c] + (pr__node_held(s, i) ? PHOTOROD_R(0) : sg * r[PHOTOROD__IX(i) + c]);
+    for (i = 0; i < s->n; i++)
+        for (c = 0; c < 3; c++) yo[ln->ow + 3 * i + c] = f[ln->ow + 3 * i + c] + sg * r[PHOTOROD__ITH(i) + c];
+    memset(yo + ln->ok, 0, 2 * (size_t)(s->n + 1) * sizeof(pr_real));
+    pr__lin_coupling(s, ln, 0, 0, 0, r, yo + ln->ok); /* L C theta */
+    for (i = 0; i <= s->n; i++)
+        for (c = 0; c < 2; c++) {
+            pr_real *kk = yo + ln->ok + 2 * i + c;
+            *kk = pr__lin_active(s, ln, i) ? (*kk - f[ln->ok + 2 * i + c]) * dk : -f[ln->ok + 2 * i + c];
+        }
+    for (i = 0; i < ln->S; i++)
+        if (!pr__finite(yo[i])) return PR_ERR_NONFINITE;
+    return PR_OK;
+}
+
+/* Eigenvalues wr + i wi of the upper Hessenberg matrix a (n x n, row stride
+ * lda, destroyed) by the Francis double-shift QR iteration with exceptional
+ * shifts (the classical EISPACK hqr, as in Numerical Recipes); deflation when
+ * a subdiagonal falls below eps times its neighbours. Returns 0, or 1 after
+ * 30 iterations without a deflation. */
+#define PHOTOROD__HA(i, j) a[(size_t)((i) - 1) * (size_t)lda + (size_t)((j) - 1)]
+static pr_real pr__sign(pr_real a, pr_real b) { return b >= PHOTOROD_R(0) ? PHOTOROD_FABS(a) : -PHOTOROD_FABS(a); }
+static int pr__hqr(pr_real *a, int lda, int n, pr_real *wr, pr_real *wi)
+{
+    int nn, m, l, k, j, its, i, mmin;
+    pr_real z = 0, y, x, w, v, u, t, s, r = 0, q = 0, p = 0, anorm = PHOTOROD_R(0);
+    for (i = 1; i <= n; i++)
+        for (j = i - 1 > 1 ? i - 1 : 1; j <= n; j++) anorm += PHOTOROD_FABS(PHOTOROD__HA(i, j));
+    nn = n;
+    t = PHOTOROD_R(0);
+    while (nn >= 1) {
+        its = 0;
+        do {
+            for (l = nn; l >= 2; l--) {
+                s = PHOTOROD_FABS(PHOTOROD__HA(l - 1, l - 1)) + PHOTOROD_FABS(PHOTOROD__HA(l, l));
+                if (s == PHOTOROD_R(0)) s = anorm;
+                if (PHOTOROD_FABS(PHOTOROD__HA(l, l - 1)) <= PHOTOROD_EPS * s) { PHOTOROD__HA(l, l - 1) = PHOTOROD_R(0); break; }
+            }
+            x = PHOTOROD__HA(nn, nn);
+            if (l == nn) { /* one root */
+                wr[nn - 1] = x + t; wi[nn - 1] = PHOTOROD_R(0); nn--;
+            } else {
+                y = PHOTOROD__HA(nn - 1, nn - 1);
+                w = PHOTOROD__HA(nn, nn - 1) * PHOTOROD__HA(nn - 1, nn);
+                if (l == nn - 1) { /* two roots */
+                    p = PHOTOROD_R(0.5) * (y - x);
+                    q = p * p + w;
+                    z = PHOTOROD_SQRT(PHOTOROD_FABS(q));
+                    x += t;
+                    if (q >= PHOTOROD_R(0)) {
+                        z = p + pr__sign(z, p);
+                        wr[nn - 2] = wr[nn - 1] = x + z;
+                        if (z != PHOTOROD_R(0)) wr[nn - 1] = x - w / z;
+                        wi[nn - 2] = wi[nn - 1] = PHOTOROD_R(0);
+                    } else {
+                        wr[nn - 2] = wr[nn - 1] = x + p;
+                        wi[nn - 2] = z; wi[nn - 1] = -z;
+                    }
+                    nn -= 2;
+                } else {
+                    if (its == 30) return 1;
+                    if (its == 10 || its == 20) { /* exceptional shift */
+                        t += x;
+                        for (i = 1; i <= nn; i++) PHOTOROD__HA(i, i) -= x;
+                        s = PHOTOROD_FABS(PHOTOROD__HA(nn, nn - 1)) + PHOTOROD_FABS(PHOTOROD__HA(nn - 1, nn - 2));
+                        y = x = PHOTOROD_R(0.75) * s;
+                        w = PHOTOROD_R(-0.4375) * s * s;
+                    }
+                    ++its;
+                    for (m = nn - 2; m >= l; m--) {
+                        z = PHOTOROD__HA(m, m);
+                        r = x - z;
+                        s = y - z;
+                        p = (r * s - w) / PHOTOROD__HA(m + 1, m) + PHOTOROD__HA(m, m + 1);
+                        q = PHOTOROD__HA(m + 1, m + 1) - z - r - s;
+                        r = PHOTOROD__HA(m + 2, m + 1);
+                        s = PHOTOROD_FABS(p) + PHOTOROD_FABS(q) + PHOTOROD_FABS(r);
+                        p /= s; q /= s; r /= s;
+                        if (m == l) break;
+                        u = PHOTOROD_FABS(PHOTOROD__HA(m, m - 1)) * (PHOTOROD_FABS(q) + PHOTOROD_FABS(r));
+                        v = PHOTOROD_FABS(p) * (PHOTOROD_FABS(PHOTOROD__HA(m - 1, m - 1)) + PHOTOROD_FABS(z) +
+                                                PHOTOROD_FABS(PHOTOROD__HA(m + 1, m + 1)));
+                        if (u <= PHOTOROD_EPS * v) break;
+                    }
+                    for (i = m + 2; i <= nn; i++) {
+                        PHOTOROD__HA(i, i - 2) = PHOTOROD_R(0);
+                        if (i != m + 2) PHOTOROD__HA(i, i - 3) = PHOTOROD_R(0);
+                    }
+                    for (k = m; k <= nn - 1; k++) {
+                        if (k != m) {
+                            p = PHOTOROD__HA(k, k - 1);
+                            q = PHOTOROD__HA(k + 1, k - 1);
+                            r = PHOTOROD_R(0);
+                            if (k != nn - 1) r = PHOTOROD__HA(k + 2, k - 1);
+                            if ((x = PHOTOROD_FABS(p) + PHOTOROD_FABS(q) + PHOTOROD_FABS(r)) != PHOTOROD_R(0)) {
+                                p /= x; q /= x; r /= x;
+                            }
+                        }
+                        if ((s = pr__sign(PHOTOROD_SQRT(p * p + q * q + r * r), p)) != PHOTOROD_R(0)) {
+                            if (k == m) {
+                                if (l != m) PHOTOROD__HA(k, k - 1) = -PHOTOROD__HA(k, k - 1);
+                            } else
+                                PHOTOROD__HA(k, k - 1) = -s * x;
+                            p += s;
+                            x = p / s; y = q / s; z = r / s;
+                            q /= p; r /= p;
+                            for (j = k; j <= nn; j++) {
+                                p = PHOTOROD__HA(k, j) + q * PHOTOROD__HA(k + 1, j);
+                                if (k != nn - 1) {
+                                    p += r * PHOTOROD__HA(k + 2, j);
+                                    PHOTOROD__HA(k + 2, j) -= p * z;
+                                }
+                                PHOTOROD__HA(k + 1, j) -= p * y;
+                                PHOTOROD__HA(k, j) -= p * x;
+                            }
+                            mmin = nn < k + 3 ? nn : k + 3;
+                            for (i = l; i <= mmin; i++) {
+                                p = x * PHOTOROD__HA(i, k) + y * PHOTOROD__HA(i, k + 1);
+                                if (k != nn - 1) {
+                                    p += z * PHOTOROD__HA(i, k + 2);
+                                    PHOTOROD__HA(i, k + 2) -= p * r;
+                                }
+                                PHOTOROD__HA(i, k + 1) -= p * q;
+                                PHOTOROD__HA(i, k) -= p;
+                            }
+                        }
+                    }
+                }
+            }
+        } while (l < nn - 1);
+    }
+    return 0;
+}
+#undef PHOTOROD__HA
+
+/* The eigenvector y = yr + i yi (unit norm) of the real m x m matrix H (row
+ * stride ldh) for its eigenvalue tr + i ti, by two steps of inverse
+ * iteration with the complex LU (partial pivoting) of H - theta I in cr, ci
+ * (m x m each); piv: m ints. */
+static void pr__hess_eigvec(const pr_real *H, int ldh, int m, pr_real tr, pr_real ti, pr_real *cr, pr_real *ci,
+                            int *piv, pr_real *yr, pr_real *yi)
+{
+    pr_real hn = PHOTOROD_R(0), tiny;
+    int i, j, k, it;
+    for (i = 0; i < m; i++)
+        for (j = 0; j < m; j++) {
+            cr[i * m + j] = H[(size_t)i * (size_t)ldh + (size_t)j] - (i == j ? tr : PHOTOROD_R(0));
+            ci[i * m + j] = i == j ? -ti : PHOTOROD_R(0);
+            hn += PHOTOROD_FABS(H[(size_t)i * (size_t)ldh + (size_t)j]);
+        }
+    tiny = PHOTOROD_EPS * (hn > PHOTOROD_R(0) ? hn : PHOTOROD_R(1));
+    for (k = 0; k < m; k++) { /* LU with partial pivoting; a zero pivot becomes eps |H| */
+        pr_real best = -PHOTOROD_R(1), pr_, pi_, d;
+        int p = k;
+        for (i = k; i < m; i++) {
+            pr_real a = PHOTOROD_FABS(cr[i * m + k]) + PHOTOROD_FABS(ci[i * m + k]);
+            if (a > best) { best = a; p = i; }
+        }
+        piv[k] = p;
+        if (p != k)
+            for (j = 0; j < m; j++) {
+                pr_real t = cr[k * m + j]; cr[k * m + j] = cr[p * m + j]; cr[p * m + j] = t;
+                t = ci[k * m + j]; ci[k * m + j] = ci[p * m + j]; ci[p * m + j] = t;
+            }
+        if (PHOTOROD_FABS(cr[k * m + k]) + PHOTOROD_FABS(ci[k * m + k]) < tiny) { cr[k * m + k] = tiny; ci[k * m + k] = PHOTOROD_R(0); }
+        pr_ = cr[k * m + k]; pi_ = ci[k * m + k]; d = pr_ * pr_ + pi_ * pi_;
+        for (i = k + 1; i < m; i++) {
+            pr_real ar = cr[i * m + k], ai = ci[i * m + k];
+            pr_real lr = (ar * pr_ + ai * pi_) / d, li = (ai * pr_ - ar * pi_) / d;
+            cr[i * m + k] = lr; ci[i * m + k] = li;
+            for (j = k + 1; j < m; j++) {
+                cr[i * m + j] -= lr * cr[k * m + j] - li * ci[k * m + j];
+                ci[i * m + j] -= lr * ci[k * m + j] + li * cr[k * m + j];
+            }
+        }
+    }
+    for (i = 0; i < m; i++) { yr[i] = PHOTOROD_R(1); yi[i] = PHOTOROD_R(0); }
+    for (it = 0; it < 3; it++) {
+        pr_real nrm = PHOTOROD_R(0);
+        for (k = 0; k < m; k++) /* the row swaps (whole rows were swapped: all first) */
+            if (piv[k] != k) {
+                pr_real t = yr[k]; yr[k] = yr[piv[k]]; yr[piv[k]] = t;
+                t = yi[k]; yi[k] = yi[piv[k]]; yi[piv[k]] = t;
+            }
+        for (k = 0; k < m; k++) { /* forward: L */
+            for (i = k + 1; i < m; i++) {
+                yr[i] -= cr[i * m + k] * yr[k] - ci[i * m + k] * yi[k];
+                yi[i] -= cr[i * m + k] * yi[k] + ci[i * m + k] * yr[k];
+            }
+        }
+        for (k = m - 1; k >= 0; k--) { /* backward: U */
+            pr_real sr = yr[k], si = yi[k], ur = cr[k * m + k], ui = ci[k * m + k], d = ur * ur + ui * ui;
+            for (j = k + 1; j < m; j++) {
+                sr -= cr[k * m + j] * yr[j] - ci[k * m + j] * yi[j];
+                si -= cr[k * m + j] * yi[j] + ci[k * m + j] * yr[j];
+            }
+            yr[k] = (sr * ur + si * ui) / d; yi[k] = (si * ur - sr * ui) / d;
+        }
+        for (i = 0; i < m; i++) nrm += yr[i] * yr[i] + yi[i] * yi[i];
+        nrm = PHOTOROD_SQRT(nrm);
+        if (!(nrm > PHOTOROD_R(0)) || !pr__finite(nrm)) nrm = PHOTOROD_R(1);
+        for (i = 0; i < m; i++) { yr[i] /= nrm; yi[i] /= nrm; }
+    }
+}
+
+/* The caller's work block of pr_linear_stability, in one layout function
+ * (sizes and pointers alike): the Krylov basis V ((m+1) S), the projected
+ * matrix H ((m+1) m), its copy for the QR, the Ritz values, the complex LU of
+ * the eigenvector solves, the wanted Ritz vectors, one scratch state. */
+typedef struct pr__lin_work {
+    pr_real *V, *H, *Hq, *wr, *wi, *cr, *ci, *yr, *yi, *f;
+    int *piv, *sel;
+} pr__lin_work;
+
+static size_t pr__lin_layout(size_t S, size_t m, size_t count, unsigned char *base, pr__lin_work *w)
+{
+    size_t at = 0, R = sizeof(pr_real), o[12];
+    o[0] = pr__take(&at, pr__size_mul(m + 1, S), R);
+    o[1] = pr__take(&at, pr__size_mul(m + 1, m), R);
+    o[2] = pr__take(&at, pr__size_mul(m, m), R);
+    o[3] = pr__take(&at, m, R);
+    o[4] = pr__take(&at, m, R);
+    o[5] = pr__take(&at, pr__size_mul(m, m), R);
+    o[6] = pr__take(&at, pr__size_mul(m, m), R);
+    o[7] = pr__take(&at, pr__size_mul(count, m), R);
+    o[8] = pr__take(&at, pr__size_mul(count, m), R);
+    o[9] = pr__take(&at, S, R);
+    o[10] = pr__take(&at, m, sizeof(int));
+    o[11] = pr__take(&at, count, sizeof(int));
+    if (base && at != PHOTOROD__SIZE_BAD) {
+        w->V = (pr_real *)(void *)(base + o[0]); w->H = (pr_real *)(void *)(base + o[1]);
+        w->Hq = (pr_real *)(void *)(base + o[2]); w->wr = (pr_real *)(void *)(base + o[3]);
+        w->wi = (pr_real *)(void *)(base + o[4]); w->cr = (pr_real *)(void *)(base + o[5]);
+        w->ci = (pr_real *)(void *)(base + o[6]); w->yr = (pr_real *)(void *)(base + o[7]);
+        w->yi = (pr_real *)(void *)(base + o[8]); w->f = (pr_real *)(void *)(base + o[9]);
+        w->piv = (int *)(void *)(base + o[10]); w->sel = (int *)(void *)(base + o[11]);
+    }
+    return at == PHOTOROD__SIZE_BAD ? 0 : at + 16; /* + 16: room to align the block */
+}
+
+/* the options with their defaults; 0 for bad ones */
+static int pr__lin_opts(const pr_sim *s, const pr_linear_opts *opts, pr_linear_opts *o)
+{
+    int S = pr_linear_state_size(s);
+    if (opts) *o = *opts;
+    else memset(o, 0, sizeof *o);
+    if (o->count < 0 || o->count > 64 || o->krylov < 0 || o->krylov > 1000 || o->restarts < 0 ||
+        o->restarts > 10000 || !pr__finite(o->shift) || !pr__finite(o->tol) || o->tol < PHOTOROD_R(0))
+        return 0;
+    if (o->count == 0) o->count = 4;
+    if (o->krylov == 0) o->krylov = 3 * o->count + 10 > 40 ? 3 * o->count + 10 : 40;
+    if (o->krylov > S) o->krylov = S;
+    if (o->count > o->krylov - 1) o->count = o->krylov - 1;
+    if (o->restarts == 0) o->restarts = 30;
+    if (o->shift == PHOTOROD_R(0)) o->shift = PHOTOROD_R(1) / s->sc.tau;
+    if (o->tol == PHOTOROD_R(0)) o->tol = PHOTOROD__BY_PRECISION(1e-12, 2e-5);
+    return o->count >= 1;
+}
+
+PHOTOROD_DEF size_t pr_linear_stability_work_size(const pr_sim *s, const pr_linear_opts *opts)
+{
+    pr_linear_opts o;
+    if (!s || !pr__lin_opts(s, opts, &o)) return 0;
+    return pr__lin_layout((size_t)pr_linear_state_size(s), (size_t)o.krylov, (size_t)o.count, 0, 0);
+}
+
+static pr_real pr__lin_norm(const pr_real *v, int S)
+{
+    pr_real sum = PHOTOROD_R(0);
+    int i;
+    for (i = 0; i < S; i++) sum += v[i] * v[i];
+    return PHOTOROD_SQRT(sum);
+}
+
+/* a fixed pseudo-random start (deterministic runs) on every component */
+static void pr__lin_start(int S, pr_real *v)
+{
+    unsigned long seed = 271828u;
+    int k;
+    for (k = 0; k < S; k++) {
+        seed = (seed * 1103515245u + 12345u) & 0x7fffffffu;
+        v[k] = (pr_real)(long)(seed >> 8) / PHOTOROD_R(4194304) - PHOTOROD_R(1);
+    }
+}
+
+/* Arnoldi from the unit vector V[0]: V[0..m], H (m+1 x m, row stride m) with
+ * classical Gram-Schmidt done twice; *mm = the dimension reached (less than
+ * m on an invariant subspace) */
+static int pr__lin_arnoldi(pr_sim *s, const pr__lin *ln, pr__lin_work *w, int m, int *mm, int *solves)
+{
+    const int S = ln->S;
+    int j, i, pass, k, rc;
+    memset(w->H, 0, (size_t)(m + 1) * (size_t)m * sizeof(pr_real));
+    for (j = 0; j < m; j++) {
+        pr_real *vn = w->V + (size_t)(j + 1) * (size_t)S, nrm, n0;
+        rc = pr__lin_op(s, ln, w->V + (size_t)j * (size_t)S, vn, w->f);
+        (*solves)++;
+        if (rc != PR_OK) return rc;
+        n0 = pr__lin_norm(vn, S);
+        for (pass = 0; pass < 2; pass++)
+            for (i = 0; i <= j; i++) {
+                const pr_real *vi = w->V + (size_t)i * (size_t)S;
+                pr_real d = PHOTOROD_R(0);
+                for (k = 0; k < S; k++) d += vi[k] * vn[k];
+                for (k = 0; k < S; k++) vn[k] -= d * vi[k];
+                w->H[(size_t)i * (size_t)m + (size_t)j] += d;
+            }
+        nrm = pr__lin_norm(vn, S);
+        w->H[(size_t)(j + 1) * (size_t)m + (size_t)j] = nrm;
+        *mm = j + 1;
+        if (!(nrm > PHOTOROD_R(64) * PHOTOROD_EPS * n0)) { /* an invariant subspace: exact Ritz values */
+            w->H[(size_t)(j + 1) * (size_t)m + (size_t)j] = PHOTOROD_R(0);
+            return PR_OK;
+        }
+        for (k = 0; k < S; k++) vn[k] /= nrm;
+    }
+    return PR_OK;
+}
+
+/* the Ritz values theta of H (mm x mm), the count nearest the shift (largest
+ * |theta|) into sel, their eigenvectors into yr, yi, and their residuals
+ * |h_{mm+1,mm} y_mm| / |theta| into res; returns the number converged to
+ * tol, or -1 if the QR failed */
+static int pr__lin_ritz(pr__lin_work *w, int m, int mm, int count, pr_real tol, pr_real *res)
+{
+    int i, j, c, conv = 0;
+    pr_real hlast = w->H[(size_t)mm * (size_t)m + (size_t)(mm - 1)];
+    for (i = 0; i < mm; i++)
+        for (j = 0; j < mm; j++) w->Hq[(size_t)i * (size_t)mm + (size_t)j] = w->H[(size_t)i * (size_t)m + (size_t)j];
+    if (pr__hqr(w->Hq, mm, mm, w->wr, w->wi)) return -1;
+    for (c = 0; c < count; c++) { /* selection by |theta|, largest first */
+        int best = -1;
+        pr_real bm = -PHOTOROD_R(1);
+        for (i = 0; i < mm; i++) {
+            pr_real a = w->wr[i] * w->wr[i] + w->wi[i] * w->wi[i];
+            for (j = 0; j < c; j++)
+                if (w->sel[j] == i) break;
+            if (j == c && a > bm) { bm = a; best = i; }
+        }
+        w->sel[c] = best;
+    }
+    for (c = 0; c < count; c++) {
+        int k = w->sel[c];
+        pr_real *yr = w->yr + (size_t)c * (size_t)m, *yi = w->yi + (size_t)c * (size_t)m, th;
+        memset(yr, 0, (size_t)m * sizeof(pr_real));
+        memset(yi, 0, (size_t)m * sizeof(pr_real));
+        if (k < 0) { res[c] = PHOTOROD__REAL_MAX; continue; }
+        pr__hess_eigvec(w->H, m, mm, w->wr[k], w->wi[k], w->cr, w->ci, w->piv, yr, yi);
+        th = PHOTOROD_SQRT(w->wr[k] * w->wr[k] + w->wi[k] * w->wi[k]);
+        res[c] = PHOTOROD_FABS(hlast) * PHOTOROD_SQRT(yr[mm - 1] * yr[mm - 1] + yi[mm - 1] * yi[mm - 1]) /
+                 (th > PHOTOROD_R(0) ? th : PHOTOROD_R(1));
+        if (res[c] <= tol) conv++;
+    }
+    return conv;
+}
+
+/* out = V y for a Ritz vector (mm entries), S entries */
+static void pr__lin_combine(const pr__lin_work *w, int S, int mm, const pr_real *y, pr_real *out)
+{
+    int j, k;
+    memset(out, 0, (size_t)S * sizeof(pr_real));
+    for (j = 0; j < mm; j++)
+        for (k = 0; k < S; k++) out[k] += y[j] * w->V[(size_t)j * (size_t)S + (size_t)k];
+}
+
+/* lambda = sigma + 1 / theta of selected Ritz value c */
+static void pr__lin_lambda(const pr__lin_work *w, pr_real sigma, int c, pr_real *lr, pr_real *li)
+{
+    int k = w->sel[c];
+    pr_real a = w->wr[k], b = w->wi[k], d = a * a + b * b;
+    *lr = sigma + a / d;
+    *li = -b / d;
+}
+
+/* the mode of selected Ritz value c into out (real part, then imaginary
+ * part, S each), unit norm, its largest entry real and positive */
+static void pr__lin_mode(const pr__lin_work *w, int S, int m, int mm, int c, pr_real *out)
+{
+    pr_real *re = out, *im = out + S, nrm = PHOTOROD_R(0), big = -PHOTOROD_R(1), cr = PHOTOROD_R(1), ci = PHOTOROD_R(0);
+    int k;
+    pr__lin_combine(w, S, mm, w->yr + (size_t)c * (size_t)m, re);
+    pr__lin_combine(w, S, mm, w->yi + (size_t)c * (size_t)m, im);
+    for (k = 0; k < S; k++) {
+        pr_real a = re[k] * re[k] + im[k] * im[k];
+        nrm += a;
+        if (a > big) { big = a; cr = re[k]; ci = im[k]; }
+    }
+    nrm = PHOTOROD_SQRT(nrm);
+    big = PHOTOROD_SQRT(big);
+    if (!(nrm > PHOTOROD_R(0)) || !(big > PHOTOROD_R(0))) return;
+    cr /= big * nrm; ci /= big * nrm; /* multiply by conj(c) / (|c| |y|) */
+    for (k = 0; k < S; k++) {
+        pr_real a = re[k], b = im[k];
+        re[k] = a * cr + b * ci;
+        im[k] = b * cr - a * ci;
+    }
+}
+
+/* |A y - lambda B y| / |B y| for y = yr + i yi (at y, S each), lambda = lr + i li;
+ * t: 4 S reals of scratch; ab is overwritten */
+static pr_real pr__lin_pair_residual(pr_sim *s, const pr__lin *ln, const pr_real *y, pr_real lr, pr_real li, pr_real *t)
+{
+    const int S = ln->S;
+    pr_real *Ar = t, *Ai = t + S, *Br = t + 2 * (size_t)S, *Bi = t + 3 * (size_t)S, num = PHOTOROD_R(0), den = PHOTOROD_R(0);
+    int k;
+    pr__lin_A(s, ln, y, Ar);
+    pr__lin_A(s, ln, y + S, Ai);
+    pr__lin_B(s, ln, y, Br);
+    pr__lin_B(s, ln, y + S, Bi);
+    for (k = 0; k < S; k++) {
+        pr_real rr = Ar[k] - lr * Br[k] + li * Bi[k], ri = Ai[k] - lr * Bi[k] - li * Br[k];
+        num += rr * rr + ri * ri;
+        den += Br[k] * Br[k] + Bi[k] * Bi[k];
+    }
+    return den > PHOTOROD_R(0) ? PHOTOROD_SQRT(num / den) : PHOTOROD_SQRT(num);
+}
+
+PHOTOROD_DEF int pr_linear_stability(pr_sim *s, const pr_linear_opts *opts, void *work, size_t bytes,
+                                     pr_linear *res, pr_real *re, pr_real *im, pr_real *err, pr_real *modes)
+{
+    pr_linear local;
+    pr_linear_opts o;
+    pr__lin ln;
+    pr__lin_work w;
+    unsigned char *base;
+    pr_real resid[64], lr[64], li[64];
+    int order[64], rc, S, m, mm = 0, conv = 0, it, c, k;
+    if (!res) res = &local;
+    memset(res, 0, sizeof *res);
+    if (!s) return PR_ERR_ARG;
+    if (!pr__lin_opts(s, opts, &o)) return pr__fail(s, PR_ERR_ARG, "pr_linear_stability: opts");
+    if (!work) return pr__fail(s, PR_ERR_ARG, "pr_linear_stability: work");
+    if (pr__unanchored(s)) return pr__fail(s, PR_ERR_BC, "pr_linear_stability: a free-free rod has rigid translations");
+    if (!pr__steady_model_ok(s))
+        return pr__fail(s, PR_ERR_SCENE, "pr_linear_stability: the saturating kinetics is not supported");
+    S = pr_linear_state_size(s);
+    m = o.krylov;
+    if (bytes < pr__lin_layout((size_t)S, (size_t)m, (size_t)o.count, 0, 0))
+        return pr__fail(s, PR_ERR_MEMORY, "pr_linear_stability: work too small (pr_linear_stability_work_size)");
+    base = (unsigned char *)work;
+    base += (16u - ((size_t)base & 15u)) & 15u;
+    pr__lin_layout((size_t)S, (size_t)m, (size_t)o.count, base, &w);
+    pr__lin_setup(s, o.shift, &ln);
+    res->shift = o.shift; res->state_size = S;
+    if (PHOTOROD_FABS(PHOTOROD_R(1) + o.shift * ln.tau) < PHOTOROD_R(1e-3))
+        return pr__fail(s, PR_ERR_SINGULAR, "pr_linear_stability: the shift is -1/tau, kappa0's own rate");
+    pr__lin_assemble(s, &ln, o.shift, 1);
+    rc = pr_band_factor_tol(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, PHOTOROD_R(0));
+    if (rc != PR_OK) return pr__fail(s, PR_ERR_SINGULAR, "pr_linear_stability: A - sigma B is singular");
+    /* the start: a random vector through the operator once (it lands in the
+     * range of B's consistent part, where the infinite eigenvalues are not) */
+    pr__lin_start(S, w.V + S);
+    rc = pr__lin_op(s, &ln, w.V + S, w.V, w.f);
+    res->solves++;
+    for (it = 0; rc == PR_OK; it++) {
+        pr_real nrm = pr__lin_norm(w.V, S);
+        if (!(nrm > PHOTOROD_R(0))) { rc = PR_ERR_EIGEN; break; }
+        for (k = 0; k < S; k++) w.V[k] /= nrm;
+        rc = pr__lin_arnoldi(s, &ln, &w, m, &mm, &res->solves);
+        if (rc != PR_OK) break;
+        conv = pr__lin_ritz(&w, m, mm, o.count > mm ? mm : o.count, o.tol, resid);
+        if (conv < 0) { rc = PR_ERR_EIGEN; break; }
+        res->restarts = it;
+        if (conv == (o.count > mm ? mm : o.count) || it >= o.restarts) break;
+        /* explicit restart from the sum of the wanted Ritz vectors */
+        memset(w.V, 0, (size_t)S * sizeof(pr_real));
+        for (c = 0; c < (o.count > mm ? mm : o.count); c++) {
+            pr__lin_combine(&w, S, mm, w.yr + (size_t)c * (size_t)m, w.f);
+            for (k = 0; k < S; k++) w.V[k] += w.f[k];
+            pr__lin_combine(&w, S, mm, w.yi + (size_t)c * (size_t)m, w.f);
+            for (k = 0; k < S; k++) w.V[k] += w.f[k];
+        }
+    }
+    if (rc != PR_OK && rc != PR_ERR_EIGEN) return pr__fail(s, rc, "pr_linear_stability: a shifted solve failed");
+    if (rc == PR_ERR_EIGEN) return pr__fail(s, rc, "pr_linear_stability: the projected QR did not converge");
+    res->count = o.count > mm ? mm : o.count;
+    res->converged = conv;
+    for (c = 0; c < res->count; c++) { pr__lin_lambda(&w, o.shift, c, &lr[c], &li[c]); order[c] = c; }
+    for (c = 1; c < res->count; c++) { /* decreasing real part, then imaginary part */
+        int t = order[c];
+        for (k = c; k > 0 && (lr[order[k - 1]] < lr[t] || (lr[order[k - 1]] == lr[t] && li[order[k - 1]] < li[t])); k--)
+            order[k] = order[k - 1];
+        order[k] = t;
+    }
+    for (c = 0; c < res->count; c++) {
+        int q = order[c], kk = w.sel[q];
+        pr_real th2 = w.wr[kk] * w.wr[kk] + w.wi[kk] * w.wi[kk];
+        if (re) re[c] = lr[q];
+        if (im) im[c] = li[q];
+        if (err) err[c] = resid[q] / PHOTOROD_SQRT(th2); /* |d lambda| = |d theta| / |theta|^2 */
+        if (lr[q] > PHOTOROD_R(0)) res->unstable++;
+        if (modes) pr__lin_mode(&w, S, m, mm, q, modes + 2 * (size_t)c * (size_t)S);
+    }
+    if (modes && m + 1 >= 4) /* the pencil's own residual, V as scratch (the modes are out) */
+        for (c = 0; c < res->count; c++) {
+            pr_real r = pr__lin_pair_residual(s, &ln, modes + 2 * (size_t)c * (size_t)S, re ? re[c] : lr[order[c]],
+                                              im ? im[c] : li[order[c]], w.V);
+            if (!(r <= res->residual)) res->residual = r;
+        }
+    if (conv < res->count) return pr__fail(s, PR_ERR_EIGEN, "pr_linear_stability: not all eigenvalues converged");
+    s->err = PR_OK;
     return PR_OK;
 }
 #endif /* PHOTOROD_IMPLEMENTATION_DONE */
