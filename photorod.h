@@ -6651,11 +6651,14 @@ PHOTOROD_DEF int pr_linear_stability(pr_sim *s, const pr_linear_opts *opts, void
     pr__lin_assemble(s, &ln, o.shift, 1);
     rc = pr_band_factor_tol(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, PHOTOROD_R(0));
     if (rc != PR_OK) return pr__fail(s, PR_ERR_SINGULAR, "pr_linear_stability: A - sigma B is singular");
-    /* the start: a random vector through the operator once (it lands in the
-     * range of B's consistent part, where the infinite eigenvalues are not) */
+    /* the start: a random vector through the operator (its image has no part
+     * along the pencil's infinite eigenvalues, whose Jordan chains the
+     * constraints make up to 3 long: 3 applications) */
     pr__lin_start(S, w.V + S);
-    rc = pr__lin_op(s, &ln, w.V + S, w.V, w.f);
-    res->solves++;
+    for (k = 0; k < 3 && rc == PR_OK; k++) { /* three times: the constraints' chains are of index 3 */
+        rc = pr__lin_op(s, &ln, w.V + (k % 2 ? 0 : S), w.V + (k % 2 ? S : 0), w.f);
+        res->solves++;
+    }
     for (it = 0; rc == PR_OK; it++) {
         pr_real nrm = pr__lin_norm(w.V, S);
         if (!(nrm > PHOTOROD_R(0))) { rc = PR_ERR_EIGEN; break; }

@@ -3948,7 +3948,7 @@ static void test_eig_hessian_is_geodesic_second_derivative(void)
     want = (double)st.sigma * (double)s->B[0] / (double)s->sc.L; /* (B/L) v^T Hs v, m(v)/L = 1 */
     printf("  static multipliers at an equilibrium vs its internal forces: %.1e; geodesic d2W/dt2 %.10g, "
            "(B/L) sigma %.10g (rel %.1e)\n", worst, d2, want, fabs(d2 - want) / fabs(want));
-    CHECK_NEAR(worst, 0, TOL(1e-8, 1e-3));
+    CHECK_NEAR(worst, 0, TOL(1e-8, 1e-4));
     if (!TU_IS_FLOAT) CHECK_NEAR(fabs(d2 - want) / fabs(want), 0, 1e-5);
     free(mode); free(q0);
     pr_sim_destroy(s);
@@ -4653,6 +4653,508 @@ static void test_flow_args(void)
     pr_sim_destroy(s);
 }
 
+/* ======================================================================== */
+#include <complex.h>
+#undef I /* the header's and the tests' variables named I */
+/* ---- steady states and their linear stability (issue 14, PHYSICS.md 16) -- */
+
+/* the seed's Fig. 3B scene at psi1 = 90: Lb 0.95, phi 120, 200 W/m^2, light along +Y */
+static pr_sim *td_fig3b(int n, int steady)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    sc.n = n; sc.Lb = PHOTOROD_R(0.95); sc.phi = PHOTOROD_R(120) * PHOTOROD__DEG; sc.intensity = 200;
+    sc.psi1 = PHOTOROD_PI / 2; sc.psi2 = 0;
+    s = tp_make(&sc, 1);
+    if (s && steady) CHECK(pr_photostationary(s, 0, 0) == PR_OK);
+    return s;
+}
+
+/* The coupled Newton matrix (the step's static matrix plus d torque / d kappa0
+ * d kappa0* / d theta, PHYSICS.md 16.1) is the derivative of the steady
+ * residual R(z) = r(z; kappa0*(q(z))): every column against central
+ * differences, at a lit, perturbed, off-equilibrium state. */
+static void test_dyn_coupled_jacobian_matches_finite_differences(void)
+{
+    pr_sim *s = td_fig3b(6, 0);
+    pr__ctx cx;
+    int i, k, N;
+    double worst = 0, big = 0, coupling = 0, eps = 1e-6;
+    pr_real *rp, *rm, *J;
+    pr_vec3 *xs, *ls;
+    pr_quat *qs;
+    unsigned long long seed = 11;
+    if (!s) return;
+    N = s->N;
+    for (i = 0; i < s->n; i++)
+        s->q[i] = pr_q_update(s->q[i], pr_v3((pr_real)(0.1 * tr_rnd(&seed)), (pr_real)(0.1 * tr_rnd(&seed)), (pr_real)(0.1 * tr_rnd(&seed))));
+    for (i = 0; i < s->n; i++) s->lam[i] = pr_v3((pr_real)(1e-6 * tr_rnd(&seed)), (pr_real)(1e-6 * tr_rnd(&seed)), (pr_real)(2e-6 * tr_rnd(&seed)));
+    cx = pr__ctx_static(s, s->hd->xc, s->hd->qc);
+    cx.regularise = 0;
+    cx.k0 = s->kt;
+    pr__trial_from_state(s);
+    rp = (pr_real *)malloc(sizeof(pr_real) * (size_t)N);
+    rm = (pr_real *)malloc(sizeof(pr_real) * (size_t)N);
+    J = (pr_real *)malloc(sizeof(pr_real) * (size_t)N * (size_t)N);
+    xs = (pr_vec3 *)malloc(sizeof(pr_vec3) * (size_t)(s->n + 1));
+    ls = (pr_vec3 *)malloc(sizeof(pr_vec3) * (size_t)s->n);
+    qs = (pr_quat *)malloc(sizeof(pr_quat) * (size_t)s->n);
+    memcpy(xs, s->xt, sizeof(pr_vec3) * (size_t)(s->n + 1));
+    memcpy(ls, s->lt, sizeof(pr_vec3) * (size_t)s->n);
+    memcpy(qs, s->qt, sizeof(pr_quat) * (size_t)s->n);
+    pr__steady_kappa0(s, s->qt, cx.qc, s->kt);
+    pr__assemble(s, &cx, 1);
+    for (i = 0; i < N; i++)
+        for (k = 0; k < N; k++) J[i * N + k] = abs(i - k) <= PR_BAND_WIDTH ? pr__jac_get(s, i, k) : 0;
+    pr__steady_coupling(s, &cx, PHOTOROD_R(1));
+    for (i = 0; i < N; i++) /* the coupling's own size: it must matter for the check to mean anything */
+        for (k = 0; k < N; k++)
+            if (abs(i - k) <= PR_BAND_WIDTH && fabs((double)pr__jac_get(s, i, k) - (double)J[i * N + k]) > coupling)
+                coupling = fabs((double)pr__jac_get(s, i, k) - (double)J[i * N + k]);
+    for (i = 0; i < N; i++)
+        for (k = 0; k < N; k++) J[i * N + k] = abs(i - k) <= PR_BAND_WIDTH ? pr__jac_get(s, i, k) : 0;
+    for (k = 0; k < N; k++) {
+        int sgn;
+        for (sgn = 0; sgn < 2; sgn++) {
+            memcpy(s->xt, xs, sizeof(pr_vec3) * (size_t)(s->n + 1)); memcpy(s->lt, ls, sizeof(pr_vec3) * (size_t)s->n);
+            memcpy(s->qt, qs, sizeof(pr_quat) * (size_t)s->n);
+            tr_perturb(s, k, sgn ? -eps : eps);
+            pr__steady_kappa0(s, s->qt, cx.qc, s->kt);
+            pr__assemble(s, &cx, 0);
+            memcpy(sgn ? rm : rp, s->r, sizeof(pr_real) * (size_t)N);
+        }
+        for (i = 0; i < N; i++) {
+            double fd = ((double)rp[i] - (double)rm[i]) / (2 * eps), an = (double)J[i * N + k];
+            if (fabs(fd - an) > worst) worst = fabs(fd - an);
+            if (fabs(an) > big) big = fabs(an);
+        }
+    }
+    free(rp); free(rm); free(J); free(xs); free(ls); free(qs);
+    pr_sim_destroy(s);
+    if (TU_IS_FLOAT) return; /* the difference quotient is noise in float */
+    printf("  coupled Jacobian vs central differences: %.2e of the largest entry (the coupling's largest entry %.2e of it)\n",
+           worst / big, coupling / big);
+    CHECK(coupling / big > 1e-3);
+    CHECK_NEAR(worst / big, 0, 1e-8);
+}
+
+/* A straight rod between clamps (Lb = 1) lit across its axis, PHYSICS.md
+ * section 10: its steady state is straight with kappa0 = gamma Lambda at
+ * every interior joint (the light along +Y = d1: kappa0 = (0, -gamma2 Lambda, 0)),
+ * and the clamps carry the moment E I gamma Lambda. */
+static void test_dyn_straight_rod_steady_state_closed_form(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    pr_steady st;
+    pr_vec3 k0[9], F0, M0, FL, ML;
+    pr_real g1, g2;
+    double worst = 0, ymax = 0;
+    int j, i;
+    sc.n = 8; sc.Lb = 1; sc.phi = 0; sc.psi1 = PHOTOROD_PI / 2; sc.psi2 = 0; sc.intensity = 100;
+    s = tp_make(&sc, 1);
+    if (!s) return;
+    CHECK(pr_photostationary(s, 0, &st) == PR_OK);
+    pr_photo_gamma(s, &g1, &g2);
+    pr_curvatures(s, 0, k0);
+    for (j = 1; j < sc.n; j++) {
+        double e = fabs((double)k0[j].y + (double)g2 * 100) + fabs((double)k0[j].x) + fabs((double)k0[j].z);
+        if (e > worst) worst = e;
+    }
+    for (i = 0; i <= sc.n; i++)
+        if (fabs((double)s->x[i].y) + fabs((double)s->x[i].z) > ymax) ymax = fabs((double)s->x[i].y) + fabs((double)s->x[i].z);
+    pr_end_reactions(s, &F0, &M0, &FL, &ML);
+    printf("  straight lit rod: steady kappa0 off gamma Lambda by %.2e of it, |M0| / (E I gamma Lambda) - 1 = %.2e, "
+           "residual %.2e in %d iterations\n",
+           worst / ((double)g2 * 100), (double)pr_v3_norm(M0) / ((double)s->B[1] * (double)g2 * 100) - 1,
+           (double)st.residual, st.iterations);
+    CHECK_NEAR(worst / ((double)g2 * 100), 0, TOL(1e-12, 1e-5));
+    CHECK_NEAR(ymax, 0, TOL(1e-15, 1e-9));
+    CHECK_REL(pr_v3_norm(M0), (double)s->B[1] * (double)g2 * 100, TOL(1e-9, 1e-4));
+    CHECK(st.residual <= 8 * st.rounding + (double)TOL(1e-13, 1e-5));
+    pr_sim_destroy(s);
+}
+
+/* The Fig. 3B scene at psi1 = 90 (README: a stationary state reached in time,
+ * but unstable): Newton converges from the pre-stressed shape in a few
+ * iterations to a residual at rounding level; a time step from it does not
+ * move it (the steady state of the model, not of the solver); its kappa0 is
+ * kappa0*(q) on its own frames; the state is left as it was on failure. */
+static void test_dyn_photostationary_converges(void)
+{
+    pr_sim *s = td_fig3b(8, 0);
+    pr_steady st, st0;
+    pr_steady_opts o;
+    pr_real x0[27], x1[27];
+    double dmax = 0;
+    int i;
+    if (!s) return;
+    memset(&o, 0, sizeof o);
+    o.max_iter = 1; /* one iteration cannot converge from the dark shape: an error, the state kept */
+    pr_nodes(s, x0);
+    CHECK(pr_photostationary(s, &o, &st) == PR_ERR_NEWTON);
+    pr_nodes(s, x1);
+    CHECK(memcmp(x0, x1, sizeof x0) == 0);
+    CHECK(pr_steady_residual(s, &st0) == PR_OK);
+    CHECK(pr_photostationary(s, 0, &st) == PR_OK);
+    printf("  psi1 = 90: residual %.2e before, %.2e (rounding %.2e) after %d Newton iterations\n", (double)st0.residual,
+           (double)st.residual, (double)st.rounding, st.iterations);
+    CHECK(st0.residual > 1e-3);
+    CHECK(st.iterations <= 8);
+    CHECK(st.residual <= 8 * st.rounding + (double)TOL(1e-13, 1e-5));
+    CHECK(pr_steady_residual(s, &st0) == PR_OK);
+    CHECK(st0.residual_kappa0 <= (double)TOL(1e-12, 1e-4));
+    pr_nodes(s, x0);
+    CHECK(pr_step(s, s->sc.dt) == PR_OK);
+    pr_nodes(s, x1);
+    for (i = 0; i < 27; i++) if (fabs((double)x1[i] - (double)x0[i]) > dmax) dmax = fabs((double)x1[i] - (double)x0[i]);
+    printf("  one step of 1 ms from it moves a node by %.2e L\n", dmax / (double)s->sc.L);
+    CHECK(dmax / (double)s->sc.L < TOL(1e-12, 1e-5));
+    pr_sim_destroy(s);
+}
+
+/* Eigenvalues of a dense real n x n matrix (row-major, destroyed), the test's
+ * own solver: Householder reduction to Hessenberg form, then the complex
+ * single-shift QR iteration (Wilkinson shifts, Givens rotations, deflation).
+ * Returns 0, or 1 without convergence. */
+static int td_dense_eigenvalues(double *a, int n, double complex *ev)
+{
+    double complex *h = (double complex *)malloc(sizeof(double complex) * (size_t)n * (size_t)n);
+    double complex *cs = (double complex *)malloc(sizeof(double complex) * 2 * (size_t)n);
+    double *v = (double *)malloc(sizeof(double) * (size_t)n);
+    int i, j, k, lo, hi, its = 0, rc = 0;
+    for (k = 0; k + 2 < n; k++) { /* Householder: zero a[k+2..][k] */
+        double al = 0, vv = 0;
+        for (i = k + 1; i < n; i++) al += a[i * n + k] * a[i * n + k];
+        al = sqrt(al);
+        if (al == 0) continue;
+        if (a[(k + 1) * n + k] > 0) al = -al;
+        for (i = 0; i < n; i++) v[i] = i <= k ? 0 : a[i * n + k];
+        v[k + 1] -= al;
+        for (i = k + 1; i < n; i++) vv += v[i] * v[i];
+        if (vv == 0) continue;
+        for (j = 0; j < n; j++) { /* a = (I - 2 v v^T / vv) a */
+            double d = 0;
+            for (i = k + 1; i < n; i++) d += v[i] * a[i * n + j];
+            d *= 2 / vv;
+            for (i = k + 1; i < n; i++) a[i * n + j] -= d * v[i];
+        }
+        for (i = 0; i < n; i++) { /* a = a (I - 2 v v^T / vv) */
+            double d = 0;
+            for (j = k + 1; j < n; j++) d += a[i * n + j] * v[j];
+            d *= 2 / vv;
+            for (j = k + 1; j < n; j++) a[i * n + j] -= d * v[j];
+        }
+    }
+    for (i = 0; i < n * n; i++) h[i] = a[i];
+    for (i = 0; i < n; i++)
+        for (j = 0; j + 1 < i; j++) h[i * n + j] = 0;
+    hi = n - 1;
+    while (hi >= 0) {
+        double complex mu, tr, det, sq, e1, e2;
+        if (hi == 0) { ev[0] = h[0]; break; }
+        for (lo = hi; lo > 0; lo--)
+            if (cabs(h[lo * n + lo - 1]) <= 1e-15 * (cabs(h[lo * n + lo]) + cabs(h[(lo - 1) * n + lo - 1]))) break;
+        if (lo == hi) { ev[hi] = h[hi * n + hi]; hi--; its = 0; continue; }
+        if (++its > 200) { rc = 1; break; }
+        tr = h[(hi - 1) * n + hi - 1] + h[hi * n + hi];
+        det = h[(hi - 1) * n + hi - 1] * h[hi * n + hi] - h[(hi - 1) * n + hi] * h[hi * n + hi - 1];
+        sq = csqrt(tr * tr / 4 - det);
+        e1 = tr / 2 + sq; e2 = tr / 2 - sq;
+        mu = cabs(e1 - h[hi * n + hi]) < cabs(e2 - h[hi * n + hi]) ? e1 : e2;
+        if (its % 11 == 10) mu = h[hi * n + hi] + cabs(h[hi * n + hi - 1]); /* exceptional shift */
+        for (i = lo; i <= hi; i++) h[i * n + i] -= mu;
+        for (k = lo; k < hi; k++) {
+            double complex x = h[k * n + k], y = h[(k + 1) * n + k], c, s;
+            double r = sqrt(creal(x * conj(x)) + creal(y * conj(y)));
+            c = r > 0 ? x / r : 1; s = r > 0 ? y / r : 0;
+            cs[2 * k] = c; cs[2 * k + 1] = s;
+            for (j = k; j <= hi; j++) {
+                double complex t1 = h[k * n + j], t2 = h[(k + 1) * n + j];
+                h[k * n + j] = conj(c) * t1 + conj(s) * t2;
+                h[(k + 1) * n + j] = -s * t1 + c * t2;
+            }
+        }
+        for (k = lo; k < hi; k++) {
+            double complex c = cs[2 * k], s = cs[2 * k + 1];
+            for (i = lo; i <= (k + 2 < hi ? k + 2 : hi); i++) {
+                double complex t1 = h[i * n + k], t2 = h[i * n + k + 1];
+                h[i * n + k] = t1 * c + t2 * s;
+                h[i * n + k + 1] = -t1 * conj(s) + t2 * conj(c);
+            }
+        }
+        for (i = lo; i <= hi; i++) h[i * n + i] += mu;
+    }
+    free(h); free(cs); free(v);
+    return rc;
+}
+
+/* x = M^-1 b for a dense n x n M (destroyed), nb right-hand sides (columns of
+ * b, n x nb row-major, overwritten), partial pivoting */
+static void td_dense_solve(double *M, int n, double *b, int nb)
+{
+    int i, j, k, p;
+    for (k = 0; k < n; k++) {
+        p = k;
+        for (i = k + 1; i < n; i++) if (fabs(M[i * n + k]) > fabs(M[p * n + k])) p = i;
+        if (p != k) {
+            for (j = 0; j < n; j++) { double t = M[k * n + j]; M[k * n + j] = M[p * n + j]; M[p * n + j] = t; }
+            for (j = 0; j < nb; j++) { double t = b[k * nb + j]; b[k * nb + j] = b[p * nb + j]; b[p * nb + j] = t; }
+        }
+        for (i = k + 1; i < n; i++) {
+            double l = M[i * n + k] / M[k * n + k];
+            if (l == 0) continue;
+            for (j = k; j < n; j++) M[i * n + j] -= l * M[k * n + j];
+            for (j = 0; j < nb; j++) b[i * nb + j] -= l * b[k * nb + j];
+        }
+    }
+    for (k = n - 1; k >= 0; k--)
+        for (j = 0; j < nb; j++) {
+            double sum = b[k * nb + j];
+            for (i = k + 1; i < n; i++) sum -= M[k * n + i] * b[i * nb + j];
+            b[k * nb + j] = sum / M[k * n + k];
+        }
+}
+
+/* The finite eigenvalues of the pencil A y = lambda B y of the sim's state
+ * (pr__lin_A, pr__lin_B applied to unit vectors: the same operators as the
+ * library), densely: theta of (A - sigma B)^-1 B, lambda = sigma + 1/theta.
+ * Returns their number. */
+static int td_dense_pencil(pr_sim *s, double sigma, double complex *lam)
+{
+    pr__lin ln;
+    int S, i, j, cnt = 0;
+    double *A, *B, *M, tmax = 0;
+    pr_real *e, *f;
+    double complex *th;
+    pr__lin_setup(s, (pr_real)sigma, &ln);
+    S = ln.S;
+    A = (double *)malloc(sizeof(double) * (size_t)S * (size_t)S);
+    B = (double *)malloc(sizeof(double) * (size_t)S * (size_t)S);
+    M = (double *)malloc(sizeof(double) * (size_t)S * (size_t)S);
+    e = (pr_real *)calloc((size_t)S, sizeof(pr_real));
+    f = (pr_real *)malloc(sizeof(pr_real) * (size_t)S);
+    th = (double complex *)malloc(sizeof(double complex) * (size_t)S);
+    for (j = 0; j < S; j++) {
+        e[j] = 1;
+        pr__lin_A(s, &ln, e, f);
+        for (i = 0; i < S; i++) A[i * S + j] = (double)f[i];
+        pr__lin_B(s, &ln, e, f);
+        for (i = 0; i < S; i++) B[i * S + j] = (double)f[i];
+        e[j] = 0;
+    }
+    for (i = 0; i < S * S; i++) M[i] = A[i] - sigma * B[i];
+    td_dense_solve(M, S, B, S); /* B <- (A - sigma B)^-1 B */
+    CHECK(td_dense_eigenvalues(B, S, th) == 0);
+    for (i = 0; i < S; i++) if (cabs(th[i]) > tmax) tmax = cabs(th[i]);
+    for (i = 0; i < S; i++)
+        if (cabs(th[i]) > 1e-9 * tmax) lam[cnt++] = sigma + 1 / th[i];
+    free(A); free(B); free(M); free(e); free(f); free(th);
+    return cnt;
+}
+
+/* the library's count eigenvalues nearest the shift (checked converged) */
+static int td_linear(pr_sim *s, pr_real shift, int count, pr_real *re, pr_real *im, pr_linear *lin)
+{
+    pr_linear_opts o;
+    size_t wb;
+    void *work;
+    int rc;
+    memset(&o, 0, sizeof o);
+    o.count = count; o.shift = shift;
+    wb = pr_linear_stability_work_size(s, &o);
+    work = malloc(wb);
+    rc = pr_linear_stability(s, &o, work, wb, lin, re, im, 0, 0);
+    free(work);
+    return rc;
+}
+
+/* Dense check (issue 14): for n <= 12 the Arnoldi eigenvalues match a dense
+ * eigensolver of the same pencil to 1e-8 relative (double), at the psi1 = 90
+ * steady state (with inertia, drag and light), n = 4 and 10 */
+static void test_dyn_eigenvalues_match_dense(void)
+{
+    static const int ns[2] = {4, 10};
+    int t;
+    for (t = 0; t < 2; t++) {
+        pr_sim *s = td_fig3b(ns[t], 1);
+        pr_linear lin;
+        pr_real re[6], im[6];
+        double complex *lam;
+        double worst = 0;
+        int nd, k, i;
+        if (!s) return;
+        CHECK(td_linear(s, 0, 4, re, im, &lin) == PR_OK);
+        lam = (double complex *)malloc(sizeof(double complex) * (size_t)pr_linear_state_size(s));
+        nd = td_dense_pencil(s, (double)lin.shift, lam);
+        for (k = 0; k < lin.count; k++) {
+            double best = 1e300, l = cabs((double)re[k] + _Complex_I * (double)im[k]);
+            for (i = 0; i < nd; i++) {
+                double d = cabs(lam[i] - ((double)re[k] + _Complex_I * (double)im[k]));
+                if (d < best) best = d;
+            }
+            if (best / l > worst) worst = best / l;
+        }
+        printf("  n = %2d: %d finite dense eigenvalues; the %d nearest the shift %.0f 1/s (rightmost %.6f%+.6fi) "
+               "match them to %.2e relative\n", ns[t], nd, lin.count, (double)lin.shift, (double)re[0], (double)im[0], worst);
+        CHECK_NEAR(worst, 0, TOL(1e-8, 1e-4));
+        free(lam);
+        pr_sim_destroy(s);
+    }
+}
+
+/* Signs and scales of the linearised mechanics, PHYSICS.md 10: a straight
+ * round cantilever in the dark. In water without inertia its bending modes
+ * relax at lambda_k = -(beta_k L)^4 E I / (C_n L^4) (beta_1 L = 1.87510,
+ * beta_2 L = 4.69409), each twice (bending in y and in z); in vacuum with
+ * inertia they oscillate undamped at +-i (beta_k L)^2 sqrt(E I / (rho A L^4)). */
+static void test_dyn_cantilever_modes_closed_form(void)
+{
+    int vac;
+    for (vac = 0; vac < 2; vac++) {
+        pr_scene sc = pr_scene_default();
+        pr_sim *s;
+        pr_linear lin;
+        pr_real re[4], im[4];
+        double EI, r1, r2;
+        sc.n = 32; sc.bc = PR_BC_CLAMPED_FREE; sc.Lb = 1; sc.phi = 0; sc.light_model = PR_LIGHT_OFF;
+        sc.inertia = vac ? PR_INERTIA_TRANSLATIONAL : PR_INERTIA_NONE;
+        if (vac) sc.mu = 0;
+        s = tp_make(&sc, 1);
+        if (!s) return;
+        EI = (double)s->B[0];
+        if (!vac) {
+            r1 = -pow(1.87510, 4) * EI / ((double)s->Cn * pow((double)sc.L, 4));
+            r2 = -pow(4.69409, 4) * EI / ((double)s->Cn * pow((double)sc.L, 4));
+            CHECK(td_linear(s, (pr_real)(0.5 * r1), 4, re, im, &lin) == PR_OK);
+            printf("  cantilever in water: lambda %.6f %.6f %.5f %.5f 1/s, closed form %.6f (x2), %.5f (x2)\n",
+                   (double)re[0], (double)re[1], (double)re[2], (double)re[3], r1, r2);
+            CHECK_REL(re[0], r1, 2e-3); CHECK_REL(re[1], r1, 2e-3);
+            CHECK_REL(re[2], r2, 1e-2); CHECK_REL(re[3], r2, 1e-2);
+            CHECK(fabs((double)im[0]) + fabs((double)im[1]) + fabs((double)im[2]) + fabs((double)im[3]) <= TOL(1e-8, 1e-3) * fabs(r2));
+        } else {
+            double w1 = pow(1.87510, 2) * sqrt(EI / ((double)s->mline * pow((double)sc.L, 4)));
+            CHECK(td_linear(s, (pr_real)(0.1 * w1), 4, re, im, &lin) == PR_OK);
+            printf("  cantilever in vacuum: lambda %.3e%+.6fi, %.3e%+.6fi (x2), closed form +-%.6fi 1/s (17.03 Hz)\n",
+                   (double)re[0], (double)im[0], (double)re[1], (double)im[1], w1);
+            CHECK_REL(fabs((double)im[0]), w1, 3e-3); CHECK_REL(fabs((double)im[3]), w1, 3e-3);
+            CHECK(fabs((double)re[0]) + fabs((double)re[3]) <= TOL(1e-8, 1e-3) * w1); /* no dissipation */
+        }
+        pr_sim_destroy(s);
+    }
+}
+
+/* Issue 14, psi1 = 90 (Fig. 3B scene): the unstable eigenvalue of the
+ * photo-stationary state is the growth rate the time-domain run measures from
+ * it (the distance of the nodes from the steady shape, perturbed at rounding
+ * level by kappa0 * (1 + 1e-9 k)), n = 8, dt = 1 ms, within 2%. */
+static void test_dyn_psi1_90_growth_matches_time_domain(void)
+{
+    pr_sim *s = td_fig3b(8, 1);
+    pr_linear lin;
+    pr_real re[4], im[4], x0[27], x[27];
+    pr_vec3 k0[9];
+    double d1 = 0, d2 = 0, rate;
+    int i, k;
+    if (!s) return;
+    CHECK(td_linear(s, 0, 2, re, im, &lin) == PR_OK);
+    CHECK(lin.unstable >= 1 && im[0] == 0);
+    pr_nodes(s, x0);
+    pr_curvatures(s, 0, k0);
+    for (i = 0; i <= 8; i++) { k0[i].x *= (pr_real)(1 + 1e-9 * (i % 3 - 1)); k0[i].y *= (pr_real)(1 + 1e-9 * (i % 5 - 2)); }
+    pr_set_kappa0(s, k0);
+    for (k = 1; k <= 2500; k++) {
+        CHECK(pr_step(s, s->sc.dt) == PR_OK);
+        if (k == 1500 || k == 2500) {
+            double d = 0;
+            pr_nodes(s, x);
+            for (i = 0; i < 27; i++) d += ((double)x[i] - (double)x0[i]) * ((double)x[i] - (double)x0[i]);
+            if (k == 1500) d1 = sqrt(d); else d2 = sqrt(d);
+        }
+    }
+    rate = log(d2 / d1) / 1.0;
+    printf("  psi1 = 90, n = 8: eigenvalues %.5f, %.5f 1/s; the time-domain growth over 1.5..2.5 s %.5f 1/s (%.2e relative)\n",
+           (double)re[0], (double)re[1], rate, rate / (double)re[0] - 1);
+    CHECK_REL(rate, re[0], 0.02);
+    pr_sim_destroy(s);
+}
+
+/* bad arguments are errors, and pr_linear_stability leaves the state as it was */
+static void test_dyn_args_and_state_kept(void)
+{
+    pr_sim *s = td_fig3b(6, 1);
+    pr_linear_opts o;
+    pr_linear lin;
+    pr_real re[4], im[4], before[21], after[21];
+    unsigned char *snap;
+    size_t wb;
+    void *work;
+    if (!s) return;
+    memset(&o, 0, sizeof o);
+    wb = pr_linear_stability_work_size(s, &o);
+    CHECK(wb > 0);
+    work = malloc(wb);
+    snap = (unsigned char *)malloc(s->state_bytes);
+    memcpy(snap, s->state, s->state_bytes);
+    pr_nodes(s, before);
+    CHECK(pr_linear_stability(s, &o, work, wb, &lin, re, im, 0, 0) == PR_OK);
+    pr_nodes(s, after);
+    CHECK(memcmp(snap, s->state, s->state_bytes) == 0);
+    CHECK(memcmp(before, after, sizeof before) == 0);
+    CHECK(pr_linear_stability(s, &o, work, wb - 17, &lin, re, im, 0, 0) == PR_ERR_MEMORY);
+    CHECK(pr_linear_stability(s, &o, 0, wb, &lin, re, im, 0, 0) == PR_ERR_ARG);
+    CHECK(pr_linear_stability(0, &o, work, wb, &lin, re, im, 0, 0) == PR_ERR_ARG);
+    o.count = -1;
+    CHECK(pr_linear_stability_work_size(s, &o) == 0);
+    CHECK(pr_linear_stability(s, &o, work, wb, &lin, re, im, 0, 0) == PR_ERR_ARG);
+    o.count = 0; o.shift = (pr_real)(-1) / s->sc.tau;
+    CHECK(pr_linear_stability(s, &o, work, wb, &lin, re, im, 0, 0) == PR_ERR_SINGULAR);
+    CHECK(pr_photostationary(0, 0, 0) == PR_ERR_ARG);
+    CHECK(pr_steady_residual(s, 0) == PR_ERR_ARG);
+    CHECK(memcmp(snap, s->state, s->state_bytes) == 0);
+    free(work); free(snap);
+    pr_sim_destroy(s);
+    {
+        pr_scene sc = pr_scene_default();
+        pr_steady st;
+        sc.n = 6; sc.light_model = PR_LIGHT_FULL; sc.kinetics = PR_KINETICS_SATURATING;
+        s = tp_make(&sc, 1);
+        if (s) { CHECK(pr_photostationary(s, 0, &st) == PR_ERR_SCENE); pr_sim_destroy(s); }
+        sc = pr_scene_default();
+        sc.n = 6; sc.bc = PR_BC_FREE_FREE; sc.Lb = 1; sc.phi = 0;
+        s = tp_make(&sc, 1);
+        if (s) { CHECK(pr_photostationary(s, 0, &st) == PR_ERR_BC); pr_sim_destroy(s); }
+    }
+}
+
+/* The full light model with the linear law has the reduced model's steady
+ * state: the same shape to the quadrature's accuracy, its cis field at
+ * alpha Lambda(y), and no motion in a step from it. */
+static void test_dyn_full_model_steady_state_matches_reduced(void)
+{
+    pr_sim *a = td_fig3b(6, 1), *b;
+    pr_scene sc;
+    pr_real xa[21], xb[21];
+    double d = 0, dmax = 0;
+    int i;
+    if (!a) return;
+    sc = a->sc;
+    sc.light_model = PR_LIGHT_FULL;
+    b = tp_make(&sc, 1);
+    if (!b) { pr_sim_destroy(a); return; }
+    CHECK(pr_photostationary(b, 0, 0) == PR_OK);
+    pr_nodes(a, xa); pr_nodes(b, xb);
+    for (i = 0; i < 21; i++) if (fabs((double)xa[i] - (double)xb[i]) > d) d = fabs((double)xa[i] - (double)xb[i]);
+    CHECK(pr_step(b, b->sc.dt) == PR_OK);
+    pr_nodes(b, xa);
+    for (i = 0; i < 21; i++) if (fabs((double)xa[i] - (double)xb[i]) > dmax) dmax = fabs((double)xa[i] - (double)xb[i]);
+    printf("  full model (linear law) vs reduced steady state: nodes differ by %.2e L; a step from it moves them %.2e L\n",
+           d / (double)sc.L, dmax / (double)sc.L);
+    CHECK_NEAR(d / (double)sc.L, 0, TOL(1e-8, 5e-4));
+    CHECK_NEAR(dmax / (double)sc.L, 0, TOL(1e-11, 1e-5));
+    pr_sim_destroy(a); pr_sim_destroy(b);
+}
+
 static const tu_test tu_tests[] = {
     T(test_quat_hamilton_convention), T(test_quat_exp_log_roundtrip), T(test_quat_many_updates),
     T(test_quat_curvature_second_order),
@@ -4685,6 +5187,10 @@ static const tu_test tu_tests[] = {
     T(test_eig_hessian_is_geodesic_second_derivative), T(test_eig_leaves_state_and_errors),
     T(test_flow_divergence_free), T(test_flow_far_field), T(test_flow_wall_no_slip), T(test_flow_sphere_resistance),
     T(test_flow_line_is_the_limit_of_points), T(test_flow_rft_consistency), T(test_flow_args),
+    T(test_dyn_coupled_jacobian_matches_finite_differences), T(test_dyn_straight_rod_steady_state_closed_form),
+    T(test_dyn_photostationary_converges), T(test_dyn_eigenvalues_match_dense), T(test_dyn_cantilever_modes_closed_form),
+    T(test_dyn_psi1_90_growth_matches_time_domain), T(test_dyn_args_and_state_kept),
+    T(test_dyn_full_model_steady_state_matches_reduced),
 };
 
 /* `--quick` (make check) runs only these: a few fast tests of every area, about
@@ -4717,6 +5223,7 @@ static const char *const tu_quick[] = {
     "test_photo_pulse_phase_of_many_periods", "test_rod_time_is_exact",        /* 0.01 0.15 */
     "test_rod_step_work_is_bounded", "test_motion_needs_data_and_a_sane_threshold", /* 0.30 0.03 */
     "test_flow_wall_no_slip", "test_flow_args",                                /* 0.2 0.2 */
+    "test_dyn_photostationary_converges", "test_dyn_eigenvalues_match_dense",  /* 0.01 0.05 */
     NULL
 };
 
