@@ -6221,7 +6221,7 @@ static int pr__lin_op(pr_sim *s, const pr__lin *ln, const pr_real *yi, pr_real *
  * lda, destroyed) by the Francis double-shift QR iteration with exceptional
  * shifts (the classical EISPACK hqr, as in Numerical Recipes); deflation when
  * a subdiagonal falls below eps times its neighbours. Returns 0, or 1 after
- * 30 iterations without a deflation. */
+ * 60 iterations without a deflation. */
 #define PHOTOROD__HA(i, j) a[(size_t)((i) - 1) * (size_t)lda + (size_t)((j) - 1)]
 static pr_real pr__sign(pr_real a, pr_real b) { return b >= PHOTOROD_R(0) ? PHOTOROD_FABS(a) : -PHOTOROD_FABS(a); }
 static int pr__hqr(pr_real *a, int lda, int n, pr_real *wr, pr_real *wi)
@@ -6262,7 +6262,7 @@ static int pr__hqr(pr_real *a, int lda, int n, pr_real *wr, pr_real *wi)
                     }
                     nn -= 2;
                 } else {
-                    if (its == 30) return 1;
+                    if (its == 60) return 1;
                     if (its == 10 || its == 20) { /* exceptional shift */
                         t += x;
                         for (i = 1; i <= nn; i++) PHOTOROD__HA(i, i) -= x;
