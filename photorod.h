@@ -981,6 +981,26 @@ PHOTOROD_DEF size_t pr_linear_stability_work_size(const pr_sim *sim, const pr_li
 PHOTOROD_DEF int pr_linear_stability(pr_sim *sim, const pr_linear_opts *opts, void *work, size_t work_bytes,
                                      pr_linear *res, pr_real *re, pr_real *im, pr_real *err, pr_real *modes);
 
+/* THE FREE TURN UNDER WEAK LIGHT (PHYSICS.md 16.4). A round fiber (B1 = B2)
+ * between clamps on one axis has, in the dark, a circle of equilibria: the
+ * shape turned by b about the axis with each frame turned back about its own
+ * tangent. Weak light drives it along the circle; to leading order in the
+ * intensity the drift is  db/dt = G(b) / m_b  with G the light's generalised
+ * force along the turn (the torques of kappa0*(q) - kappa0 projected on the
+ * turn, its left and right null vector) and m_b the drag of the turn (RFT,
+ * no inertia). A steady state can branch off the circle at Lambda -> 0 only
+ * where G(b) = 0; where G never vanishes the fiber turns at every intensity,
+ * with period T = int_0^2pi db m_b / G(b), proportional to 1 / Lambda.
+ * pr_turn_drift evaluates it for the current state turned by b [rad] (the
+ * state should be a dark equilibrium, e.g. pre-stressed; the light is the
+ * scene's, so the rate is for its intensity): *rate [rad/s], positive for a
+ * right-handed turn about the axis from the s = 0 clamp to the s = L clamp;
+ * G [N m] and m_b [N m s] may be NULL. Nothing in the state changes.
+ * Returns PR_OK, PR_ERR_ARG, PR_ERR_BC (no clamps on one axis, or no turn:
+ * a straight fiber), PR_ERR_SCENE (B1 != B2, no drag (mu = 0), or the
+ * saturating kinetics). */
+PHOTOROD_DEF int pr_turn_drift(pr_sim *sim, pr_real b, pr_real *rate, pr_real *G, pr_real *m_b);
+
 #ifdef __cplusplus
 }
 #endif
@@ -6706,6 +6726,60 @@ PHOTOROD_DEF int pr_linear_stability(pr_sim *s, const pr_linear_opts *opts, void
         }
     if (conv < res->count) return pr__fail(s, PR_ERR_EIGEN, "pr_linear_stability: not all eigenvalues converged");
     s->err = PR_OK;
+    return PR_OK;
+}
+
+/* ---- the free turn under weak light (PHYSICS.md 16.4) ---------------------- */
+/* the state turned by b about the clamp axis a (through xc0), each frame
+ * turned back about its own tangent, into the trial arrays xt, qt, lt */
+static void pr__turned_state(pr_sim *s, pr_vec3 a, pr_real b)
+{
+    pr_quat qa = pr_q_axis_angle(a, b), qb = pr_q_axis_angle(pr_v3(0, 0, 1), -b);
+    pr_vec3 c = s->hd->xc[0];
+    int i;
+    for (i = 0; i <= s->n; i++) s->xt[i] = pr_v3_add(c, pr_q_rotate(qa, pr_v3_sub(s->x[i], c)));
+    for (i = 0; i < s->n; i++) {
+        s->qt[i] = pr_q_normalize(pr_q_mul(pr_q_mul(qa, s->q[i]), qb));
+        s->lt[i] = pr_q_rotate(qa, s->lam[i]);
+    }
+}
+
+PHOTOROD_DEF int pr_turn_drift(pr_sim *s, pr_real b, pr_real *rate, pr_real *G, pr_real *m_b)
+{
+    pr__ctx cx;
+    pr_vec3 a;
+    pr_real *u, g = PHOTOROD_R(0), m = PHOTOROD_R(0);
+    int i, k;
+    if (!s || !rate || !pr__finite(b)) return PR_ERR_ARG;
+    *rate = PHOTOROD_R(0);
+    if (s->B[0] != s->B[1]) return pr__fail(s, PR_ERR_SCENE, "pr_turn_drift: B1 != B2: no free turn");
+    if (!(s->Cn > PHOTOROD_R(0))) return pr__fail(s, PR_ERR_SCENE, "pr_turn_drift: no drag (mu = 0)");
+    if (!pr__steady_model_ok(s)) return pr__fail(s, PR_ERR_SCENE, "pr_turn_drift: the saturating kinetics");
+    a = pr_v3_sub(s->hd->xc[1], s->hd->xc[0]);
+    if (!(pr_v3_norm(a) > PHOTOROD_R(0))) return pr__fail(s, PR_ERR_BC, "pr_turn_drift: the clamps coincide");
+    a = pr_v3_scale(a, PHOTOROD_R(1) / pr_v3_norm(a));
+    cx = pr__ctx_static(s, s->hd->xc, s->hd->qc);
+    cx.regularise = 0;
+    cx.k0 = s->kt;
+    pr__turned_state(s, a, b);
+    u = s->ab; /* scratch: N reals of the band storage */
+    if (!pr__turn_mode(s, &cx, u, 0) || !(pr__eig_dot_th(s, u, u) > PHOTOROD_R(1e4) * PHOTOROD_EPS))
+        return pr__fail(s, PR_ERR_BC, "pr_turn_drift: no turn about the clamp axis (clamps off one axis, or straight)");
+    /* the drag of the turn: -sum over segments of f . vbar for node velocities dx/db */
+    for (i = 0; i < s->n; i++) {
+        pr_vec3 vb = pr_v3_scale(pr_v3_add(pr__v3_at(u + PHOTOROD__IX(i)), pr__v3_at(u + PHOTOROD__IX(i + 1))),
+                                 PHOTOROD_R(0.5) * s->cX);
+        m -= pr_v3_dot(pr__segment_drag(s, vb, pr_q_rotate(s->qt[i], pr_v3(0, 0, 1))), vb);
+    }
+    /* the light's torques on the turned dark state, projected on the turn's
+     * rotations (u stays in ab: an assembly without the Jacobian leaves it) */
+    pr__steady_kappa0(s, s->qt, cx.qc, s->kt);
+    pr__assemble(s, &cx, 0);
+    for (i = 0; i < s->n; i++)
+        for (k = 0; k < 3; k++) g += u[PHOTOROD__ITH(i) + k] * s->r[PHOTOROD__ITH(i) + k] / s->sT;
+    *rate = g / m;
+    if (G) *G = g;
+    if (m_b) *m_b = m;
     return PR_OK;
 }
 #endif /* PHOTOROD_IMPLEMENTATION_DONE */

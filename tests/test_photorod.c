@@ -5155,6 +5155,51 @@ static void test_dyn_full_model_steady_state_matches_reduced(void)
     pr_sim_destroy(a); pr_sim_destroy(b);
 }
 
+/* The free turn under weak light (PHYSICS.md 16.4, pr_turn_drift): the drift
+ * rate along the dark circle of the Fig. 3A scene (n = 12, 40 W/m^2).
+ * Symmetries: light along the axis (psi1 = 0) drives every point of the circle
+ * alike (the rate does not depend on b); psi1 -> 180 - psi1 (a half turn of
+ * the problem about Y) reverses the period. psi1 = 30 never stops (G has no
+ * zero: no steady state branches off the circle, the fiber turns); psi1 = 90
+ * has zeros (the photo-stationary states). The period is proportional to
+ * 1/Lambda. */
+static double td_drift_period(double psi1_deg, double lambda, double *rmin, double *rmax)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    double T = 0;
+    int k, K = 72;
+    sc.n = 12; sc.Lb = PHOTOROD_R(0.95); sc.phi = PHOTOROD_R(120) * PHOTOROD__DEG; sc.psi1 = (pr_real)psi1_deg * PHOTOROD__DEG;
+    sc.psi2 = 0; sc.intensity = (pr_real)lambda;
+    s = tp_make(&sc, 1);
+    *rmin = 1e300; *rmax = -1e300;
+    if (!s) return 0;
+    for (k = 0; k < K; k++) {
+        pr_real r = 0;
+        CHECK(pr_turn_drift(s, (pr_real)(2 * M_PI * k / K), &r, 0, 0) == PR_OK);
+        if ((double)r < *rmin) *rmin = (double)r;
+        if ((double)r > *rmax) *rmax = (double)r;
+        T += 2 * M_PI / K / (double)r;
+    }
+    pr_sim_destroy(s);
+    return T;
+}
+static void test_dyn_turn_drift_symmetries(void)
+{
+    double a0, b0, a30, b30, a150, b150, a90, b90, a2, b2;
+    double T0 = td_drift_period(0, 40, &a0, &b0), T30 = td_drift_period(30, 40, &a30, &b30);
+    double T150 = td_drift_period(150, 40, &a150, &b150), T30b = td_drift_period(30, 80, &a2, &b2);
+    td_drift_period(90, 40, &a90, &b90);
+    printf("  drift along the dark circle at 40 W/m^2: psi1 0: %.6f..%.6f rad/s; 30: %.6f..%.6f (period %.4f s); "
+           "150: period %.4f s; 90: %.2e..%.2e\n", a0, b0, a30, b30, T30, T150, a90, b90);
+    CHECK_NEAR(b0 - a0, 0, TOL(1e-9, 1e-4) * fabs(a0));
+    CHECK(a0 != 0 && T0 != 0);
+    CHECK_REL(T150, -T30, TOL(1e-9, 1e-4));
+    CHECK_REL(T30b, 0.5 * T30, TOL(1e-9, 1e-4));
+    CHECK(a30 * b30 > 0); /* no zero: it turns */
+    CHECK(a90 < 0 && b90 > 0); /* zeros: steady states */
+}
+
 static const tu_test tu_tests[] = {
     T(test_quat_hamilton_convention), T(test_quat_exp_log_roundtrip), T(test_quat_many_updates),
     T(test_quat_curvature_second_order),
@@ -5190,7 +5235,7 @@ static const tu_test tu_tests[] = {
     T(test_dyn_coupled_jacobian_matches_finite_differences), T(test_dyn_straight_rod_steady_state_closed_form),
     T(test_dyn_photostationary_converges), T(test_dyn_eigenvalues_match_dense), T(test_dyn_cantilever_modes_closed_form),
     T(test_dyn_psi1_90_growth_matches_time_domain), T(test_dyn_args_and_state_kept),
-    T(test_dyn_full_model_steady_state_matches_reduced),
+    T(test_dyn_full_model_steady_state_matches_reduced), T(test_dyn_turn_drift_symmetries),
 };
 
 /* `--quick` (make check) runs only these: a few fast tests of every area, about
