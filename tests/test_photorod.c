@@ -5200,6 +5200,37 @@ static void test_dyn_turn_drift_symmetries(void)
     CHECK(a90 < 0 && b90 > 0); /* zeros: steady states */
 }
 
+/* Two independent computations of one number (PHYSICS.md 16.4): at psi1 = 90
+ * and weak light (0.1 W/m^2) the photo-stationary state next to the
+ * pre-stressed shape (b* = 0, a zero of the drift by the mirror symmetry
+ * z -> -z) has a slow eigenvalue that, to leading order in Lambda, is the
+ * slope of the drift along the dark circle, d(db/dt)/db at b* (central
+ * differences of pr_turn_drift); positive: that state is unstable. */
+static void test_dyn_slow_eigenvalue_is_the_drift_slope(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    pr_linear lin;
+    pr_real re[2], im[2], rp = 0, rm = 0;
+    double slope, db = TOL(1e-3, 5e-2); /* float: larger, the rate near b* is small */
+    sc.n = 12; sc.Lb = PHOTOROD_R(0.95); sc.phi = PHOTOROD_R(120) * PHOTOROD__DEG; sc.psi1 = PHOTOROD_PI / 2; sc.psi2 = 0;
+    sc.intensity = PHOTOROD_R(0.1);
+    s = tp_make(&sc, 1);
+    if (!s) return;
+    CHECK(pr_turn_drift(s, (pr_real)db, &rp, 0, 0) == PR_OK);
+    CHECK(pr_turn_drift(s, (pr_real)-db, &rm, 0, 0) == PR_OK);
+    slope = ((double)rp - (double)rm) / (2 * db);
+    CHECK(pr_photostationary(s, 0, 0) == PR_OK);
+    CHECK(td_linear(s, PHOTOROD_R(1e-3), 1, re, im, &lin) == PR_OK);
+    printf("  psi1 = 90 at 0.1 W/m^2: slow eigenvalue %.6e 1/s, drift slope %.6e 1/s (%.2e relative)\n", (double)re[0], slope,
+           (double)re[0] / slope - 1);
+    CHECK(slope > 0 && re[0] > 0);
+    /* the next order in Lambda: ~1e-3 at 0.1 W/m^2; in float the slow rate
+     * (1e-4 of the matrix's scale) is resolved to its sign only */
+    if (!TU_IS_FLOAT) CHECK_REL(re[0], slope, 5e-3);
+    pr_sim_destroy(s);
+}
+
 static const tu_test tu_tests[] = {
     T(test_quat_hamilton_convention), T(test_quat_exp_log_roundtrip), T(test_quat_many_updates),
     T(test_quat_curvature_second_order),
@@ -5236,6 +5267,7 @@ static const tu_test tu_tests[] = {
     T(test_dyn_photostationary_converges), T(test_dyn_eigenvalues_match_dense), T(test_dyn_cantilever_modes_closed_form),
     T(test_dyn_psi1_90_growth_matches_time_domain), T(test_dyn_args_and_state_kept),
     T(test_dyn_full_model_steady_state_matches_reduced), T(test_dyn_turn_drift_symmetries),
+    T(test_dyn_slow_eigenvalue_is_the_drift_slope),
 };
 
 /* `--quick` (make check) runs only these: a few fast tests of every area, about
