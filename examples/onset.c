@@ -14,12 +14,17 @@
  *      (pr_photostationary, each point from the last), with the rightmost
  *      eigenvalues of the linearised motion (pr_linear_stability);
  *   3. where the leading eigenvalue crosses 0, the crossing located by
- *      bisection to 1e-3 of the step, and its kind: a real eigenvalue (a fold
- *      or symmetry-breaking point) or a complex pair (a Hopf point, frequency
- *      Im(lambda) / 2 pi).
+ *      bisection to 1e-3 of the step, and its kind: a real eigenvalue (a
+ *      symmetry-breaking point) or a complex pair (a Hopf point, frequency
+ *      Im(lambda) / 2 pi); where the branch ends (Newton stops finding it),
+ *      that end located the same way, with the leading eigenvalue there
+ *      (near 0 and real at a fold, where a stable state meets a saddle).
  *
  *   build/onset                                   Fig. 3A: Lb 0.95, phi 120, psi1 30, psi2 0
  *   build/onset --psi1 90 --to 200 --out out/on   Fig. 3B's psi1 = 90: two steady states
+ *   build/onset --section rect --thickness 15e-6 --width 15.75e-6 --to 200
+ *                                                 a rectangle (no free turn): one branch from the
+ *                                                 pre-stressed shape, and its critical intensity
  *   build/onset --help                            every parameter
  *
  * Output: key=value lines on stdout; with --out DIR also DIR/onset.csv (one
@@ -119,7 +124,14 @@ int main(int argc, char **argv)
     ex_check(sim, pr_nodes(sim, x0), "pr_nodes");
     ex_check(sim, pr_frames(sim, q0), "pr_frames");
     double rmin = HUGE_VAL, rmax = -HUGE_VAL, period = 0, prev = 0, zeros[MAX_BRANCH], slope[MAX_BRANCH];
-    int nz = 0, k;
+    int nz = 0, k, round = 1;
+    pr_vec3 B = {0, 0, 0};
+    ex_check(sim, pr_sim_section(sim, NULL, NULL, &B), "pr_sim_section");
+    if (B.x != B.y) { /* no free turn (a rectangle): no circle, one branch from the pre-stressed shape */
+        round = 0;
+        drift_points = -1;
+        rmin = rmax = NAN;
+    }
     for (k = 0; k <= drift_points; k++) {
         double b = 2 * EX_PI * k / drift_points;
         pr_real rate;
@@ -141,23 +153,41 @@ int main(int argc, char **argv)
     ex_put_real("psi2_deg", sc.psi2 / EX_DEG);
     ex_put_real("drift_rate_min_per_intensity", rmin / to);  /* [rad/s per W/m^2] */
     ex_put_real("drift_rate_max_per_intensity", rmax / to);
-    ex_put_int("drift_zeros", nz);
+    ex_put_int("drift_zeros", round ? nz : -1); /* -1: no free turn to drift along */
     /* no zero: the fiber turns at every weak intensity with f = Lambda / |int db m_b / G| */
-    ex_put_real("predicted_f_over_intensity", nz == 0 ? 1 / fabs(period) / to : NAN); /* [Hz m^2/W] */
+    ex_put_real("predicted_f_over_intensity", round && nz == 0 ? 1 / fabs(period) / to : NAN); /* [Hz m^2/W] */
 
     /* ---- continuation of each branch in the intensity ---- */
     int nb = nz > 0 ? nz : 1, br, i, c;
     point *pts = ex_alloc((size_t)nb * (size_t)points, sizeof *pts);
     int *npts = ex_alloc((size_t)nb, sizeof *npts);
     for (br = 0; br < nb; br++) {
-        double b0 = nz > 0 ? zeros[br] : 0, lam_c = NAN, f_c = NAN;
+        double b0 = nz > 0 ? zeros[br] : 0, lam_c = NAN, f_c = NAN, lam_end = NAN, end_re = NAN;
         const char *kind = "none";
         char key[64];
         turned(n, x0, q0, b0, x, q);
         for (i = 0; i < points; i++) {
             point *pt = pts + (size_t)br * (size_t)points + i;
             solve_point(&sc, to * (i + 1) / points, x, q, pt, xa, qa);
-            if (!pt->converged) break;
+            if (!pt->converged) { /* the branch ends: locate where Newton stops finding it */
+                double lo = i > 0 ? pt[-1].lam : 0, hi = pt->lam;
+                pr_real *xs = ex_alloc(3 * (size_t)(n + 1), sizeof *xs);
+                pr_quat *qs = ex_alloc((size_t)n, sizeof *qs);
+                memcpy(xs, x, 3 * (size_t)(n + 1) * sizeof *xs);
+                memcpy(qs, q, (size_t)n * sizeof *qs);
+                end_re = i > 0 ? pt[-1].re[0] : NAN;
+                while (i > 0 && hi - lo > 1e-3 * to / points) {
+                    point m;
+                    solve_point(&sc, 0.5 * (lo + hi), xs, qs, &m, xa, qa);
+                    if (!m.converged) { hi = m.lam; continue; }
+                    lo = m.lam; end_re = m.re[0];
+                    memcpy(xs, xa, 3 * (size_t)(n + 1) * sizeof *xs); /* walk on from it */
+                    memcpy(qs, qa, (size_t)n * sizeof *qs);
+                }
+                lam_end = i > 0 ? lo : NAN;
+                free(xs); free(qs);
+                break;
+            }
             memcpy(x, xa, 3 * (size_t)(n + 1) * sizeof *x);
             memcpy(q, qa, (size_t)n * sizeof *q);
             if (i > 0 && isnan(lam_c) && pt[-1].re[0] < 0 && pt->re[0] >= 0) { /* locate the crossing */
@@ -190,6 +220,10 @@ int main(int argc, char **argv)
         snprintf(key, sizeof key, "branch%d_onset_intensity", br); ex_put_real(key, lam_c);
         snprintf(key, sizeof key, "branch%d_onset_kind", br); ex_put_str(key, kind);
         snprintf(key, sizeof key, "branch%d_onset_frequency_hz", br); ex_put_real(key, f_c);
+        /* where Newton stops finding the branch (none: it reached --to), located to 1e-3 of the
+         * step, and the leading eigenvalue there: near 0 (real) at a fold */
+        snprintf(key, sizeof key, "branch%d_end_intensity", br); ex_put_real(key, lam_end);
+        snprintf(key, sizeof key, "branch%d_leading_re_at_end", br); ex_put_real(key, end_re);
     }
 
     /* ---- files ---- */
@@ -235,7 +269,8 @@ int main(int argc, char **argv)
         lx[0] = 0; lx[1] = (pr_real)to; ly[0] = ly[1] = 0;
         ex_plot_line(&p, 2, lx, ly, 1, "0");
         ex_plot_end(&p);
-        if (nz == 0) ex_svg_text(svg, 80, 455, "no zero of the drift: no photo-stationary state; the fiber turns at every intensity");
+        if (round && nz == 0)
+            ex_svg_text(svg, 80, 455, "no zero of the drift: no photo-stationary state; the fiber turns at every intensity");
         ex_svg_close(svg);
         free(lx); free(ly);
         ex_put_str("out", out);
