@@ -240,7 +240,7 @@ test-sweep: $(BUILD)/sweep $(SWEEP_OMP) $(BUILD)/sweep_float $(SWEEP_OMP_FLOAT)
 # the n x dt frequency table, takes 3 more: make bench-converge)
 BENCH_RUN := bench_band bench_band_float bench_step bench_step_float bench_eig bench_eig_float \
              bench_switches bench_switches_float bench_workprec bench_workprec_float bench_flow bench_flow_float \
-             bench_dyn bench_dyn_float bench_onset
+             bench_dyn bench_dyn_float bench_onset bench_stiff
 ifeq ($(HAVE_OMP),1)
   BENCH_FLOW_OMP := $(BUILD)/omp/bench_flow
 endif
