@@ -924,6 +924,26 @@ PHOTOROD_DEF int pr_photostationary(pr_sim *sim, const pr_steady_opts *opts, pr_
  * not part of it: a moving fiber may have a small one). */
 PHOTOROD_DEF int pr_steady_residual(pr_sim *sim, pr_steady *res);
 
+/* PSEUDO-ARCLENGTH CONTINUATION of the photo-stationary branch in the
+ * intensity (PHYSICS.md 16.5): from the current steady state, one step of
+ * length ds along the branch in the space (z, p = Lambda / lambda_ref), z the
+ * scaled Newton unknowns: a predictor along the unit tangent, then Newton on
+ * R(z, Lambda) = 0 bordered by t . ((z, p) - (z0, p0)) = ds (two band solves
+ * per iteration with one LU), so that it passes folds, where the intensity
+ * turns back. mem: caller memory of PHOTOROD_CONTINUE_SIZE(n) reals; its
+ * first 9 n + 4 are the unit tangent (dz, dp): all zero on the first call
+ * (then computed, oriented toward increasing intensity), carried from call
+ * to call (each new tangent keeps the old one's orientation, so the walk
+ * goes on through a fold); the rest is scratch. On success the sim is at the
+ * new steady state (at rest, as pr_photostationary leaves it) and its
+ * scene's intensity is the new Lambda (pr_sim_scene); on error both are left
+ * as they were (the tangent is the one at the start). lambda_ref [W/m^2]: the
+ * intensity's scale in the arclength (0 = 100). Returns the codes of
+ * pr_photostationary, PR_ERR_ARG, PR_ERR_SCENE (light off), and PR_ERR_NEWTON
+ * also when the branch would go below Lambda = 0. */
+#define PHOTOROD_CONTINUE_SIZE(n) (3 * (9 * (n) + 4))
+PHOTOROD_DEF int pr_photostationary_continue(pr_sim *sim, pr_real ds, pr_real lambda_ref, pr_real *mem, pr_steady *res);
+
 /* LINEAR STABILITY of the current state taken as steady (at rest, its kappa0;
  * call pr_photostationary first): the eigenvalues lambda [1/s] of the
  * linearised first-order system  A y = lambda B y  (PHYSICS.md 16.2) whose
@@ -6782,6 +6802,157 @@ PHOTOROD_DEF int pr_turn_drift(pr_sim *s, pr_real b, pr_real *rate, pr_real *G, 
     if (G) *G = g;
     if (m_b) *m_b = m;
     return PR_OK;
+}
+
+/* ---- pseudo-arclength continuation in the intensity (PHYSICS.md 16.5) ------ */
+/* dR/dp at the trial state, p = Lambda / lambda_ref: R is linear in kappa0*,
+ * which is linear in Lambda, so dR/dp = R(lambda_ref) - R(0) exactly; into out */
+static void pr__steady_dR_dp(pr_sim *s, pr__ctx *cx, pr_real lref, pr_real *out)
+{
+    pr_real keep = s->sc.intensity;
+    int k;
+    s->sc.intensity = lref;
+    pr__steady_kappa0(s, s->qt, cx->qc, s->kt);
+    pr__assemble(s, cx, 0);
+    memcpy(out, s->r, (size_t)s->N * sizeof(pr_real));
+    s->sc.intensity = PHOTOROD_R(0);
+    pr__steady_kappa0(s, s->qt, cx->qc, s->kt);
+    pr__assemble(s, cx, 0);
+    for (k = 0; k < s->N; k++) out[k] -= s->r[k];
+    s->sc.intensity = keep;
+}
+
+/* the unit tangent (dz, dp) at the trial state, J dz + R_p dp = 0: b = J^-1 R_p,
+ * t = (-b, 1) / |.|, oriented like old (or toward dp > 0 if old is 0); rp and
+ * b are N scratch reals each (b may alias t) */
+static int pr__steady_tangent(pr_sim *s, pr__ctx *cx, pr_real lref, pr_real *rp, pr_real *t)
+{
+    pr_real nrm = PHOTOROD_R(1), dot = PHOTOROD_R(0);
+    int k, rc, N = s->N;
+    pr__steady_dR_dp(s, cx, lref, rp);
+    pr__steady_kappa0(s, s->qt, cx->qc, s->kt);
+    pr__assemble(s, cx, 1);
+    pr__steady_coupling(s, cx, PHOTOROD_R(1));
+    rc = pr_band_factor_tol(N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, PHOTOROD_R(0));
+    if (rc == PR_OK) rc = pr_band_solve(N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, rp, N, 1);
+    if (rc != PR_OK) return rc;
+    for (k = 0; k < N; k++) nrm += rp[k] * rp[k];
+    nrm = PHOTOROD_SQRT(nrm);
+    for (k = 0; k <= N; k++) dot += t[k] * (k < N ? -rp[k] : PHOTOROD_R(1));
+    if (dot == PHOTOROD_R(0)) dot = PHOTOROD_R(1); /* first call: toward increasing intensity */
+    for (k = 0; k < N; k++) t[k] = (dot < PHOTOROD_R(0) ? rp[k] : -rp[k]) / nrm;
+    t[N] = (dot < PHOTOROD_R(0) ? PHOTOROD_R(-1) : PHOTOROD_R(1)) / nrm;
+    return pr__finite(nrm) ? PR_OK : PR_ERR_NONFINITE;
+}
+
+/* x -= L d_x, q <- q exp(-d_th / 2), lambda -= (B/L^2) d_la for d in r, as one
+ * call of pr__apply_update after the same damping of d and dp */
+static int pr__steady_apply(pr_sim *s, pr_real *dp, pr_real *step)
+{
+    pr_real rot = PHOTOROD_R(0), damp = PHOTOROD_R(1);
+    int i, k;
+    for (i = 0; i < s->n; i++)
+        for (k = 0; k < 3; k++)
+            if (PHOTOROD_FABS(s->r[PHOTOROD__ITH(i) + k]) > rot) rot = PHOTOROD_FABS(s->r[PHOTOROD__ITH(i) + k]);
+    if (rot > PHOTOROD_R(0.5)) damp = PHOTOROD_R(0.5) / rot;
+    for (k = 0; k < s->N; k++) s->r[k] *= damp;
+    *dp *= damp;
+    k = pr__apply_update(s, step);
+    return k < 0 ? k : PR_OK;
+}
+
+PHOTOROD_DEF int pr_photostationary_continue(pr_sim *s, pr_real ds, pr_real lref, pr_real *t, pr_steady *res)
+{
+    pr_steady local;
+    pr__ctx cx;
+    pr_real *rp, *acc, p0, p, dp, step = PHOTOROD_R(1), keep, tn = PHOTOROD_R(0);
+    int N, k, it, rc = PR_ERR_NEWTON, maxit = 50;
+    if (!res) res = &local;
+    memset(res, 0, sizeof *res);
+    if (!s || !t || !pr__finite(ds) || ds == PHOTOROD_R(0) || !pr__finite(lref) || lref < PHOTOROD_R(0)) return PR_ERR_ARG;
+    if (pr__unanchored(s)) return pr__fail(s, PR_ERR_BC, "pr_photostationary_continue: a free-free rod has no steady state");
+    if (!pr__steady_model_ok(s) || s->sc.light_model == PR_LIGHT_OFF)
+        return pr__fail(s, PR_ERR_SCENE, "pr_photostationary_continue: needs the light on (reduced, or full with the linear law)");
+    if (lref == PHOTOROD_R(0)) lref = PHOTOROD_R(100);
+    N = s->N;
+    rp = t + (N + 1);
+    acc = t + 2 * (N + 1);
+    keep = s->sc.intensity;
+    p0 = keep / lref;
+    s->st.newton_iters = 0;
+    memcpy(s->backup, s->state, s->state_bytes);
+    cx = pr__ctx_static(s, s->xc_to, s->qc_to);
+    cx.k0 = s->kt;
+    pr__trial_from_state(s);
+    for (k = 0; k <= N; k++) tn += t[k] * t[k];
+    if (tn == PHOTOROD_R(0)) { /* a first call: the tangent here */
+        rc = pr__steady_tangent(s, &cx, lref, rp, t);
+        if (rc != PR_OK) return pr__fail(s, rc, "pr_photostationary_continue: the tangent");
+    }
+    /* predictor: ds along the tangent (the update subtracts what r holds) */
+    for (k = 0; k < N; k++) s->r[k] = -ds * t[k];
+    dp = -ds * t[N];
+    rc = pr__steady_apply(s, &dp, &step);
+    for (k = 0; k < N; k++) acc[k] = -s->r[k];
+    p = p0 - dp;
+    acc[N] = p - p0;
+    for (it = 0; rc == PR_OK; it++) {
+        pr_real nres = -ds, ta = PHOTOROD_R(0), tb = PHOTOROD_R(0), den;
+        if (it >= maxit) { rc = PR_ERR_NEWTON; break; }
+        if (!(p >= PHOTOROD_R(0)) || !pr__finite(p)) { rc = PR_ERR_NEWTON; break; } /* below Lambda = 0 */
+        if (s->st.newton_iters >= cx.budget) { rc = PR_ERR_BUDGET; break; }
+        s->sc.intensity = p * lref;
+        pr__steady_dR_dp(s, &cx, lref, rp);
+        pr__steady_kappa0(s, s->qt, cx.qc, s->kt);
+        pr__assemble(s, &cx, 1);
+        pr__steady_coupling(s, &cx, PHOTOROD_R(1));
+        for (k = 0; k <= N; k++) nres += t[k] * acc[k];
+        if (it > 0) { /* at the rounding floor (as pr__steady_newton): converged */
+            pr_real rmax[3] = {0, 0, 0};
+            int noise = PHOTOROD_FABS(nres) <= PHOTOROD_R(64) * PHOTOROD_EPS * (PHOTOROD_R(1) + PHOTOROD_FABS(ds));
+            for (k = 0; k < N; k++)
+                if (PHOTOROD_FABS(s->r[k]) > rmax[(k % PR_SEGMENT_UNKNOWNS) / 3]) rmax[(k % PR_SEGMENT_UNKNOWNS) / 3] = PHOTOROD_FABS(s->r[k]);
+            for (k = 0; k < 3; k++)
+                if (rmax[k] > s->rtol * s->rmag[k]) noise = 0;
+            if (noise) break;
+        }
+        s->st.newton_iters++;
+        s->st.total_newton++;
+        res->iterations++;
+        rc = pr_band_factor_tol(N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, PHOTOROD_R(0));
+        if (rc == PR_OK) rc = pr_band_solve(N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, s->r, N, 1);
+        if (rc == PR_OK) rc = pr_band_solve(N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, rp, N, 1);
+        if (rc != PR_OK) break;
+        /* the bordered system [[J, R_p], [t_z, t_p]] (dz, dp) = (R, N): dz = a - b dp */
+        for (k = 0; k < N; k++) { ta += t[k] * s->r[k]; tb += t[k] * rp[k]; }
+        den = t[N] - tb;
+        if (!(PHOTOROD_FABS(den) > PHOTOROD_R(0))) { rc = PR_ERR_SINGULAR; break; }
+        dp = (nres - ta) / den;
+        for (k = 0; k < N; k++) s->r[k] -= rp[k] * dp;
+        rc = pr__steady_apply(s, &dp, &step);
+        if (rc != PR_OK) break;
+        for (k = 0; k < N; k++) acc[k] -= s->r[k];
+        p -= dp;
+        acc[N] -= dp;
+        if (step < s->tol && PHOTOROD_FABS(dp) < s->tol) break;
+    }
+    if (rc == PR_OK && (!(p >= PHOTOROD_R(0)) || !pr__finite(p))) rc = PR_ERR_NEWTON;
+    if (rc == PR_OK) {
+        s->sc.intensity = p * lref;
+        rc = pr__steady_tangent(s, &cx, lref, rp, t);
+    }
+    if (rc == PR_OK) {
+        pr__ctx ce;
+        pr__steady_commit(s, &cx);
+        rc = pr__state_finite(s) ? PR_OK : PR_ERR_NONFINITE;
+        ce = pr__ctx_static(s, s->hd->xc, s->hd->qc);
+        pr__trial_from_state(s);
+        pr__steady_evaluate(s, &ce, res);
+    }
+    if (rc == PR_OK) { s->err = PR_OK; return PR_OK; }
+    memcpy(s->state, s->backup, s->state_bytes);
+    s->sc.intensity = keep;
+    return pr__fail(s, rc, "pr_photostationary_continue: Newton failed");
 }
 #endif /* PHOTOROD_IMPLEMENTATION_DONE */
 #endif /* PHOTOROD_IMPLEMENTATION */

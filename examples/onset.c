@@ -18,7 +18,10 @@
  *      symmetry-breaking point) or a complex pair (a Hopf point, frequency
  *      Im(lambda) / 2 pi); where the branch ends (Newton stops finding it),
  *      that end located the same way, with the leading eigenvalue there
- *      (near 0 and real at a fold, where a stable state meets a saddle).
+ *      (near 0 and real at a fold, where a stable state meets a saddle);
+ *      then past the end by pseudo-arclength (pr_photostationary_continue):
+ *      the intensity's largest value on the way (the fold) and the leading
+ *      eigenvalue of the branch beyond it (positive: a saddle).
  *
  *   build/onset                                   Fig. 3A: Lb 0.95, phi 120, psi1 30, psi2 0
  *   build/onset --psi1 90 --to 200 --out out/on   Fig. 3B's psi1 = 90: two steady states
@@ -85,6 +88,51 @@ static void solve_point(const pr_scene *base, double lam, pr_real *x, pr_quat *q
         ex_check(sim, pr_nodes(sim, xa), "pr_nodes");
         ex_check(sim, pr_frames(sim, qa), "pr_frames");
     }
+    pr_sim_destroy(sim);
+}
+
+/* From the steady state at lam (shape x, q) past the fold by pseudo-arclength
+ * steps (pr_photostationary_continue, ds 0.3 in the scaled unknowns): the
+ * largest intensity on the way, and the leading eigenvalue once the intensity
+ * has fallen 2% below it (positive: the branch came back as a saddle). */
+static void past_fold(const pr_scene *base, double lam, const pr_real *x, const pr_quat *q, double *lam_fold, double *re_after)
+{
+    pr_scene sc = *base;
+    pr_steady st;
+    int err, k;
+    pr_sim *sim;
+    pr_real *mem;
+    *lam_fold = NAN; *re_after = NAN;
+    sc.intensity = (pr_real)lam;
+    sim = pr_sim_create(&sc, &err);
+    ex_check(sim, err, "pr_sim_create");
+    ex_check(sim, pr_prestress(sim), "pr_prestress");
+    ex_check(sim, pr_set_state(sim, x, q, NULL, NULL), "pr_set_state");
+    mem = ex_alloc((size_t)PHOTOROD_CONTINUE_SIZE(sc.n), sizeof *mem);
+    if (pr_photostationary(sim, NULL, &st) == PR_OK) {
+        double lmax = lam;
+        for (k = 0; k < 400; k++) {
+            double l;
+            if (pr_photostationary_continue(sim, (pr_real)0.3, 0, mem, &st) != PR_OK) break;
+            l = pr_sim_scene(sim)->intensity;
+            if (l > lmax) lmax = l;
+            if (l < 0.98 * lmax) {
+                pr_linear_opts o = {0};
+                pr_linear lin;
+                pr_real re[1], im[1];
+                size_t bytes;
+                void *work;
+                o.count = 1;
+                bytes = pr_linear_stability_work_size(sim, &o);
+                work = ex_alloc(bytes, 1);
+                if (pr_linear_stability(sim, &o, work, bytes, &lin, re, im, NULL, NULL) == PR_OK) *re_after = re[0];
+                free(work);
+                *lam_fold = lmax;
+                break;
+            }
+        }
+    }
+    free(mem);
     pr_sim_destroy(sim);
 }
 
@@ -162,7 +210,7 @@ int main(int argc, char **argv)
     point *pts = ex_alloc((size_t)nb * (size_t)points, sizeof *pts);
     int *npts = ex_alloc((size_t)nb, sizeof *npts);
     for (br = 0; br < nb; br++) {
-        double b0 = nz > 0 ? zeros[br] : 0, lam_c = NAN, f_c = NAN, lam_end = NAN, end_re = NAN;
+        double b0 = nz > 0 ? zeros[br] : 0, lam_c = NAN, f_c = NAN, lam_end = NAN, end_re = NAN, lam_fold = NAN, re_fold = NAN;
         const char *kind = "none";
         char key[64];
         turned(n, x0, q0, b0, x, q);
@@ -185,6 +233,7 @@ int main(int argc, char **argv)
                     memcpy(qs, qa, (size_t)n * sizeof *qs);
                 }
                 lam_end = i > 0 ? lo : NAN;
+                if (i > 0) past_fold(&sc, lo, xs, qs, &lam_fold, &re_fold);
                 free(xs); free(qs);
                 break;
             }
@@ -224,6 +273,10 @@ int main(int argc, char **argv)
          * step, and the leading eigenvalue there: near 0 (real) at a fold */
         snprintf(key, sizeof key, "branch%d_end_intensity", br); ex_put_real(key, lam_end);
         snprintf(key, sizeof key, "branch%d_leading_re_at_end", br); ex_put_real(key, end_re);
+        /* past the end by pseudo-arclength: a fold if the intensity turns back, and the
+         * branch beyond it a saddle if its leading eigenvalue is positive */
+        snprintf(key, sizeof key, "branch%d_fold_intensity", br); ex_put_real(key, lam_fold);
+        snprintf(key, sizeof key, "branch%d_leading_re_past_fold", br); ex_put_real(key, re_fold);
     }
 
     /* ---- files ---- */

@@ -5231,6 +5231,73 @@ static void test_dyn_slow_eigenvalue_is_the_drift_slope(void)
     pr_sim_destroy(s);
 }
 
+/* Pseudo-arclength continuation passes the fold where a rectangle's steady
+ * branch ends (15 x 15.75 um, Fig. 3A light, n = 8): along the walk the
+ * intensity rises to a largest value and falls again; the states stay steady
+ * (residual at rounding level); the leading eigenvalue is negative before the
+ * fold and positive after it (a real eigenvalue through 0: stable node meets
+ * saddle); the largest intensity agrees with where natural-parameter steps
+ * from the same start stop converging (bisected to 0.05 W/m^2). */
+static void test_dyn_arclength_passes_the_fold(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s, *w;
+    pr_real *mem, re[2], im[2];
+    pr_linear lin;
+    pr_steady st;
+    double lmax = 0, re_before = 0, re_after = 0, worst = 0, lo = 5, hi = 200;
+    int k, n = 8, past = 0;
+    sc.n = n; sc.Lb = PHOTOROD_R(0.95); sc.phi = PHOTOROD_R(120) * PHOTOROD__DEG; sc.psi1 = PHOTOROD_R(30) * PHOTOROD__DEG;
+    sc.psi2 = 0; sc.intensity = 5; sc.section = PR_SECTION_RECT; sc.thickness = PHOTOROD_R(15e-6);
+    sc.width = PHOTOROD_R(15.75e-6);
+    s = tp_make(&sc, 1);
+    if (!s) return;
+    CHECK(pr_photostationary(s, 0, 0) == PR_OK);
+    mem = (pr_real *)calloc(PHOTOROD_CONTINUE_SIZE(n), sizeof(pr_real));
+    CHECK(pr_photostationary_continue(s, PHOTOROD_R(0.3), 0, 0, 0) == PR_ERR_ARG);
+    for (k = 0; k < 200 && !past; k++) {
+        double lam;
+        if (pr_photostationary_continue(s, PHOTOROD_R(0.3), 0, mem, &st) != PR_OK) { CHECK(0); break; }
+        lam = (double)pr_sim_scene(s)->intensity;
+        if ((double)st.residual > worst) worst = (double)st.residual;
+        CHECK(td_linear(s, 0, 1, re, im, &lin) == PR_OK);
+        if (lam > lmax) { lmax = lam; re_before = (double)re[0]; }
+        else if (lam < lmax - 2) { past = 1; re_after = (double)re[0]; }
+    }
+    /* natural-parameter steps: bisect where Newton stops finding the branch */
+    while (hi - lo > 0.05) {
+        pr_scene c = sc;
+        double mid = 0.5 * (lo + hi), l;
+        int ok = 1;
+        c.intensity = 5;
+        w = tp_make(&c, 1);
+        if (!w) break;
+        for (l = 5; ok && l <= mid; l += (mid - l < 2.5 && mid > l) ? mid - l : 2.5) {
+            pr_real x[27];
+            pr_quat q[8];
+            pr_sim *v;
+            c.intensity = (pr_real)l;
+            v = tp_make(&c, 1);
+            pr_nodes(w, x); pr_frames(w, q);
+            pr_set_state(v, x, q, 0, 0);
+            ok = pr_photostationary(v, 0, 0) == PR_OK;
+            pr_sim_destroy(w);
+            w = v;
+            if (l == mid) break;
+        }
+        pr_sim_destroy(w);
+        if (ok) lo = mid; else hi = mid;
+    }
+    printf("  arclength: largest intensity %.3f W/m^2 (natural steps stop at %.2f..%.2f), leading eigenvalue %.4f before, "
+           "%+.4f after the fold; residuals <= %.1e\n", lmax, lo, hi, re_before, re_after, worst);
+    CHECK(past);
+    CHECK(re_before < 0 && re_after > 0);
+    CHECK(lmax >= lo - 0.05 && lmax <= hi + 0.5);
+    CHECK(worst < TOL(1e-12, 1e-4));
+    free(mem);
+    pr_sim_destroy(s);
+}
+
 static const tu_test tu_tests[] = {
     T(test_quat_hamilton_convention), T(test_quat_exp_log_roundtrip), T(test_quat_many_updates),
     T(test_quat_curvature_second_order),
@@ -5267,7 +5334,7 @@ static const tu_test tu_tests[] = {
     T(test_dyn_photostationary_converges), T(test_dyn_eigenvalues_match_dense), T(test_dyn_cantilever_modes_closed_form),
     T(test_dyn_psi1_90_growth_matches_time_domain), T(test_dyn_args_and_state_kept),
     T(test_dyn_full_model_steady_state_matches_reduced), T(test_dyn_turn_drift_symmetries),
-    T(test_dyn_slow_eigenvalue_is_the_drift_slope),
+    T(test_dyn_slow_eigenvalue_is_the_drift_slope), T(test_dyn_arclength_passes_the_fold),
 };
 
 /* `--quick` (make check) runs only these: a few fast tests of every area, about
