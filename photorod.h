@@ -60,7 +60,8 @@
  *               pr_steady_residual, pr_linear_stability (rightmost eigenvalues of
  *               the linearised motion), pr_linear_stability_work_size,
  *               pr_linear_state_size, pr_turn_drift (weak light's drift along a
- *               round fiber's dark circle of equilibria)
+ *               round fiber's dark circle of equilibria), pr_photostationary_continue
+ *               (pseudo-arclength continuation in the intensity)
  *     parts     pr_v3_*, pr_q_* (unit quaternions), pr_band_* (band LU),
  *               pr_section_* (properties, quadrature, local intensity), pr_light_*
  *
