@@ -5298,6 +5298,40 @@ static void test_dyn_arclength_passes_the_fold(void)
     pr_sim_destroy(s);
 }
 
+/* The modes: each returned pair (lambda, y) satisfies the pencil A y = lambda
+ * B y (the library's own residual |A y - lambda B y| / |B y|, small against
+ * |lambda|), the unstable mode at psi1 = 90 is real (its imaginary part 0
+ * after the phase fix), and it moves the nodes mostly across the light (z). */
+static void test_dyn_modes_satisfy_the_pencil(void)
+{
+    pr_sim *s = td_fig3b(8, 1);
+    pr_linear_opts o;
+    pr_linear lin;
+    pr_real re[4], im[4], *modes, *work;
+    double zmax = 0, ymax = 0, imax = 0;
+    size_t wb;
+    int S, i;
+    if (!s) return;
+    memset(&o, 0, sizeof o);
+    S = pr_linear_state_size(s);
+    wb = pr_linear_stability_work_size(s, &o);
+    work = (pr_real *)malloc(wb);
+    modes = (pr_real *)malloc(sizeof(pr_real) * 8 * (size_t)S);
+    CHECK(pr_linear_stability(s, &o, work, wb, &lin, re, im, 0, modes) == PR_OK);
+    for (i = 0; i <= 8; i++) {
+        if (fabs((double)modes[9 * i + 2]) > zmax) zmax = fabs((double)modes[9 * i + 2]); /* node rows of z: dz / L */
+        if (fabs((double)modes[9 * i + 1]) > ymax) ymax = fabs((double)modes[9 * i + 1]);
+    }
+    for (i = 0; i < S; i++) if (fabs((double)modes[S + i]) > imax) imax = fabs((double)modes[S + i]);
+    printf("  modes: largest pencil residual %.2e 1/s (lambda1 %.4f); the unstable mode: |dz|max %.3f, |dy|max %.3f, "
+           "imaginary part %.1e\n", (double)lin.residual, (double)re[0], zmax, ymax, imax);
+    CHECK(lin.residual < TOL(1e-8, 1e-3) * fabs((double)re[0]));
+    CHECK(imax < TOL(1e-10, 1e-4));
+    CHECK(zmax > 3 * ymax); /* light along Y: the symmetry-breaking mode moves the nodes mostly along Z */
+    free(work); free(modes);
+    pr_sim_destroy(s);
+}
+
 static const tu_test tu_tests[] = {
     T(test_quat_hamilton_convention), T(test_quat_exp_log_roundtrip), T(test_quat_many_updates),
     T(test_quat_curvature_second_order),
@@ -5335,6 +5369,7 @@ static const tu_test tu_tests[] = {
     T(test_dyn_psi1_90_growth_matches_time_domain), T(test_dyn_args_and_state_kept),
     T(test_dyn_full_model_steady_state_matches_reduced), T(test_dyn_turn_drift_symmetries),
     T(test_dyn_slow_eigenvalue_is_the_drift_slope), T(test_dyn_arclength_passes_the_fold),
+    T(test_dyn_modes_satisfy_the_pencil),
 };
 
 /* `--quick` (make check) runs only these: a few fast tests of every area, about
