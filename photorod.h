@@ -925,6 +925,34 @@ PHOTOROD_DEF int pr_eigenvalues_below(pr_sim *sim, const pr_stability_opts *opts
 #else
 #define PHOTOROD__NOINLINE
 #endif
+/* The small leaf functions of the step path (vec3, quaternion and 3x3
+ * algebra, the band and Jacobian accessors) are marked inline: gcc -O2
+ * inlines an unmarked function only below 15 instructions (--param
+ * max-inline-insns-auto; 30 at -O3), so at the Makefile's -O2 they were
+ * calls, and the step ran 1.6x slower than at -O3 (issue 17). The public
+ * ones among them get the mark in C only (a C++ inline function need not
+ * be emitted for other files to link to), and only those that call no hook
+ * (a user's static PHOTOROD_SQRT may not be called from an inline function
+ * with external linkage). Inlining changes no result: C99 forbids
+ * contracting a * b + c across statements and gcc and clang do not contract
+ * at -std=c99, so every operation rounds as before. */
+#if defined(__cplusplus) || (defined(__STDC_VERSION__) && __STDC_VERSION__ >= 199901L)
+#define PHOTOROD__INLINE inline
+#else
+#define PHOTOROD__INLINE /* C89 has no inline */
+#endif
+#if !defined(__cplusplus) && defined(__STDC_VERSION__) && __STDC_VERSION__ >= 199901L
+#define PHOTOROD__RESTRICT restrict
+#elif defined(__GNUC__) || defined(__clang__)
+#define PHOTOROD__RESTRICT __restrict__
+#else
+#define PHOTOROD__RESTRICT
+#endif
+#if !defined(__cplusplus) && defined(__STDC_VERSION__) && __STDC_VERSION__ >= 199901L && !defined(__GNUC_GNU_INLINE__)
+#define PHOTOROD__INLINE_PUBLIC inline /* with the extern declaration: the external definition */
+#else
+#define PHOTOROD__INLINE_PUBLIC /* C++, or gcc's gnu89 inline (which would emit no symbol) */
+#endif
 #define PHOTOROD__CAT2(a, b) a##b
 #define PHOTOROD__CAT(a, b) PHOTOROD__CAT2(a, b)
 #if PHOTOROD__CAT(PHOTOROD__IS_FLOAT_, PHOTOROD_REAL)
@@ -989,18 +1017,18 @@ PHOTOROD_DEF int pr_eigenvalues_below(pr_sim *sim, const pr_stability_opts *opts
 
 
 /* ==== vec3 and quaternions ================================================ */
-PHOTOROD_DEF pr_vec3 pr_v3(pr_real x, pr_real y, pr_real z) { pr_vec3 r; r.x = x; r.y = y; r.z = z; return r; }
-PHOTOROD_DEF pr_vec3 pr_v3_add(pr_vec3 a, pr_vec3 b) { return pr_v3(a.x + b.x, a.y + b.y, a.z + b.z); }
-PHOTOROD_DEF pr_vec3 pr_v3_sub(pr_vec3 a, pr_vec3 b) { return pr_v3(a.x - b.x, a.y - b.y, a.z - b.z); }
-PHOTOROD_DEF pr_vec3 pr_v3_scale(pr_vec3 a, pr_real s) { return pr_v3(a.x * s, a.y * s, a.z * s); }
-PHOTOROD_DEF pr_real pr_v3_dot(pr_vec3 a, pr_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-PHOTOROD_DEF pr_vec3 pr_v3_cross(pr_vec3 a, pr_vec3 b)
+PHOTOROD_DEF PHOTOROD__INLINE_PUBLIC pr_vec3 pr_v3(pr_real x, pr_real y, pr_real z) { pr_vec3 r; r.x = x; r.y = y; r.z = z; return r; }
+PHOTOROD_DEF PHOTOROD__INLINE_PUBLIC pr_vec3 pr_v3_add(pr_vec3 a, pr_vec3 b) { return pr_v3(a.x + b.x, a.y + b.y, a.z + b.z); }
+PHOTOROD_DEF PHOTOROD__INLINE_PUBLIC pr_vec3 pr_v3_sub(pr_vec3 a, pr_vec3 b) { return pr_v3(a.x - b.x, a.y - b.y, a.z - b.z); }
+PHOTOROD_DEF PHOTOROD__INLINE_PUBLIC pr_vec3 pr_v3_scale(pr_vec3 a, pr_real s) { return pr_v3(a.x * s, a.y * s, a.z * s); }
+PHOTOROD_DEF PHOTOROD__INLINE_PUBLIC pr_real pr_v3_dot(pr_vec3 a, pr_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+PHOTOROD_DEF PHOTOROD__INLINE_PUBLIC pr_vec3 pr_v3_cross(pr_vec3 a, pr_vec3 b)
 {
     return pr_v3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
 }
 PHOTOROD_DEF pr_real pr_v3_norm(pr_vec3 a) { return PHOTOROD_SQRT(pr_v3_dot(a, a)); }
 
-PHOTOROD_DEF pr_quat pr_q_mul(pr_quat a, pr_quat b)
+PHOTOROD_DEF PHOTOROD__INLINE_PUBLIC pr_quat pr_q_mul(pr_quat a, pr_quat b)
 {
     pr_quat r;
     r.w = a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z;
@@ -1009,34 +1037,41 @@ PHOTOROD_DEF pr_quat pr_q_mul(pr_quat a, pr_quat b)
     r.z = a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w;
     return r;
 }
-PHOTOROD_DEF pr_quat pr_q_conj(pr_quat q) { q.x = -q.x; q.y = -q.y; q.z = -q.z; return q; }
-PHOTOROD_DEF pr_real pr_q_norm(pr_quat q) { return PHOTOROD_SQRT(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z); }
-PHOTOROD_DEF pr_quat pr_q_normalize(pr_quat q)
+PHOTOROD_DEF PHOTOROD__INLINE_PUBLIC pr_quat pr_q_conj(pr_quat q) { q.x = -q.x; q.y = -q.y; q.z = -q.z; return q; }
+/* The functions below call libm through the hooks: each is a static inline
+ * pr__ body that the step path calls, and a public wrapper. */
+static PHOTOROD__INLINE pr_real pr__q_norm(pr_quat q)
 {
-    pr_real n = pr_q_norm(q), s = n > PHOTOROD_R(0) ? PHOTOROD_R(1) / n : PHOTOROD_R(0);
+    return PHOTOROD_SQRT(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
+}
+static PHOTOROD__INLINE pr_quat pr__q_normalize(pr_quat q)
+{
+    pr_real n = pr__q_norm(q), s = n > PHOTOROD_R(0) ? PHOTOROD_R(1) / n : PHOTOROD_R(0);
     q.w *= s; q.x *= s; q.y *= s; q.z *= s;
     return q;
 }
+PHOTOROD_DEF pr_real pr_q_norm(pr_quat q) { return pr__q_norm(q); }
+PHOTOROD_DEF pr_quat pr_q_normalize(pr_quat q) { return pr__q_normalize(q); }
 /* v' = v + 2 w (u x v) + 2 u x (u x v), u the vector part: two cross products,
  * no matrix. */
-PHOTOROD_DEF pr_vec3 pr_q_rotate(pr_quat q, pr_vec3 v)
+PHOTOROD_DEF PHOTOROD__INLINE_PUBLIC pr_vec3 pr_q_rotate(pr_quat q, pr_vec3 v)
 {
     pr_vec3 u = pr_v3(q.x, q.y, q.z);
     pr_vec3 t = pr_v3_scale(pr_v3_cross(u, v), PHOTOROD_R(2));
     return pr_v3_add(pr_v3_add(v, pr_v3_scale(t, q.w)), pr_v3_cross(u, t));
 }
-PHOTOROD_DEF pr_vec3 pr_q_rotate_T(pr_quat q, pr_vec3 v) { return pr_q_rotate(pr_q_conj(q), v); }
+PHOTOROD_DEF PHOTOROD__INLINE_PUBLIC pr_vec3 pr_q_rotate_T(pr_quat q, pr_vec3 v) { return pr_q_rotate(pr_q_conj(q), v); }
 
 /* sin(a)/a, accurate at small a (Taylor series below a^2 < 1e-4: the next
  * term a^6/5040 is then below 2e-16) */
-static pr_real pr__sinc(pr_real a)
+static PHOTOROD__INLINE pr_real pr__sinc(pr_real a)
 {
     pr_real a2 = a * a;
     if (a2 < PHOTOROD_R(1e-4))
         return PHOTOROD_R(1) - a2 / PHOTOROD_R(6) * (PHOTOROD_R(1) - a2 / PHOTOROD_R(20));
     return PHOTOROD_SIN(a) / a;
 }
-PHOTOROD_DEF pr_quat pr_q_exp(pr_vec3 v)
+static PHOTOROD__INLINE pr_quat pr__q_exp(pr_vec3 v)
 {
     pr_real a = pr_v3_norm(v), s = pr__sinc(a);
     pr_quat q;
@@ -1045,7 +1080,7 @@ PHOTOROD_DEF pr_quat pr_q_exp(pr_vec3 v)
 }
 /* log: the angle is atan2(|u|, w), well conditioned at 0 and at pi alike;
  * at tiny |u| the ratio angle/|u| tends to 1/w. */
-PHOTOROD_DEF pr_vec3 pr_q_log(pr_quat q)
+static PHOTOROD__INLINE pr_vec3 pr__q_log(pr_quat q)
 {
     pr_vec3 u = pr_v3(q.x, q.y, q.z);
     pr_real s = pr_v3_norm(u), k;
@@ -1055,22 +1090,26 @@ PHOTOROD_DEF pr_vec3 pr_q_log(pr_quat q)
         k = PHOTOROD_ATAN2(s, q.w) / s;
     return pr_v3_scale(u, k);
 }
-PHOTOROD_DEF pr_vec3 pr_q_rotvec(pr_quat q)
+static PHOTOROD__INLINE pr_vec3 pr__q_rotvec(pr_quat q)
 {
     if (q.w < PHOTOROD_R(0)) { q.w = -q.w; q.x = -q.x; q.y = -q.y; q.z = -q.z; }
-    return pr_v3_scale(pr_q_log(q), PHOTOROD_R(2));
+    return pr_v3_scale(pr__q_log(q), PHOTOROD_R(2));
 }
+static PHOTOROD__INLINE pr_quat pr__q_update(pr_quat q, pr_vec3 theta)
+{
+    return pr__q_normalize(pr_q_mul(q, pr__q_exp(pr_v3_scale(theta, PHOTOROD_R(0.5)))));
+}
+PHOTOROD_DEF pr_quat pr_q_exp(pr_vec3 v) { return pr__q_exp(v); }
+PHOTOROD_DEF pr_vec3 pr_q_log(pr_quat q) { return pr__q_log(q); }
+PHOTOROD_DEF pr_vec3 pr_q_rotvec(pr_quat q) { return pr__q_rotvec(q); }
+PHOTOROD_DEF pr_quat pr_q_update(pr_quat q, pr_vec3 theta) { return pr__q_update(q, theta); }
 PHOTOROD_DEF pr_quat pr_q_axis_angle(pr_vec3 axis, pr_real angle)
 {
     pr_real n = pr_v3_norm(axis);
     if (!(n > PHOTOROD_R(0))) { pr_quat one = {1, 0, 0, 0}; return one; }
     return pr_q_exp(pr_v3_scale(axis, PHOTOROD_R(0.5) * angle / n));
 }
-PHOTOROD_DEF pr_quat pr_q_update(pr_quat q, pr_vec3 theta)
-{
-    return pr_q_normalize(pr_q_mul(q, pr_q_exp(pr_v3_scale(theta, PHOTOROD_R(0.5)))));
-}
-PHOTOROD_DEF pr_vec3 pr_q_curvature(pr_quat qa, pr_quat qb, pr_real ds)
+PHOTOROD_DEF PHOTOROD__INLINE_PUBLIC pr_vec3 pr_q_curvature(pr_quat qa, pr_quat qb, pr_real ds)
 {
     pr_quat p = pr_q_mul(pr_q_conj(qa), qb);
     pr_real s = (p.w < PHOTOROD_R(0) ? PHOTOROD_R(-2) : PHOTOROD_R(2)) / ds;
@@ -1093,22 +1132,22 @@ PHOTOROD_DEF pr_vec3 pr_q_curvature(pr_quat qa, pr_quat qb, pr_real ds)
  */
 #include <limits.h> /* INT_MAX, for pr_band_ldab */
 
-static int pr__band_imin(int a, int b) { return a < b ? a : b; }
-static int pr__band_imax(int a, int b) { return a > b ? a : b; }
+static PHOTOROD__INLINE int pr__band_imin(int a, int b) { return a < b ? a : b; }
+static PHOTOROD__INLINE int pr__band_imax(int a, int b) { return a > b ? a : b; }
 
 /* x is finite iff x - x is exactly 0: inf - inf and NaN - NaN are NaN.
  * (Avoids isfinite(), whose float/double selection is a macro dance, and
  * needs no <float.h> limits.  Not valid under -ffast-math.) */
-static int pr__band_finite(pr_real x) { return x - x == PHOTOROD_R(0.0); }
+static PHOTOROD__INLINE int pr__band_finite(pr_real x) { return x - x == PHOTOROD_R(0.0); }
 
 /* Start of column j of the band storage.  size_t arithmetic so that
  * j * ldab cannot overflow an int for big problems. */
-static pr_real *pr__band_col(pr_real *ab, int ldab, int j)
+static PHOTOROD__INLINE pr_real *pr__band_col(pr_real *ab, int ldab, int j)
 {
     return ab + (size_t)j * (size_t)ldab;
 }
 
-static const pr_real *pr__band_ccol(const pr_real *ab, int ldab, int j)
+static PHOTOROD__INLINE const pr_real *pr__band_ccol(const pr_real *ab, int ldab, int j)
 {
     return ab + (size_t)j * (size_t)ldab;
 }
@@ -1206,6 +1245,25 @@ static void pr__band_swap_rows(pr_real *ab, int ldab, int kv, int j, int p,
     }
 }
 
+/* y[r] -= u x[r], r = 0..m-1, for two slices of different columns (which
+ * never overlap: hence restrict). Four independent statements a pass let
+ * gcc -O2 pack them into SIMD instructions (its -O2 vectorizer refuses a
+ * loop of unknown length that needs an alias check or a remainder; -O3
+ * accepts it); each element is still one rounded multiply and subtract,
+ * so the result is the same bits. */
+static PHOTOROD__INLINE void pr__band_axpy(pr_real *PHOTOROD__RESTRICT y, const pr_real *PHOTOROD__RESTRICT x,
+                                           pr_real u, int m)
+{
+    int r = 0;
+    for (; r + 4 <= m; r += 4) {
+        y[r] -= x[r] * u;
+        y[r + 1] -= x[r + 1] * u;
+        y[r + 2] -= x[r + 2] * u;
+        y[r + 3] -= x[r + 3] * u;
+    }
+    for (; r < m; r++) y[r] -= x[r] * u;
+}
+
 /* One elimination step below pivot (j,j): the multipliers
  * l_r = A(j+r,j) / A(j,j), r = 1..km, overwrite the entries they annihilate,
  * then rows j+1..j+km of columns j+1..ju lose l_r times row j.  Column by
@@ -1221,7 +1279,7 @@ static void pr__band_eliminate(pr_real *ab, int ldab, int kv, int j, int km,
         pr_real *cc = pr__band_col(ab, ldab, c);
         pr_real u = cc[kv + j - c]; /* U(j,c) */
         if (u == PHOTOROD_R(0.0)) continue; /* common in sparse KKT bands */
-        for (r = 1; r <= km; r++) cc[kv + j + r - c] -= cj[kv + r] * u;
+        pr__band_axpy(cc + kv + j + 1 - c, cj + kv + 1, u, km);
     }
 }
 
@@ -1289,7 +1347,7 @@ static int pr__band_check_factors(int n, int kl, int ku, const pr_real *ab,
 static void pr__band_forward(int n, int kl, int ku, const pr_real *ab,
                              int ldab, const int *ipiv, pr_real *x)
 {
-    int kv = kl + ku, j, r;
+    int kv = kl + ku, j;
     for (j = 0; j < n - 1; j++) {
         const pr_real *cj = pr__band_ccol(ab, ldab, j);
         int km = pr__band_imin(kl, n - 1 - j), p = ipiv[j];
@@ -1297,7 +1355,7 @@ static void pr__band_forward(int n, int kl, int ku, const pr_real *ab,
         x[p] = x[j];
         x[j] = t;
         if (t == PHOTOROD_R(0.0)) continue;
-        for (r = 1; r <= km; r++) x[j + r] -= cj[kv + r] * t;
+        pr__band_axpy(x + j + 1, cj + kv + 1, t, km);
     }
 }
 
@@ -1313,7 +1371,8 @@ static void pr__band_backward(int n, int kl, int ku, const pr_real *ab,
         pr_real t = x[j] / cj[kv];
         x[j] = t;
         if (t == PHOTOROD_R(0.0)) continue;
-        for (i = pr__band_imax(0, j - kv); i < j; i++) x[i] -= cj[kv + i - j] * t;
+        i = pr__band_imax(0, j - kv);
+        pr__band_axpy(x + i, cj + kv + i - j, t, j - i);
     }
 }
 
@@ -1817,7 +1876,7 @@ PHOTOROD_DEF int pr_section_intensity(const pr_section *sec, pr_real depth,
 typedef struct pr__m3 { pr_real a[3][3]; } pr__m3;
 
 /* rotation matrix of q: its columns are the directors d1, d2, d3 */
-static pr__m3 pr__m3_rot(pr_quat q)
+static PHOTOROD__INLINE pr__m3 pr__m3_rot(pr_quat q)
 {
     pr__m3 m;
     pr_vec3 c[3];
@@ -1835,44 +1894,44 @@ static pr__m3 pr__m3_rot(pr_quat q)
  * 72-byte (double) temporary for each such call, which made the step path
  * need 3 KB of stack on a Cortex-M4F (issue 16); each element is the same
  * expression as before, so the results are the same bits. */
-static void pr__m3_diag_to(pr__m3 *o, pr_real x, pr_real y, pr_real z)
+static PHOTOROD__INLINE void pr__m3_diag_to(pr__m3 *o, pr_real x, pr_real y, pr_real z)
 {
     memset(o, 0, sizeof *o);
     o->a[0][0] = x; o->a[1][1] = y; o->a[2][2] = z;
 }
-static void pr__m3_skew_to(pr__m3 *o, pr_vec3 v)
+static PHOTOROD__INLINE void pr__m3_skew_to(pr__m3 *o, pr_vec3 v)
 {
     memset(o, 0, sizeof *o);
     o->a[0][1] = -v.z; o->a[0][2] = v.y;
     o->a[1][0] = v.z;  o->a[1][2] = -v.x;
     o->a[2][0] = -v.y; o->a[2][1] = v.x;
 }
-static void pr__m3_mul_to(pr__m3 *o, const pr__m3 *x, const pr__m3 *y)
+static PHOTOROD__INLINE void pr__m3_mul_to(pr__m3 *o, const pr__m3 *x, const pr__m3 *y)
 {
     int i, j;
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
             o->a[i][j] = x->a[i][0] * y->a[0][j] + x->a[i][1] * y->a[1][j] + x->a[i][2] * y->a[2][j];
 }
-static void pr__m3_add_to(pr__m3 *o, const pr__m3 *x, const pr__m3 *y)
+static PHOTOROD__INLINE void pr__m3_add_to(pr__m3 *o, const pr__m3 *x, const pr__m3 *y)
 {
     int i, j;
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++) o->a[i][j] = x->a[i][j] + y->a[i][j];
 }
-static void pr__m3_scale_to(pr__m3 *o, const pr__m3 *x, pr_real s)
+static PHOTOROD__INLINE void pr__m3_scale_to(pr__m3 *o, const pr__m3 *x, pr_real s)
 {
     int i, j;
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++) o->a[i][j] = x->a[i][j] * s;
 }
-static void pr__m3_T_to(pr__m3 *o, const pr__m3 *x)
+static PHOTOROD__INLINE void pr__m3_T_to(pr__m3 *o, const pr__m3 *x)
 {
     int i, j;
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++) o->a[i][j] = x->a[j][i];
 }
-static void pr__m3_outer_to(pr__m3 *o, pr_vec3 a, pr_vec3 b)
+static PHOTOROD__INLINE void pr__m3_outer_to(pr__m3 *o, pr_vec3 a, pr_vec3 b)
 {
     pr_real u[3], w[3];
     int i, j;
@@ -1880,9 +1939,9 @@ static void pr__m3_outer_to(pr__m3 *o, pr_vec3 a, pr_vec3 b)
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++) o->a[i][j] = u[i] * w[j];
 }
-static pr_vec3 pr__v3_mulc(pr_vec3 a, const pr_real *b) { return pr_v3(a.x * b[0], a.y * b[1], a.z * b[2]); }
-static int pr__finite(pr_real x) { return x == x && x - x == PHOTOROD_R(0); }
-static int pr__v3_finite(pr_vec3 v) { return pr__finite(v.x) && pr__finite(v.y) && pr__finite(v.z); }
+static PHOTOROD__INLINE pr_vec3 pr__v3_mulc(pr_vec3 a, const pr_real *b) { return pr_v3(a.x * b[0], a.y * b[1], a.z * b[2]); }
+static PHOTOROD__INLINE int pr__finite(pr_real x) { return x == x && x - x == PHOTOROD_R(0); }
+static PHOTOROD__INLINE int pr__v3_finite(pr_vec3 v) { return pr__finite(v.x) && pr__finite(v.y) && pr__finite(v.z); }
 
 /* ==== errors ============================================================== */
 PHOTOROD_DEF const char *pr_error_string(int err)
@@ -2907,7 +2966,7 @@ static pr_vec3 pr__chart_rate(const pr_sim *s, const pr__coef *c, int i, pr_vec3
 {
     pr_vec3 u = pr_v3_scale(y, c->a2);
     if (c->a0 != PHOTOROD_R(0))
-        u = pr_v3_add(u, pr_v3_scale(pr_q_rotvec(pr_q_mul(pr_q_conj(s->q[i]), s->q1[i])), c->a0));
+        u = pr_v3_add(u, pr_v3_scale(pr__q_rotvec(pr_q_mul(pr_q_conj(s->q[i]), s->q1[i])), c->a0));
     u = pr_v3_sub(u, pr_v3_scale(s->w[i], c->dt * c->b1));
     return pr_v3_scale(u, PHOTOROD_R(1) / (c->dt * c->b2));
 }
@@ -2918,7 +2977,7 @@ static pr_vec3 pr__chart_rate(const pr_sim *s, const pr__coef *c, int i, pr_vec3
  * methods need). */
 static pr_vec3 pr__new_omega(const pr_sim *s, const pr__coef *c, int i)
 {
-    pr_vec3 y = pr_q_rotvec(pr_q_mul(pr_q_conj(s->q[i]), s->qt[i])), u, yu;
+    pr_vec3 y = pr__q_rotvec(pr_q_mul(pr_q_conj(s->q[i]), s->qt[i])), u, yu;
     u = pr__chart_rate(s, c, i, y);
     yu = pr_v3_cross(y, u);
     return pr_v3_add(pr_v3_sub(u, pr_v3_scale(yu, PHOTOROD_R(0.5))),
@@ -2933,7 +2992,7 @@ static pr_vec3 pr__new_omega(const pr_sim *s, const pr__coef *c, int i)
 static void pr__rot_inertia_jacobian(const pr_sim *s, const pr__coef *c, int i, pr_vec3 w, const pr_real *Jd,
                                      pr__m3 *out)
 {
-    pr_vec3 y = pr_q_rotvec(pr_q_mul(pr_q_conj(s->q[i]), s->qt[i])), u;
+    pr_vec3 y = pr__q_rotvec(pr_q_mul(pr_q_conj(s->q[i]), s->qt[i])), u;
     pr_real cv = c->a2 / (c->dt * c->b2);
     pr__m3 I, Y, Y2, U, A, C, dfdy, dydth, J;
     pr__m3_diag_to(&I, 1, 1, 1);
@@ -2976,29 +3035,29 @@ static void pr__rot_inertia_jacobian(const pr_sim *s, const pr__coef *c, int i, 
 }
 
 /* entry A(i, j) of the band storage of the Newton matrix, LAPACK layout */
-static pr_real *pr__jac_at(pr_sim *s, int i, int j)
+static PHOTOROD__INLINE pr_real *pr__jac_at(pr_sim *s, int i, int j)
 {
     return s->ab + ((size_t)(s->kl + s->ku + i - j) + (size_t)j * (size_t)s->ldab);
 }
-static pr_real pr__jac_get(const pr_sim *s, int i, int j)
+static PHOTOROD__INLINE pr_real pr__jac_get(const pr_sim *s, int i, int j)
 {
     return s->ab[(size_t)(s->kl + s->ku + i - j) + (size_t)j * (size_t)s->ldab];
 }
-static void pr__jadd(pr_sim *s, int row0, int col0, const pr__m3 *M, pr_real scale)
+static PHOTOROD__INLINE void pr__jadd(pr_sim *s, int row0, int col0, const pr__m3 *M, pr_real scale)
 {
     int i, j;
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++) *pr__jac_at(s, row0 + i, col0 + j) += scale * M->a[i][j];
 }
 /* the row kind of row r: 0 node force, 1 torque, 2 constraint */
-static void pr__rmag(pr_sim *s, int row, pr_real a)
+static PHOTOROD__INLINE void pr__rmag(pr_sim *s, int row, pr_real a)
 {
     int kind = (row % PR_SEGMENT_UNKNOWNS) / 3;
     if (a > s->rmag[kind]) s->rmag[kind] = a;
 }
 /* add a term to three residual rows; remember the largest term, whose
  * rounding sets the floor below which the residual is noise */
-static void pr__radd(pr_sim *s, int row0, pr_vec3 v, pr_real scale)
+static PHOTOROD__INLINE void pr__radd(pr_sim *s, int row0, pr_vec3 v, pr_real scale)
 {
     pr_real a = PHOTOROD_FABS(scale) * (PHOTOROD_FABS(v.x) + PHOTOROD_FABS(v.y) + PHOTOROD_FABS(v.z));
     s->r[row0] += scale * v.x; s->r[row0 + 1] += scale * v.y; s->r[row0 + 2] += scale * v.z;
@@ -3692,7 +3751,7 @@ static int pr__apply_update(pr_sim *s, pr_real *step_out)
     }
     for (i = 0; i < s->n; i++) {
         const pr_real *d = s->r + PHOTOROD__ITH(i), *l = s->r + PHOTOROD__ILA(i);
-        s->qt[i] = pr_q_update(s->qt[i], pr_v3(-damp * d[0], -damp * d[1], -damp * d[2]));
+        s->qt[i] = pr__q_update(s->qt[i], pr_v3(-damp * d[0], -damp * d[1], -damp * d[2]));
         s->lt[i] = pr_v3_sub(s->lt[i], pr_v3_scale(pr_v3(l[0], l[1], l[2]), damp * s->cL));
     }
     *step_out = step * damp;
@@ -3921,7 +3980,7 @@ PHOTOROD__NOINLINE static void pr__predict_motion(pr_sim *s, const pr__ctx *cx, 
     for (i = 0; i <= s->n; i++) s->xt[i] = pr_v3_add(s->x[i], pr_v3_scale(s->v[i], dt));
     if (s->end[0].pos_fixed) s->xt[0] = cx->xc[0];
     if (s->end[1].pos_fixed) s->xt[s->n] = cx->xc[1];
-    for (i = 0; i < s->n; i++) s->qt[i] = pr_q_update(s->q[i], pr_v3_scale(s->w[i], dt));
+    for (i = 0; i < s->n; i++) s->qt[i] = pr__q_update(s->q[i], pr_v3_scale(s->w[i], dt));
 }
 
 /* Newton from the trial state, and once more from the committed state with
