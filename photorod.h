@@ -45,9 +45,10 @@
  *     create    pr_sim_size + pr_sim_init (your memory), or pr_sim_create /
  *               pr_sim_destroy; pr_prestress (buckle, twist, clamp), pr_set_state,
  *               pr_set_kappa0, pr_set_clamp (move an end)
- *     step      pr_step (one step of dt), pr_advance (to a time, steps of scene.dt),
- *               pr_run (to scene.t_end), pr_equilibrium (static), pr_get_stats,
- *               pr_last_error
+ *     step      pr_step (one step of dt), pr_advance (to a time, steps of scene.dt,
+ *               or error-controlled with scene.rtol > 0), pr_advance_step (one
+ *               error-controlled step), pr_run (to scene.t_end), pr_equilibrium
+ *               (static), pr_get_stats, pr_last_error
  *     read      pr_time, pr_segments, pr_nodes, pr_velocities, pr_frames,
  *               pr_angular_velocities, pr_curvatures (kappa, kappa0),
  *               pr_internal_forces, pr_end_reactions, pr_energies, pr_cis_points,
@@ -471,6 +472,12 @@ enum { PR_KINETICS_LINEAR = 0, PR_KINETICS_SATURATING = 1 };
       "end conditions at s = 0 and s = L") \
     X(REAL, dt, 1e-3, 0, 1e6, 1, 0, "s", "time step of pr_advance and pr_run") \
     X(REAL, t_end, 2, 0, 1e9, 0, 0, "s", "simulated time of pr_run") \
+    X(REAL, rtol, 0, 0, 1, 0, 0, "-", \
+      "pr_advance, pr_run: relative tolerance of each step's local error (dt then only the first step); " \
+      "0 = fixed steps of dt") \
+    X(REAL, atol, 0, 0, 1e3, 0, 0, "m, rad", \
+      "with rtol > 0: absolute tolerance, in metres for node positions and radians for frames and the " \
+      "light's kappa0 per joint; 0 = rtol L and rtol rad") \
     X(ENUM, stepper, PR_STEPPER_BDF2, 0, 0, 0, "euler|bdf2|trapezoid", "-", "time stepper") \
     X(REAL, rho_inf, 0, 0, 1, 0, 0, "-", \
       "bdf2 only: spectral radius at infinite stiffness, 0 (= BDF2, strongest damping of unresolved " \
@@ -582,8 +589,17 @@ PHOTOROD_DEF int pr_step(pr_sim *sim, pr_real dt);
  * below 1e-6 dt is dropped: no sliver steps). On an error
  * the sim stays at the last step that succeeded; t not after pr_time is
  * PR_OK with nothing done, t not finite is PR_ERR_DT. pr_run advances to
- * scene.t_end. */
+ * scene.t_end.
+ * With scene.rtol > 0 the steps are error-controlled instead: each step's
+ * local error estimate (positions against atol + rtol |x|, frame rotations
+ * and the light's kappa0 angle per joint against atol) must be below 1 in
+ * the RMS, else the step is retried shorter; dt is only the first step, the
+ * next one is proposed from the estimate (stats.rejected counts the retries). */
 PHOTOROD_DEF int pr_advance(pr_sim *sim, pr_real t);
+/* rtol > 0 only: one accepted error-controlled step toward t, never past it
+ * (to sample a run at the steps the error control takes); PR_ERR_ARG with
+ * rtol = 0. */
+PHOTOROD_DEF int pr_advance_step(pr_sim *sim, pr_real t);
 PHOTOROD_DEF int pr_run(pr_sim *sim);
 /* Static equilibrium with the current kappa0 and clamps (Newton from the
  * current shape); velocities are zeroed. */
@@ -631,6 +647,7 @@ typedef struct pr_stats {
     long total_newton;    /* since creation */
     long total_steps;     /* accepted (sub-)steps since creation */
     long total_substeps;  /* steps that had to be split */
+    long rejected;        /* rtol > 0: steps pr_advance tried and took back (error test or Newton) */
 } pr_stats;
 PHOTOROD_DEF int pr_get_stats(const pr_sim *sim, pr_stats *st);
 /* Light (PHYSICS.md section 4): propagation direction e_L of the scene's
@@ -2496,6 +2513,7 @@ typedef struct pr__head {
     pr_real t;          /* [s] time: the sum of all steps, rounded once (see pr__time_add) */
     pr_real t_c;        /* [s] what that rounding left out */
     pr_real dt_prev;    /* [s] last accepted step (variable-step BDF2) */
+    pr_real dt_next;    /* [s] rtol > 0: the step the error control proposes next (0: scene.dt) */
     int have_prev;      /* the history x1, v1, q1, w1 is valid */
     int have_light;     /* lb_prev holds the body light of the previous step */
     pr_vec3 bead;       /* [m] bead position, int V dt */
@@ -4046,7 +4064,7 @@ static int pr__walk_next(pr__walk *w)
 /* it failed: its left half next */
 static void pr__walk_split(pr__walk *w) { w->k <<= 1; w->depth++; w->unit *= PHOTOROD_R(0.5); }
 
-static int pr__advance(pr_sim *s, const pr__span *sp)
+static int pr__advance(pr_sim *s, const pr__span *sp, int halvings)
 {
     pr__walk w;
     int rc;
@@ -4059,7 +4077,7 @@ static int pr__advance(pr_sim *s, const pr__span *sp)
             if (pr__walk_next(&w)) return PR_OK;
             continue;
         }
-        if (w.depth >= s->sc.substep_max || rc == PR_ERR_BUDGET) return rc;
+        if (w.depth >= halvings || rc == PR_ERR_BUDGET) return rc;
         if (w.depth == 0) s->st.total_substeps++;
         pr__walk_split(&w);
     }
@@ -4071,7 +4089,8 @@ static int pr__fail(pr_sim *s, int rc, const char *detail)
     return rc;
 }
 
-PHOTOROD_DEF int pr_step(pr_sim *s, pr_real dt)
+/* pr_step with at most `halvings` halvings of a failing step */
+static int pr__step(pr_sim *s, pr_real dt, int halvings)
 {
     pr__span sp;
     pr_real next;
@@ -4092,7 +4111,7 @@ PHOTOROD_DEF int pr_step(pr_sim *s, pr_real dt)
     memcpy(s->backup, s->state, s->state_bytes);
     for (e = 0; e < 2; e++) { sp.xc0[e] = s->hd->xc[e]; sp.qc0[e] = s->hd->qc[e]; }
     sp.T = dt;
-    rc = pr__advance(s, &sp);
+    rc = pr__advance(s, &sp, halvings);
     if (rc != PR_OK) {
         memcpy(s->state, s->backup, s->state_bytes);
         return pr__fail(s, rc, rc == PR_ERR_BUDGET ? "pr_step: the Newton budget of the step is spent"
@@ -4102,11 +4121,189 @@ PHOTOROD_DEF int pr_step(pr_sim *s, pr_real dt)
     return PR_OK;
 }
 
+PHOTOROD_DEF int pr_step(pr_sim *s, pr_real dt) { return s ? pr__step(s, dt, s->sc.substep_max) : PR_ERR_ARG; }
+
+/* ==== error-controlled steps (rtol > 0; PHYSICS.md section 16) =============
+ * pr_advance picks each step from an estimate of its local error, Milne's
+ * device as BDF codes use it: the step's result against a predictor of the
+ * same order built from the history alone. For y''' smooth, the predictor
+ * misses y(t + h) by Cp h^3 y''' and the corrector (the stepper) by
+ * C h^3 y''', so their difference is (C + Cp) h^3 y''' and the error is
+ * C / (C + Cp) times it. */
+
+/* the pre-step copy of a state array, in the backup pr_step made */
+static const void *pr__before(const pr_sim *s, const void *p)
+{
+    return s->backup + ((const unsigned char *)p - s->state);
+}
+
+/* C: the stepper's local error per h^3 x''' (per h^2 x'' for Euler).
+ * The bdf2 family's x-equation is c BDF2 + (1 - c) trapezoid; on the exact
+ * solution BDF2's left side leaves -h^3 x'''/3 with leading coefficient
+ * 3/2, the trapezoid's -h^3 x'''/12 with 1: C = (c/3 + (1 - c)/12) / (1 + c/2),
+ * 2/9 for BDF2, 1/12 for the trapezoid (constant steps; the variable-step
+ * constants differ by O(h/h_prev - 1), which the safety factor absorbs). */
+static pr_real pr__error_constant(const pr_sim *s)
+{
+    pr_real c = PHOTOROD_R(0);
+    if (s->sc.stepper == PR_STEPPER_EULER) return PHOTOROD_R(0.5);
+    if (s->sc.stepper == PR_STEPPER_BDF2) c = (PHOTOROD_R(1) - s->sc.rho_inf) / (PHOTOROD_R(1) + s->sc.rho_inf);
+    return (c / PHOTOROD_R(3) + (PHOTOROD_R(1) - c) / PHOTOROD_R(12)) / (PHOTOROD_R(1) + PHOTOROD_R(0.5) * c);
+}
+
+/* The order the error estimate sees: 2 (error ~ h^3) for the bdf2 family
+ * with a history, 1 otherwise (Euler; and the first step, whose predictor
+ * is x + h v only). */
+static int pr__estimate_order(const pr_sim *s, const pr__head *hd0)
+{
+    return s->sc.stepper != PR_STEPPER_EULER && hd0->have_prev && hd0->dt_prev > PHOTOROD_R(0) ? 2 : 1;
+}
+
+/* The predictor of a node from the pre-step state: the quadratic through
+ * x0 with slope v0 that passes through x1 a step h1 back (x0 + h v0 without
+ * a history): x0 + h v0 + c h^2, c = (x1 - x0 + h1 v0) / h1^2. It misses
+ * x(t + h) by x''' h^2 (h + h1) / 6: Cp = (1 + h1/h) / 6. */
+static pr_vec3 pr__predict_quadratic(pr_vec3 x0, pr_vec3 v0, pr_vec3 back, pr_real h, pr_real h1, int order)
+{
+    pr_vec3 p = pr_v3_add(x0, pr_v3_scale(v0, h));
+    if (order == 2) {
+        pr_vec3 c = pr_v3_scale(pr_v3_add(pr_v3_sub(back, x0), pr_v3_scale(v0, h1)), PHOTOROD_R(1) / (h1 * h1));
+        p = pr_v3_add(p, pr_v3_scale(c, h * h));
+    }
+    return p;
+}
+
+/* weighted sum of squares of one error vector, component by component */
+static pr_real pr__wsq(pr_vec3 e, pr_vec3 scale)
+{
+    pr_real a = e.x / scale.x, b = e.y / scale.y, c = e.z / scale.z;
+    return a * a + b * b + c * c;
+}
+
+/* The light's share (the explicit half of the splitting, PHYSICS.md section
+ * 14): the step drove kappa0 with the body light l1 extrapolated from the
+ * last two steps; against the light the new frames actually see, the
+ * reduced law's kappa0 would differ by Gamma g (dl_y, -dl_x) (h - tau (1 -
+ * e^-h/tau)) / h. Times the segment length that is an angle [rad]. (The full
+ * model's linear law is the reduced one, PHYSICS.md section 4.) */
+static pr_real pr__light_error_sq(pr_sim *s, pr_real h, pr_real t0, const pr__head *hd0, pr_real atol_r, int *count)
+{
+    const pr_vec3 *lb_before = (const pr_vec3 *)pr__before(s, s->lb_prev);
+    pr_vec3 eL = pr_light_direction(&s->sc);
+    pr_real one_m_E = -PHOTOROD_EXPM1(-h / s->sc.tau), f = (h - s->sc.tau * one_m_E) / h, sum = PHOTOROD_R(0);
+    int j;
+    if (s->sc.light_model == PR_LIGHT_OFF) return PHOTOROD_R(0);
+    for (j = 0; j <= s->n; j++) {
+        pr__body_light bl;
+        pr_vec3 l1 = s->lb_prev[j], dl, dk; /* lb_prev is now the pre-step l0 */
+        if (!pr__joint_light(s, j, eL, t0 + PHOTOROD_R(0.5) * h, h, &bl)) continue;
+        if (hd0->have_light && hd0->dt_prev > PHOTOROD_R(0))
+            l1 = pr_v3_add(l1, pr_v3_scale(pr_v3_sub(l1, lb_before[j]), h / hd0->dt_prev));
+        dl = pr_v3_sub(bl.l0, l1);
+        dk = pr_v3(s->gamma1 * bl.g * dl.y * f, -s->gamma2 * bl.g * dl.x * f, 0);
+        sum += pr__wsq(pr_v3_scale(dk, s->h), pr_v3(atol_r, atol_r, atol_r));
+        *count += 2;
+    }
+    return sum;
+}
+
+/* The weighted RMS of the local error of the step just taken (h, from the
+ * state in the backup to the state now): node positions against atol_x +
+ * rtol |x|, the light's kappa0 angles against atol_r. Below 1 the step is
+ * accurate enough. The frames are not in it: their bending follows the
+ * positions (x_{i+1} - x_i = h d3), and their twist has a mode of its own,
+ * the section's rotational inertia against GJ (period about 1 us at n = 32),
+ * which no fluid torque damps in this model (PHYSICS.md section 6): estimated,
+ * it holds the step at microseconds once a snap has excited it (measured:
+ * the psi1 = 90 scene), while steps longer than its period damp it (BDF2). */
+static pr_real pr__step_error(pr_sim *s, pr_real h, pr_real atol_x, pr_real atol_r)
+{
+    const pr__head *hd0 = (const pr__head *)pr__before(s, s->hd);
+    const pr_vec3 *x0 = (const pr_vec3 *)pr__before(s, s->x), *v0 = (const pr_vec3 *)pr__before(s, s->v);
+    const pr_vec3 *xb = (const pr_vec3 *)pr__before(s, s->x1);
+    int order = pr__estimate_order(s, hd0), i, count = 0;
+    pr_real h1 = hd0->dt_prev, C = pr__error_constant(s), K, sum = PHOTOROD_R(0), rtol = s->sc.rtol;
+    /* K = C / (C + Cp); without a history the whole difference counts */
+    K = order == 2 ? C / (C + (PHOTOROD_R(1) + h1 / h) / PHOTOROD_R(6))
+                   : (s->sc.stepper == PR_STEPPER_EULER && hd0->have_prev ? PHOTOROD_R(0.5) : PHOTOROD_R(1));
+    for (i = 0; i <= s->n; i++) {
+        pr_vec3 p = pr__predict_quadratic(x0[i], v0[i], xb[i], h, h1, order), sc;
+        sc = pr_v3(atol_x + rtol * PHOTOROD_FABS(s->x[i].x), atol_x + rtol * PHOTOROD_FABS(s->x[i].y),
+                   atol_x + rtol * PHOTOROD_FABS(s->x[i].z));
+        sum += pr__wsq(pr_v3_scale(pr_v3_sub(s->x[i], p), K), sc);
+        count += 3;
+    }
+    sum += pr__light_error_sq(s, h, hd0->t, hd0, atol_r, &count);
+    return PHOTOROD_SQRT(sum / (pr_real)count);
+}
+
+/* the step factor the controller proposes for an error estimate err:
+ * SAFETY err^(-1/(order + 1)), between 0.2 and GROW_MAX (below 1 + sqrt 2,
+ * where variable-step BDF2 stops being zero-stable; and at most 1 right
+ * after a rejection, which keeps a step from failing twice) */
+#define PHOTOROD__SAFETY PHOTOROD_R(0.8)
+#define PHOTOROD__GROW_MAX PHOTOROD_R(1.5)
+static pr_real pr__step_factor(pr_real err, int order, int after_reject)
+{
+    pr_real f, hi = after_reject ? PHOTOROD_R(1) : PHOTOROD__GROW_MAX;
+    if (!(err > PHOTOROD_R(0))) return hi;
+    f = PHOTOROD__SAFETY * PHOTOROD_EXP(-PHOTOROD_LOG(err) / (pr_real)(order + 1));
+    return f < PHOTOROD_R(0.2) ? PHOTOROD_R(0.2) : f > hi ? hi : f;
+}
+
+/* pr_advance with rtol > 0: steps of the proposed size (scene.dt first),
+ * the last one shortened to land on t; a step whose error estimate exceeds
+ * 1 is taken back and retried shorter, as is one where Newton fails (two
+ * halvings inside, then a quarter of the step); at most 40 retries in a row.
+ * With `one`, back after the first accepted step. On an error the sim stays
+ * at the last step that succeeded. */
+static int pr__advance_adaptive(pr_sim *s, pr_real t, int one)
+{
+    pr_real atol_x = s->sc.atol > PHOTOROD_R(0) ? s->sc.atol : s->sc.rtol * s->sc.L;
+    pr_real atol_r = s->sc.atol > PHOTOROD_R(0) ? s->sc.atol : s->sc.rtol;
+    int retries = 0, halvings = s->sc.substep_max < 2 ? s->sc.substep_max : 2;
+    while (t - s->hd->t > PHOTOROD_R(1e-6) * s->sc.dt) {
+        pr_real left = t - s->hd->t, h = s->hd->dt_next > PHOTOROD_R(0) ? s->hd->dt_next : s->sc.dt, err, f;
+        pr_real proposed = h;
+        long steps = s->st.total_steps;
+        int rc, landing = 0;
+        if (h >= PHOTOROD_R(0.99) * left) { h = left; landing = 1; } /* no sliver after this one */
+        rc = pr__step(s, h, halvings);
+        if (rc == PR_OK) {
+            int order = pr__estimate_order(s, (const pr__head *)pr__before(s, s->hd));
+            err = pr__step_error(s, h, atol_x, atol_r);
+            f = pr__step_factor(err, order, retries > 0);
+            /* Newton's effort too: a step that needed a retry or sub-steps
+             * (more than newton_max iterations) was too long for Newton, one
+             * that needed more than 6 is as long as it should get */
+            if (s->st.newton_iters > s->sc.newton_max) f = f < PHOTOROD_R(0.5) ? f : PHOTOROD_R(0.5);
+            else if (s->st.newton_iters > 6 && f > PHOTOROD_R(1)) f = PHOTOROD_R(1);
+            if (err <= PHOTOROD_R(1)) {
+                s->hd->dt_next = landing && proposed > h * f ? proposed : h * f;
+                retries = 0;
+                if (one) return PR_OK;
+                continue;
+            }
+            memcpy(s->state, s->backup, s->state_bytes); /* rejected: as before the step */
+            s->st.total_steps = steps;
+        } else if (rc == PR_ERR_NEWTON) {
+            f = PHOTOROD_R(0.25);
+        } else {
+            return rc; /* the state is as before the step (pr_step) */
+        }
+        s->st.rejected++;
+        if (++retries > 40) return pr__fail(s, PR_ERR_NEWTON, "pr_advance: 40 steps in a row failed the error test or Newton");
+        s->hd->dt_next = h * f;
+    }
+    return PR_OK;
+}
+
 PHOTOROD_DEF int pr_advance(pr_sim *s, pr_real t)
 {
     int rc;
     if (!s) return PR_ERR_ARG;
     if (!pr__finite(t)) return pr__fail(s, PR_ERR_DT, "pr_advance: t");
+    if (s->sc.rtol > PHOTOROD_R(0)) return pr__advance_adaptive(s, t, 0);
     while (t - s->hd->t > PHOTOROD_R(1e-6) * s->sc.dt) {
         pr_real left = t - s->hd->t;
         /* whole steps of dt while they fit (to 1e-6 dt: a target k dt away
@@ -4115,6 +4312,14 @@ PHOTOROD_DEF int pr_advance(pr_sim *s, pr_real t)
         if (rc != PR_OK) return rc;
     }
     return PR_OK;
+}
+
+PHOTOROD_DEF int pr_advance_step(pr_sim *s, pr_real t)
+{
+    if (!s) return PR_ERR_ARG;
+    if (!pr__finite(t)) return pr__fail(s, PR_ERR_DT, "pr_advance_step: t");
+    if (!(s->sc.rtol > PHOTOROD_R(0))) return pr__fail(s, PR_ERR_ARG, "pr_advance_step: needs scene.rtol > 0");
+    return pr__advance_adaptive(s, t, 1);
 }
 
 PHOTOROD_DEF int pr_run(pr_sim *s) { return s ? pr_advance(s, s->sc.t_end) : PR_ERR_ARG; }
