@@ -4653,6 +4653,176 @@ static void test_flow_args(void)
     pr_sim_destroy(s);
 }
 
+/* ---- error-controlled steps (issue 17) ------------------------------------ */
+
+/* A straight free-free rod in water, translating sideways: uniform drag on a
+ * uniform rod keeps it straight, so every node obeys m v' = -C_n v, closed
+ * form v = v0 e^(-t/T), y = v0 T (1 - e^(-t/T)), T = rho A / C_n (the
+ * lumped masses and drags share the same lengths). The state at t = 0 with
+ * the exact history a step h back. */
+static void ta_translation(pr_sim *s, pr_real h, double v0, double T)
+{
+    int i;
+    double yb = v0 * T * (1 - exp((double)h / T)), vb = v0 * exp((double)h / T);
+    pr__set_straight(s);
+    for (i = 0; i <= s->n; i++) {
+        s->x[i] = pr_v3(s->h * (pr_real)i, 0, 0); s->v[i] = pr_v3(0, (pr_real)v0, 0);
+        s->x1[i] = pr_v3(s->h * (pr_real)i, (pr_real)yb, 0); s->v1[i] = pr_v3(0, (pr_real)vb, 0);
+        s->Fnc[i] = pr_v3(0, 0, 0);
+    }
+    for (i = 0; i < s->n; i++) { s->q1[i] = s->q[i]; s->w[i] = s->w1[i] = s->lam[i] = pr_v3(0, 0, 0); }
+    s->hd->t = 0; s->hd->t_c = 0;
+    s->hd->dt_prev = h; s->hd->have_prev = 1;
+}
+
+/* The estimator's order and constant on that closed form: one BDF2 step
+ * of h from the exact history; the true local error |x - y(h)| against the
+ * estimate (atol 1 m, rtol 0: the RMS estimate in metres). Both must fall as
+ * h^3, and the estimate must be the error, to O(h): C / (C + Cp) = 2/5 of
+ * the predictor-corrector difference. */
+static void test_adaptive_estimator_order(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    double T, v0 = 1, est[3], tru[3];
+    int k, i;
+    sc.n = 8; sc.bc = PR_BC_FREE_FREE; sc.Lb = 1; sc.phi = 0;
+    s = tr_make(&sc);
+    if (!s) return;
+    T = (double)s->mline / (double)s->Cn;
+    for (k = 0; k < 3; k++) {
+        pr_real h = (pr_real)(T / (4 << k));
+        double y = v0 * T * (1 - exp(-(double)h / T)), sum = 0;
+        ta_translation(s, h, v0, T);
+        if (pr_step(s, h) != PR_OK) { CHECK(0); break; }
+        for (i = 0; i <= s->n; i++) {
+            double dy = (double)s->x[i].y - y, dx = (double)s->x[i].x - (double)s->h * i, dz = (double)s->x[i].z;
+            sum += dx * dx + dy * dy + dz * dz;
+        }
+        tru[k] = sqrt(sum / (3.0 * (s->n + 1)));
+        est[k] = (double)pr__step_error(s, h, 1, 1);
+    }
+    printf("  sideways drag, T = %.3e s, h = T/4, T/8, T/16: true local error %.3e %.3e %.3e m, estimate %.3e %.3e %.3e m\n",
+           T, tru[0], tru[1], tru[2], est[0], est[1], est[2]);
+    printf("  orders: true %.2f %.2f, estimate %.2f %.2f; estimate / true %.3f %.3f %.3f\n", log(tru[0] / tru[1]) / log(2.0),
+           log(tru[1] / tru[2]) / log(2.0), log(est[0] / est[1]) / log(2.0), log(est[1] / est[2]) / log(2.0),
+           est[0] / tru[0], est[1] / tru[1], est[2] / tru[2]);
+    /* float resolves the positions to ~1e-9 m: the first halving only */
+    for (k = 0; k < (TU_IS_FLOAT ? 1 : 2); k++) {
+        double pe = log(est[k] / est[k + 1]) / log(2.0), pt = log(tru[k] / tru[k + 1]) / log(2.0);
+        CHECK(pe > 2.7 && pe < 3.3);
+        CHECK(pt > 2.7 && pt < 3.3);
+    }
+    for (k = 0; k < (TU_IS_FLOAT ? 2 : 3); k++) CHECK(est[k] / tru[k] > 0.7 && est[k] / tru[k] < 1.4);
+    pr_sim_destroy(s);
+}
+
+/* pr_advance_step, stepping the pre-stressed fiber (n = 8) with the light
+ * switched on at once at t_on: in the dark the rod is at rest and the steps
+ * grow; the switch is a sharp event: a step across it is rejected and the
+ * steps just after it are much shorter than those before. */
+static void test_adaptive_rejects_at_a_sharp_event(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    pr_stats st;
+    double t_on = 0.3, h_dark = 0, h_event = 1e9;
+    int err, guard = 0;
+    sc.n = 8; sc.rtol = PHOTOROD_R(1e-3); sc.dt = PHOTOROD_R(1e-3); sc.light_t_on = (pr_real)t_on;
+    s = pr_sim_create(&sc, &err);
+    if (!s) { CHECK(0); return; }
+    CHECK(pr_prestress(s) == PR_OK);
+    while ((double)pr_time(s) < t_on + 0.1 && guard++ < 2000) {
+        double t0 = (double)pr_time(s), h;
+        if (pr_advance_step(s, PHOTOROD_R(1)) != PR_OK) { CHECK(0); break; }
+        h = (double)pr_time(s) - t0;
+        if ((double)pr_time(s) <= t_on && h > h_dark) h_dark = h;
+        if (t0 >= t_on && h < h_event) h_event = h;
+    }
+    pr_get_stats(s, &st);
+    printf("  light on at %.2f s: longest step in the dark %.3e s, shortest in the next 0.1 s %.3e s, %ld steps, %ld rejected\n",
+           t_on, h_dark, h_event, st.total_steps, st.rejected);
+    CHECK(st.rejected >= 1);
+    CHECK(h_event < h_dark / 4);
+    pr_sim_destroy(s);
+}
+
+/* The error contract: a failing error-controlled step (a Newton budget of
+ * 2 iterations) returns the error with the state exactly as before; rtol =
+ * 0 refuses pr_advance_step; a passed target does nothing. */
+static void test_adaptive_error_leaves_state(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    pr_real xa[27], xb[27];
+    pr_quat qa[8], qb[8];
+    pr_real ta;
+    int err, k, same = 1;
+    sc.n = 8; sc.rtol = PHOTOROD_R(1e-3);
+    s = pr_sim_create(&sc, &err);
+    if (!s) { CHECK(0); return; }
+    CHECK(pr_prestress(s) == PR_OK);
+    CHECK(pr_advance(s, PHOTOROD_R(0.2)) == PR_OK);
+    CHECK_NEAR(pr_time(s), 0.2, TOL(1e-15, 1e-7));
+    ta = pr_time(s);
+    CHECK(pr_advance(s, PHOTOROD_R(0.1)) == PR_OK); /* already passed: nothing */
+    CHECK(pr_time(s) == ta);
+    pr_nodes(s, xa); pr_frames(s, qa);
+    s->sc.newton_budget = 2;
+    CHECK(pr_advance(s, PHOTOROD_R(0.4)) == PR_ERR_BUDGET);
+    pr_nodes(s, xb); pr_frames(s, qb);
+    for (k = 0; k < 27; k++) same &= xa[k] == xb[k];
+    for (k = 0; k < 8; k++) same &= qa[k].w == qb[k].w && qa[k].x == qb[k].x && qa[k].y == qb[k].y && qa[k].z == qb[k].z;
+    CHECK(same);
+    CHECK(pr_time(s) == ta);
+    s->sc.newton_budget = sc.newton_budget;
+    CHECK(pr_advance_step(s, PHOTOROD_R(0.4)) == PR_OK && pr_time(s) > ta);
+    s->sc.rtol = 0;
+    CHECK(pr_advance_step(s, PHOTOROD_R(0.4)) == PR_ERR_ARG);
+    CHECK(pr_advance_step(0, 1) == PR_ERR_ARG);
+    pr_sim_destroy(s);
+}
+
+/* Tolerance proportionality: the Fig. 2 scene at n = 8 to 0.5 s, the
+ * midpoint against a fixed-step run of dt = tau/400 (the same n): the error
+ * at rtol 1e-4 at least 10x below that at rtol 1e-2, the steps fewer at the
+ * looser tolerance. */
+static void test_adaptive_error_follows_rtol(void)
+{
+    static const double rtols[2] = {1e-2, 1e-4};
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    pr_real ref[27], x[27];
+    double e[2];
+    long steps[2];
+    int err, k, i;
+    sc.n = 8; sc.dt = PHOTOROD_R(2.5e-4);
+    s = pr_sim_create(&sc, &err);
+    if (!s) { CHECK(0); return; }
+    CHECK(pr_prestress(s) == PR_OK);
+    CHECK(pr_advance(s, PHOTOROD_R(0.5)) == PR_OK);
+    pr_nodes(s, ref);
+    pr_sim_destroy(s);
+    for (k = 0; k < 2; k++) {
+        pr_stats st;
+        double d = 0;
+        sc.rtol = (pr_real)rtols[k]; sc.dt = PHOTOROD_R(1e-3);
+        s = pr_sim_create(&sc, &err);
+        if (!s) { CHECK(0); return; }
+        CHECK(pr_prestress(s) == PR_OK);
+        CHECK(pr_advance(s, PHOTOROD_R(0.5)) == PR_OK);
+        pr_nodes(s, x);
+        for (i = 0; i < 27; i++) d = fabs((double)(x[i] - ref[i])) > d ? fabs((double)(x[i] - ref[i])) : d;
+        pr_get_stats(s, &st);
+        e[k] = d; steps[k] = st.total_steps;
+        pr_sim_destroy(s);
+    }
+    printf("  Fig. 2 scene, n = 8, 0.5 s: largest node error %.2e m (rtol 1e-2, %ld steps), %.2e m (rtol 1e-4, %ld steps)\n",
+           e[0], steps[0], e[1], steps[1]);
+    CHECK(e[1] < e[0] / 10);
+    CHECK(steps[0] < steps[1]);
+}
+
 static const tu_test tu_tests[] = {
     T(test_quat_hamilton_convention), T(test_quat_exp_log_roundtrip), T(test_quat_many_updates),
     T(test_quat_curvature_second_order),
@@ -4685,6 +4855,8 @@ static const tu_test tu_tests[] = {
     T(test_eig_hessian_is_geodesic_second_derivative), T(test_eig_leaves_state_and_errors),
     T(test_flow_divergence_free), T(test_flow_far_field), T(test_flow_wall_no_slip), T(test_flow_sphere_resistance),
     T(test_flow_line_is_the_limit_of_points), T(test_flow_rft_consistency), T(test_flow_args),
+    T(test_adaptive_estimator_order), T(test_adaptive_rejects_at_a_sharp_event), T(test_adaptive_error_leaves_state),
+    T(test_adaptive_error_follows_rtol),
 };
 
 /* `--quick` (make check) runs only these: a few fast tests of every area, about
