@@ -2532,6 +2532,7 @@ struct pr_sim {
     int kl, ku, ldab;    /* band of the Newton matrix */
     int err;             /* last error */
     const char *detail;  /* its cause */
+    char detail_text[128]; /* a cause with a number in it (pr__fail_twist) */
     int heap;            /* 1 if made by pr_sim_create */
     int mem_offset;      /* bytes from the malloc'ed pointer to the struct */
     pr__end end[2];      /* s = 0 / s = L: what is held (from scene.bc) */
@@ -4210,8 +4211,12 @@ static pr_real pr__wsq(pr_vec3 e, pr_vec3 scale)
  * 14): the step drove kappa0 with the body light l1 extrapolated from the
  * last two steps; against the light the new frames actually see, the
  * reduced law's kappa0 would differ by Gamma g (dl_y, -dl_x) (h - tau (1 -
- * e^-h/tau)) / h. Times the segment length that is an angle [rad]. (The full
- * model's linear law is the reduced one, PHYSICS.md section 4.) */
+ * e^-h/tau)) / h. Times L that is an angle [rad]: what such an error of
+ * kappa0 all along the fiber turns its far end by. (The full model's linear
+ * law is the reduced one, PHYSICS.md section 4.) Measured: it is this share
+ * that sets the steps of the Fig. 2 and Fig. 5B scenes (bench_adaptive;
+ * weighted by the segment length instead, the steps came out 2x longer and
+ * the frequency error 10x larger at the same rtol). */
 static pr_real pr__light_error_sq(pr_sim *s, pr_real h, pr_real t0, const pr__head *hd0, pr_real atol_r, int *count)
 {
     const pr_vec3 *lb_before = (const pr_vec3 *)pr__before(s, s->lb_prev);
@@ -4227,7 +4232,7 @@ static pr_real pr__light_error_sq(pr_sim *s, pr_real h, pr_real t0, const pr__he
             l1 = pr_v3_add(l1, pr_v3_scale(pr_v3_sub(l1, lb_before[j]), h / hd0->dt_prev));
         dl = pr_v3_sub(bl.l0, l1);
         dk = pr_v3(s->gamma1 * bl.g * dl.y * f, -s->gamma2 * bl.g * dl.x * f, 0);
-        sum += pr__wsq(pr_v3_scale(dk, s->h), pr_v3(atol_r, atol_r, atol_r));
+        sum += pr__wsq(pr_v3_scale(dk, s->sc.L), pr_v3(atol_r, atol_r, atol_r));
         *count += 2;
     }
     return sum;
@@ -4431,14 +4436,71 @@ static void pr__prestress_ends(const pr_sim *s, pr_real p, pr__ctx *cx)
     cx->qc[1] = pr_q_mul(pr_q_axis_angle(pr_v3(1, 0, 0), p * s->sc.phi), pr__q_reference());
 }
 
-/* the continuation from p = 0 to 1; returns the last solve's code */
+/* the largest rotation [rad] between neighbouring segments (twist and
+ * bending together) */
+static pr_real pr__max_joint_angle(const pr_sim *s)
+{
+    pr_real amax = PHOTOROD_R(0);
+    int i;
+    for (i = 0; i + 1 < s->n; i++) {
+        pr_quat p = pr_q_mul(pr_q_conj(s->q[i]), s->q[i + 1]);
+        pr_real a = PHOTOROD_R(2) * PHOTOROD_ATAN2(PHOTOROD_SQRT(p.x * p.x + p.y * p.y + p.z * p.z), PHOTOROD_FABS(p.w));
+        if (a > amax) amax = a;
+    }
+    return amax;
+}
+
+/* A heavily twisted rod (issue 17): beyond one turn the continuation's
+ * predictor also turns every frame about its tangent by its share of the
+ * load step's end rotation, dphi (i + 1/2) / n, so each joint starts with
+ * its share dphi / n, not the end joint with all of dphi: the same load
+ * steps take 2.4x fewer Newton iterations (27 turns, n = 400) and end on
+ * the same equilibrium. (Up to one turn the continuation is as it was: the
+ * figures' pre-stresses stay the same bits.) */
+#define PHOTOROD__TWIST_SPREAD (PHOTOROD_R(2) * PHOTOROD_PI)
+static void pr__prestress_spread_twist(pr_sim *s, pr_real dphi)
+{
+    int i;
+    for (i = 0; i < s->n; i++)
+        s->q[i] = pr__q_update(s->q[i], pr_v3(0, 0, dphi * ((pr_real)i + PHOTOROD_R(0.5)) / (pr_real)s->n));
+}
+
+/* The joint twist the rod cannot hold: the discrete twist energy (2 GJ /
+ * l) sin^2(theta/2) of a joint (PHYSICS.md section 3) gives the torque (GJ
+ * / l) sin(theta), largest at theta = 90 deg: beyond it more twist takes
+ * less torque and the continuation cannot go on. It stops at 80 degrees,
+ * the message naming the n that keeps the uniform twist |phi| / n below. */
+#define PHOTOROD__TWIST_MAX (PHOTOROD_R(80) * PHOTOROD_PI / PHOTOROD_R(180))
+static int pr__fail_twist(pr_sim *s)
+{
+    static const char head[] = "pr_prestress: twist per segment above 80 deg (the discrete twist torque peaks at 90): use n >= ";
+    char digits[24];
+    double need = (double)(PHOTOROD_FABS(s->sc.phi) / PHOTOROD__TWIST_MAX) * (1 + 1e-4); /* a tie is not below */
+    long nmin = (long)need + 1;
+    int k = 0, j;
+    if (nmin > 100000) nmin = 100000; /* the scene's largest n */
+    do { digits[k++] = (char)('0' + nmin % 10); nmin /= 10; } while (nmin > 0 && k < 23);
+    memcpy(s->detail_text, head, sizeof head - 1);
+    for (j = 0; j < k; j++) s->detail_text[sizeof head - 1 + (size_t)j] = digits[k - 1 - j];
+    s->detail_text[sizeof head - 1 + (size_t)k] = '\0';
+    s->err = PR_ERR_NEWTON;
+    s->detail = s->detail_text;
+    return PR_ERR_NEWTON;
+}
+
+/* the continuation from p = 0 to 1; returns the last solve's code (and
+ * PR__TWIST_LIMIT when a joint's twist reached PHOTOROD__TWIST_MAX) */
+#define PR__TWIST_LIMIT 1
 static int pr__prestress_continue(pr_sim *s, pr__ctx *cx)
 {
     pr_real p = PHOTOROD_R(0), dp = PHOTOROD_R(1) / PHOTOROD_R(16), dp_max = PHOTOROD_R(0.25), scale;
-    int rc = PR_OK, it, i;
+    int rc = PR_OK, it, i, spread = PHOTOROD_FABS(s->sc.phi) > PHOTOROD__TWIST_SPREAD;
     /* at most 30 degrees of end rotation per load step: each joint must
      * follow the clamp continuously (a quaternion does not tell a turn by
-     * 2 pi from none) */
+     * 2 pi from none), and the load path must stay on its branch (measured,
+     * 27 turns: with 120 degrees per load step and the twist spread it ended
+     * on an unstable helix, 10 unstable modes; with 30 and 60 on the stable
+     * state of the old path) */
     if (PHOTOROD_FABS(s->sc.phi) * dp_max > PHOTOROD_PI / PHOTOROD_R(6))
         dp_max = PHOTOROD_PI / PHOTOROD_R(6) / PHOTOROD_FABS(s->sc.phi);
     if (dp > dp_max) dp = dp_max;
@@ -4449,8 +4511,10 @@ static int pr__prestress_continue(pr_sim *s, pr__ctx *cx)
         memcpy(s->backup, s->state, s->state_bytes);
         scale = cx->xc[1].x / s->hd->xc[1].x;
         for (i = 0; i <= s->n; i++) s->x[i].x *= scale;
+        if (spread) pr__prestress_spread_twist(s, (pn - p) * s->sc.phi);
         rc = pr__static_solve(s, cx, &it);
         if (rc == PR_ERR_BUDGET) break; /* no halving helps: the call's work is spent */
+        if (rc == PR_OK && spread && pr__max_joint_angle(s) > PHOTOROD__TWIST_MAX) return PR__TWIST_LIMIT;
         if (rc == PR_OK) {
             p = pn;
             if (it <= 6) dp = dp * PHOTOROD_R(1.5) > dp_max ? dp_max : dp * PHOTOROD_R(1.5);
@@ -4494,6 +4558,10 @@ PHOTOROD_DEF int pr_prestress(pr_sim *s)
                    ? PHOTOROD_R(1e-3) * PHOTOROD_R(4) * PHOTOROD_PI * PHOTOROD_PI * Bmin / (s->sc.L * s->sc.L)
                    : PHOTOROD_R(0);
     rc = pr__prestress_continue(s, &cx);
+    if (rc == PR__TWIST_LIMIT) {
+        pr__set_straight(s);
+        return pr__fail_twist(s);
+    }
     cx.F_imp = PHOTOROD_R(0);
     if (rc == PR_OK) rc = pr__static_solve(s, &cx, &it);
     if (rc != PR_OK) {

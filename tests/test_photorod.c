@@ -4823,6 +4823,44 @@ static void test_adaptive_error_follows_rtol(void)
     CHECK(steps[0] < steps[1]);
 }
 
+/* A heavily twisted rod (issue 17): 10 turns on L = 0.1 m, D = 0.7 mm, Lb
+ * 0.97. The discrete twist torque of a joint, (GJ / l) sin(theta), peaks at
+ * theta = 90 deg, so the uniform twist 3600 / n deg per joint must stay
+ * below the continuation's 80: n = 40 (90 deg) fails at once with the
+ * reason, which names n >= floor(3600 / 80) + 1 = 46; n = 48 (75 deg)
+ * succeeds, stable (no negative eigenvalue). */
+static void test_prestress_heavy_twist_named_limit(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    const char *detail = "";
+    int err;
+    pr_scene_set(&sc, "L", "0.1"); pr_scene_set(&sc, "D", "0.7e-3"); pr_scene_set(&sc, "Lb", "0.97");
+    pr_scene_set(&sc, "phi", "3600");
+    sc.n = 40;
+    s = pr_sim_create(&sc, &err);
+    if (!s) { CHECK(0); return; }
+    CHECK(pr_prestress(s) == PR_ERR_NEWTON);
+    pr_last_error(s, &detail);
+    printf("  10 turns, n = 40: %s\n", detail);
+    CHECK(strstr(detail, "twist per segment above 80 deg") != NULL);
+    CHECK(strstr(detail, "use n >= 46") != NULL);
+    pr_sim_destroy(s);
+    sc.n = 48; sc.stability = 1;
+    s = pr_sim_create(&sc, &err);
+    if (!s) { CHECK(0); return; }
+    CHECK(pr_prestress(s) == PR_OK);
+    {
+        pr_stability_opts o;
+        pr_stability r;
+        memset(&o, 0, sizeof o);
+        CHECK(pr_stability_analysis(s, &o, &r, NULL) == PR_OK);
+        printf("  10 turns, n = 48: pre-stressed, lowest eigenvalue %.3e, %d unstable modes\n", (double)r.sigma, r.unstable_modes);
+        CHECK(r.unstable_modes == 0);
+    }
+    pr_sim_destroy(s);
+}
+
 static const tu_test tu_tests[] = {
     T(test_quat_hamilton_convention), T(test_quat_exp_log_roundtrip), T(test_quat_many_updates),
     T(test_quat_curvature_second_order),
@@ -4856,7 +4894,7 @@ static const tu_test tu_tests[] = {
     T(test_flow_divergence_free), T(test_flow_far_field), T(test_flow_wall_no_slip), T(test_flow_sphere_resistance),
     T(test_flow_line_is_the_limit_of_points), T(test_flow_rft_consistency), T(test_flow_args),
     T(test_adaptive_estimator_order), T(test_adaptive_rejects_at_a_sharp_event), T(test_adaptive_error_leaves_state),
-    T(test_adaptive_error_follows_rtol),
+    T(test_adaptive_error_follows_rtol), T(test_prestress_heavy_twist_named_limit),
 };
 
 /* `--quick` (make check) runs only these: a few fast tests of every area, about
