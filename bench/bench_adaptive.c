@@ -18,9 +18,12 @@
  * for each adaptive run the ratio of its wall time to that of fixed steps at
  * the same largest error (log-log interpolation between the fixed runs).
  *   build/bench_adaptive                  the study (a minute or two)
- *   build/bench_adaptive one SCENE N KEY VALUE   one run (KEY dt or rtol), its
- *                                         figures on one line: to time it as
- *                                         a process against another setting */
+ *   build/bench_adaptive one SCENE N KEY VALUE [T_END]   one run (KEY dt or
+ *                                         rtol), its figures on one line: to time
+ *                                         it as a process against another setting
+ *   build/bench_adaptive converged        the Fig. 2 settings near 1% against
+ *                                         the converged reference (n = 128, dt =
+ *                                         tau/400; about a minute) */
 #include "bench.h"
 
 #define TAU 0.1
@@ -46,7 +49,7 @@ typedef struct run_out {
 } run_out;
 
 /* one run: fixed steps of dt (rtol 0) or error-controlled (rtol > 0, dt the first step) */
-static run_out run(const scene_def *d, int n, double dt, double rtol, int keep_mid)
+static run_out run(const scene_def *d, int n, double dt, double rtol, int keep_mid, double t_end)
 {
     pr_scene sc = pr_scene_default();
     pr_sim *s;
@@ -69,9 +72,9 @@ static run_out run(const scene_def *d, int n, double dt, double rtol, int keep_m
     pr_motion_update(&m, s, &F);
     pr_nodes(s, xyz);
     y_prev = (double)xyz[3 * (n / 2) + 1];
-    while ((double)pr_time(s) < d->t_end - 1e-9) {
+    while ((double)pr_time(s) < t_end - 1e-9) {
         double t, y;
-        int rc = rtol > 0 ? pr_advance_step(s, (pr_real)d->t_end) : pr_step(s, sc.dt);
+        int rc = rtol > 0 ? pr_advance_step(s, (pr_real)t_end) : pr_step(s, sc.dt);
         if (rc != PR_OK) { pr_sim_destroy(s); free(xyz); return o; }
         F_prev = F;
         pr_propulsive_force(s, &F);
@@ -103,7 +106,7 @@ static run_out run(const scene_def *d, int n, double dt, double rtol, int keep_m
     } else {
         o.ok = up >= 1;
         o.f = up >= 1 ? up / (t_up1 - t_up0) : 0;
-        o.Fx = Fx_int / (d->t_end - d->t_transient);
+        o.Fx = Fx_int / (t_end - d->t_transient);
     }
     pr_sim_destroy(s);
     free(xyz);
@@ -127,7 +130,7 @@ typedef struct row { double param, wall, newton, ef, em, eF, emax; long steps, r
 
 static row measure(const scene_def *d, int n, const run_out *ref, double dt, double rtol)
 {
-    run_out o = run(d, n, dt, rtol, 1);
+    run_out o = run(d, n, dt, rtol, 1, d->t_end);
     row w;
     int k;
     memset(&w, 0, sizeof w);
@@ -169,7 +172,7 @@ static int study(const scene_def *d, int n)
     static const double divs[] = {5, 10, 20, 50, 100};
     static const double rtols[] = {1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 3e-4, 1e-4};
     row fx[5], ad[7];
-    run_out ref = run(d, n, TAU / 400, 0, 1);
+    run_out ref = run(d, n, TAU / 400, 0, 1, d->t_end);
     int k;
     if (!ref.ok) { printf("%s n %d: reference run failed\n", d->name, n); return 3; }
     for (k = 0; k < ref.nmid; k++) {
@@ -199,13 +202,42 @@ static int study(const scene_def *d, int n)
     return 0;
 }
 
+/* The Fig. 2 scene against the converged reference of bench_workprec (n =
+ * 128, dt = tau/400): the settings near 1% in every error */
+static int converged(void)
+{
+    static const struct { int n; double dt, rtol; } cand[] = {
+        {16, TAU / 10, 0}, {24, TAU / 10, 0}, {24, TAU / 20, 0}, {32, TAU / 20, 0},
+        {16, 1e-3, 1e-3}, {24, 1e-3, 3e-3}, {24, 1e-3, 1e-3}, {24, 1e-3, 3e-4}, {32, 1e-3, 1e-3}, {32, 1e-3, 3e-4},
+    };
+    run_out ref = run(&scenes[0], 128, TAU / 400, 0, 1, scenes[0].t_end);
+    int k, m;
+    if (!ref.ok) { printf("reference run failed\n"); return 3; }
+    for (k = 0; k < ref.nmid; k++) {
+        double r = hypot(ref.mid[3 * k + 1], ref.mid[3 * k + 2]);
+        if (r > ref.mid_r) ref.mid_r = r;
+    }
+    printf("\n### fig2 against the converged reference (n = 128, dt = tau/400): f = %.6f Hz, mean Fx = %.6e N (%.1f s wall)\n\n",
+           ref.f, ref.Fx, ref.wall);
+    printf("| setting | wall (s) for 6 s | steps | Newton/step | err f | err midpoint | err mean Fx | largest |\n|---|---|---|---|---|---|---|---|\n");
+    for (m = 0; m < (int)(sizeof cand / sizeof cand[0]); m++) {
+        row w = measure(&scenes[0], cand[m].n, &ref, cand[m].dt, cand[m].rtol);
+        if (cand[m].rtol > 0) printf("| n = %d, rtol = %.0e |", cand[m].n, cand[m].rtol);
+        else printf("| n = %d, dt = tau/%g |", cand[m].n, TAU / cand[m].dt);
+        printf(" %.3f | %ld | %.2f | %.2e | %.2e | %.2e | %.2e |\n", w.wall, w.steps, w.newton, w.ef, w.em, w.eF, w.emax);
+    }
+    free(ref.mid);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
+    if (argc >= 2 && strcmp(argv[1], "converged") == 0) return converged();
     if (argc >= 6 && strcmp(argv[1], "one") == 0) {
         const scene_def *d = strcmp(argv[2], "fig5b") == 0 ? &scenes[1] : &scenes[0];
         int n = atoi(argv[3]);
-        double v = atof(argv[5]);
-        run_out o = strcmp(argv[4], "rtol") == 0 ? run(d, n, 1e-3, v, 0) : run(d, n, v, 0, 0);
+        double v = atof(argv[5]), t_end = argc >= 7 ? atof(argv[6]) : d->t_end;
+        run_out o = strcmp(argv[4], "rtol") == 0 ? run(d, n, 1e-3, v, 0, t_end) : run(d, n, v, 0, 0, t_end);
         printf("%s n %d %s %s: ok %d f %.6f Hz mean Fx %.6e N steps %ld rejected %ld newton/step %.2f wall %.3f s\n", d->name,
                n, argv[4], argv[5], o.ok, o.f, o.Fx, o.steps, o.rejected, o.newton, o.wall);
         return o.ok ? 0 : 3;
