@@ -4284,15 +4284,16 @@ static pr_real pr__step_factor(pr_real err, int order, int after_reject)
 
 /* pr_advance with rtol > 0: steps of the proposed size (scene.dt first),
  * the last one shortened to land on t; a step whose error estimate exceeds
- * 1 is taken back and retried shorter, as is one where Newton fails (two
- * halvings inside, then a quarter of the step); at most 40 retries in a row.
+ * 1 is taken back and retried shorter, as is one where Newton fails (a
+ * quarter of the step; no halvings inside it: on the psi1 = 90 scene they
+ * cost 1.6x the time to 8 s); at most 40 retries in a row.
  * With `one`, back after the first accepted step. On an error the sim stays
  * at the last step that succeeded. */
 static int pr__adaptive_steps(pr_sim *s, pr_real t, int one)
 {
     pr_real atol_x = s->sc.atol > PHOTOROD_R(0) ? s->sc.atol : s->sc.rtol * s->sc.L;
     pr_real atol_r = s->sc.atol > PHOTOROD_R(0) ? s->sc.atol : s->sc.rtol;
-    int retries = 0, halvings = s->sc.substep_max < 2 ? s->sc.substep_max : 2;
+    int retries = 0, halvings = 0; /* the controller shortens a failing step itself */
     while (t - s->hd->t > PHOTOROD_R(1e-6) * s->sc.dt) {
         pr_real left = t - s->hd->t, h = s->hd->dt_next > PHOTOROD_R(0) ? s->hd->dt_next : s->sc.dt, err, f;
         pr_real proposed = h;
