@@ -4469,15 +4469,24 @@ static void pr__prestress_spread_twist(pr_sim *s, pr_real dphi)
 /* The joint twist the rod cannot hold (PHYSICS.md section 17): the discrete twist energy (2 GJ /
  * l) sin^2(theta/2) of a joint (PHYSICS.md section 3) gives the torque (GJ
  * / l) sin(theta), largest at theta = 90 deg: beyond it more twist takes
- * less torque and the continuation cannot go on. It stops at 80 degrees,
- * the message naming the n that keeps the uniform twist |phi| / n below. */
+ * less torque and the continuation cannot go on. It stops at 80 degrees.
+ * The message names an n for which the twist would stay below: that of
+ * the uniform twist |phi| / n, or, if more, the largest joint twist
+ * reached (theta at load fraction p) carried on to the full load and
+ * spread over more joints, n theta / (p 80 deg), with 20% to spare: the
+ * twist gathers as the load grows (27 turns on 0.1 m, Lb 0.97: n = 100
+ * fails at p = 0.82 with theta = 80 deg; 128 .. 146 fail too, 150 succeeds;
+ * the message says 154). */
 #define PHOTOROD__TWIST_MAX (PHOTOROD_R(80) * PHOTOROD_PI / PHOTOROD_R(180))
-static int pr__fail_twist(pr_sim *s)
+static int pr__fail_twist(pr_sim *s, pr_real theta, pr_real p)
 {
     static const char head[] = "pr_prestress: twist per segment above 80 deg (the discrete twist torque peaks at 90): use n >= ";
     char digits[24];
     double need = (double)(PHOTOROD_FABS(s->sc.phi) / PHOTOROD__TWIST_MAX) * (1 + 1e-4); /* a tie is not below */
-    long nmin = (long)need + 1;
+    double reached = (double)s->n * (double)theta / ((double)p * (double)PHOTOROD__TWIST_MAX);
+    long nmin;
+    if (1.2 * reached > need) need = 1.2 * reached;
+    nmin = (long)need + 1;
     int k = 0, j;
     if (nmin > 100000) nmin = 100000; /* the scene's largest n */
     do { digits[k++] = (char)('0' + nmin % 10); nmin /= 10; } while (nmin > 0 && k < 23);
@@ -4490,9 +4499,10 @@ static int pr__fail_twist(pr_sim *s)
 }
 
 /* the continuation from p = 0 to 1; returns the last solve's code (and
- * PR__TWIST_LIMIT when a joint's twist reached PHOTOROD__TWIST_MAX) */
+ * PR__TWIST_LIMIT when a joint's twist reached PHOTOROD__TWIST_MAX, with
+ * that twist and the load fraction in limit[0], limit[1]) */
 #define PR__TWIST_LIMIT 1
-static int pr__prestress_continue(pr_sim *s, pr__ctx *cx)
+static int pr__prestress_continue(pr_sim *s, pr__ctx *cx, pr_real limit[2])
 {
     pr_real p = PHOTOROD_R(0), dp = PHOTOROD_R(1) / PHOTOROD_R(16), dp_max = PHOTOROD_R(0.25), scale;
     int rc = PR_OK, it, i, spread = PHOTOROD_FABS(s->sc.phi) > PHOTOROD__TWIST_SPREAD;
@@ -4515,7 +4525,10 @@ static int pr__prestress_continue(pr_sim *s, pr__ctx *cx)
         if (spread) pr__prestress_spread_twist(s, (pn - p) * s->sc.phi);
         rc = pr__static_solve(s, cx, &it);
         if (rc == PR_ERR_BUDGET) break; /* no halving helps: the call's work is spent */
-        if (rc == PR_OK && spread && pr__max_joint_angle(s) > PHOTOROD__TWIST_MAX) return PR__TWIST_LIMIT;
+        if (rc == PR_OK && spread && (limit[0] = pr__max_joint_angle(s)) > PHOTOROD__TWIST_MAX) {
+            limit[1] = pn;
+            return PR__TWIST_LIMIT;
+        }
         if (rc == PR_OK) {
             p = pn;
             if (it <= 6) dp = dp * PHOTOROD_R(1.5) > dp_max ? dp_max : dp * PHOTOROD_R(1.5);
@@ -4531,7 +4544,7 @@ static int pr__prestress_continue(pr_sim *s, pr__ctx *cx)
 PHOTOROD_DEF int pr_prestress(pr_sim *s)
 {
     pr__ctx cx;
-    pr_real Bmin;
+    pr_real Bmin, limit[2] = {0, 1};
     int rc, it;
     if (!s) return PR_ERR_ARG;
     /* nothing to do but straighten: the straight rod is the pre-stressed
@@ -4558,10 +4571,10 @@ PHOTOROD_DEF int pr_prestress(pr_sim *s)
     cx.F_imp = s->sc.Lb < PHOTOROD_R(1)
                    ? PHOTOROD_R(1e-3) * PHOTOROD_R(4) * PHOTOROD_PI * PHOTOROD_PI * Bmin / (s->sc.L * s->sc.L)
                    : PHOTOROD_R(0);
-    rc = pr__prestress_continue(s, &cx);
+    rc = pr__prestress_continue(s, &cx, limit);
     if (rc == PR__TWIST_LIMIT) {
         pr__set_straight(s);
-        return pr__fail_twist(s);
+        return pr__fail_twist(s, limit[0], limit[1]);
     }
     cx.F_imp = PHOTOROD_R(0);
     if (rc == PR_OK) rc = pr__static_solve(s, &cx, &it);

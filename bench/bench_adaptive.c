@@ -181,7 +181,7 @@ static int study(const scene_def *d, int n)
     }
     printf("\n### %s, n = %d, %s: reference dt = tau/400: f = %.6f Hz, mean Fx = %.6e N (%.1f s wall)\n\n", d->name, n,
            sizeof(pr_real) == sizeof(float) ? "float" : "double", ref.f, ref.Fx, ref.wall);
-    printf("| steps | wall (s) for %.0f s | steps | rejected | Newton/step | err f | err midpoint | err mean Fx | largest | fixed dt's wall at that error / adaptive's |\n", d->t_end);
+    printf("| setting | wall (s) for %.0f s | steps | rejected | Newton/step | err f | err midpoint | err mean Fx | largest | fixed dt's wall at that error / adaptive's |\n", d->t_end);
     printf("|---|---|---|---|---|---|---|---|---|---|\n");
     for (k = 0; k < 5; k++) {
         fx[k] = measure(d, n, &ref, TAU / divs[k], 0);

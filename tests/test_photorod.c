@@ -4825,16 +4825,16 @@ static void test_adaptive_error_follows_rtol(void)
 
 /* A heavily twisted rod (issue 17): 10 turns on L = 0.1 m, D = 0.7 mm, Lb
  * 0.97. The discrete twist torque of a joint, (GJ / l) sin(theta), peaks at
- * theta = 90 deg, so the uniform twist 3600 / n deg per joint must stay
- * below the continuation's 80: n = 40 (90 deg) fails at once with the
- * reason, which names n >= floor(3600 / 80) + 1 = 46; n = 48 (75 deg)
- * succeeds, stable (no negative eigenvalue). */
+ * theta = 90 deg; the continuation stops when a joint passes 80 deg. At n =
+ * 40 the uniform twist alone is 3600 / 40 = 90 deg: it fails at once with
+ * the reason, naming an n at least floor(3600 / 80) + 1 = 46; that n
+ * succeeds, and its equilibrium is stable (no negative eigenvalue). */
 static void test_prestress_heavy_twist_named_limit(void)
 {
     pr_scene sc = pr_scene_default();
     pr_sim *s;
-    const char *detail = "";
-    int err;
+    const char *detail = "", *at;
+    int err, named = 0;
     pr_scene_set(&sc, "L", "0.1"); pr_scene_set(&sc, "D", "0.7e-3"); pr_scene_set(&sc, "Lb", "0.97");
     pr_scene_set(&sc, "phi", "3600");
     sc.n = 40;
@@ -4844,9 +4844,13 @@ static void test_prestress_heavy_twist_named_limit(void)
     pr_last_error(s, &detail);
     printf("  10 turns, n = 40: %s\n", detail);
     CHECK(strstr(detail, "twist per segment above 80 deg") != NULL);
-    CHECK(strstr(detail, "use n >= 46") != NULL);
+    at = strstr(detail, "use n >= ");
+    CHECK(at != NULL);
+    if (at) named = atoi(at + strlen("use n >= "));
+    CHECK(named >= 46 && named <= 100);
     pr_sim_destroy(s);
-    sc.n = 48; sc.stability = 1;
+    if (named < 46 || named > 100) return;
+    sc.n = named; sc.stability = 1;
     s = pr_sim_create(&sc, &err);
     if (!s) { CHECK(0); return; }
     CHECK(pr_prestress(s) == PR_OK);
@@ -4855,7 +4859,8 @@ static void test_prestress_heavy_twist_named_limit(void)
         pr_stability r;
         memset(&o, 0, sizeof o);
         CHECK(pr_stability_analysis(s, &o, &r, NULL) == PR_OK);
-        printf("  10 turns, n = 48: pre-stressed, lowest eigenvalue %.3e, %d unstable modes\n", (double)r.sigma, r.unstable_modes);
+        printf("  10 turns, n = %d (the n named): pre-stressed, lowest eigenvalue %.3e, %d unstable modes\n", named,
+               (double)r.sigma, r.unstable_modes);
         CHECK(r.unstable_modes == 0);
     }
     pr_sim_destroy(s);
