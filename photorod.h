@@ -4324,7 +4324,8 @@ static int pr__adaptive_steps(pr_sim *s, pr_real t, int one)
             return rc; /* the state is as before the step (pr_step) */
         }
         s->st.rejected++;
-        if (++retries > 40) return pr__fail(s, PR_ERR_NEWTON, "pr_advance: 40 steps in a row failed the error test or Newton");
+        if (++retries > 40)
+            return pr__fail(s, PR_ERR_NEWTON, "pr_advance: 40 steps in a row failed the error test or Newton");
         s->hd->dt_next = h * f;
     }
     return PR_OK;
@@ -4337,7 +4338,8 @@ static int pr__advance_adaptive(pr_sim *s, pr_real t, int one)
 {
     pr_real tol = s->tol;
     int rc;
-    if (s->sc.newton_tol == PHOTOROD_R(0) && PHOTOROD_R(0.1) * s->sc.rtol > s->tol) s->tol = PHOTOROD_R(0.1) * s->sc.rtol;
+    if (s->sc.newton_tol == PHOTOROD_R(0) && PHOTOROD_R(0.1) * s->sc.rtol > s->tol)
+        s->tol = PHOTOROD_R(0.1) * s->sc.rtol;
     s->adaptive = 1;
     rc = pr__adaptive_steps(s, t, one);
     s->adaptive = 0;
@@ -4445,7 +4447,8 @@ static pr_real pr__max_joint_angle(const pr_sim *s)
     int i;
     for (i = 0; i + 1 < s->n; i++) {
         pr_quat p = pr_q_mul(pr_q_conj(s->q[i]), s->q[i + 1]);
-        pr_real a = PHOTOROD_R(2) * PHOTOROD_ATAN2(PHOTOROD_SQRT(p.x * p.x + p.y * p.y + p.z * p.z), PHOTOROD_FABS(p.w));
+        pr_real u = PHOTOROD_SQRT(p.x * p.x + p.y * p.y + p.z * p.z);
+        pr_real a = PHOTOROD_R(2) * PHOTOROD_ATAN2(u, PHOTOROD_FABS(p.w));
         if (a > amax) amax = a;
     }
     return amax;
