@@ -4277,7 +4277,8 @@ static pr_real pr__step_error(pr_sim *s, pr_real h, pr_real atol_x, pr_real atol
 static pr_real pr__step_factor(pr_real err, int order, int after_reject)
 {
     pr_real f, hi = after_reject ? PHOTOROD_R(1) : PHOTOROD__GROW_MAX;
-    if (!(err > PHOTOROD_R(0))) return hi;
+    if (err == PHOTOROD_R(0)) return hi;          /* nothing moved */
+    if (!(err > PHOTOROD_R(0)) || !pr__finite(err)) return PHOTOROD_R(0.2); /* NaN or inf: shrink */
     f = PHOTOROD__SAFETY * PHOTOROD_EXP(-PHOTOROD_LOG(err) / (pr_real)(order + 1));
     return f < PHOTOROD_R(0.2) ? PHOTOROD_R(0.2) : f > hi ? hi : f;
 }
