@@ -236,10 +236,12 @@ test-sweep: $(BUILD)/sweep $(SWEEP_OMP) $(BUILD)/sweep_float $(SWEEP_OMP_FLOAT)
 	sh tests/test_sweep.sh ./$(BUILD)/sweep $(SWEEP_OMP)
 	sh tests/test_sweep.sh ./$(BUILD)/sweep_float $(SWEEP_OMP_FLOAT)
 
-# the benchmarks behind bench/RESULTS.md (about 5 minutes on 2 cores; bench_converge,
-# the n x dt frequency table, takes 3 more: make bench-converge)
+# the benchmarks behind bench/RESULTS.md (about 8 minutes on 2 cores; bench_converge,
+# the n x dt frequency table, takes 3 more: make bench-converge; bench_adaptive's
+# comparison with the converged reference one more: build/bench_adaptive converged)
 BENCH_RUN := bench_band bench_band_float bench_step bench_step_float bench_eig bench_eig_float \
-             bench_switches bench_switches_float bench_workprec bench_workprec_float bench_flow bench_flow_float
+             bench_switches bench_switches_float bench_workprec bench_workprec_float bench_flow bench_flow_float \
+             bench_adaptive
 ifeq ($(HAVE_OMP),1)
   BENCH_FLOW_OMP := $(BUILD)/omp/bench_flow
 endif
