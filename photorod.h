@@ -4486,13 +4486,13 @@ static int pr__fail_twist(pr_sim *s, pr_real theta, pr_real p)
 {
     static const char head[] = "pr_prestress: twist per segment above 80 deg (the discrete twist torque peaks at 90): use n >= ";
     char digits[24];
-    double need = (double)(PHOTOROD_FABS(s->sc.phi) / PHOTOROD__TWIST_MAX) * (1 + 1e-4); /* a tie is not below */
-    double reached = (double)s->n * (double)theta / ((double)p * (double)PHOTOROD__TWIST_MAX);
+    /* in pr_real: the float build does no double arithmetic (test-mcu) */
+    pr_real need = PHOTOROD_FABS(s->sc.phi) / PHOTOROD__TWIST_MAX * PHOTOROD_R(1.0001); /* a tie is not below */
+    pr_real reached = PHOTOROD_R(1.2) * (pr_real)s->n * theta / (p * PHOTOROD__TWIST_MAX);
     long nmin;
-    if (1.2 * reached > need) need = 1.2 * reached;
-    nmin = (long)need + 1;
     int k = 0, j;
-    if (nmin > 100000) nmin = 100000; /* the scene's largest n */
+    if (reached > need) need = reached;
+    nmin = need < PHOTOROD_R(99999) ? (long)need + 1 : 100000; /* the scene's largest n */
     do { digits[k++] = (char)('0' + nmin % 10); nmin /= 10; } while (nmin > 0 && k < 23);
     memcpy(s->detail_text, head, sizeof head - 1);
     for (j = 0; j < k; j++) s->detail_text[sizeof head - 1 + (size_t)j] = digits[k - 1 - j];
