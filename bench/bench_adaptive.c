@@ -16,7 +16,8 @@
  *            whole periods; fig5b: the trapezoidal mean over 0.5 .. 2 s)
  * The wall time includes the pre-stress. Prints a table per scene and n, then
  * for each adaptive run the ratio of its wall time to that of fixed steps at
- * the same largest error (log-log interpolation between the fixed runs).
+ * the same largest error (log-log interpolation between the fixed runs),
+ * and draws bench/adaptive_<precision>.svg (error against wall time).
  *   build/bench_adaptive                  the study (a minute or two)
  *   build/bench_adaptive one SCENE N KEY VALUE [T_END]   one run (KEY dt or
  *                                         rtol), its figures on one line: to time
@@ -167,6 +168,11 @@ static double fixed_wall_at(const row *fx, int nf, double e)
     return -1;
 }
 
+/* every row of the study, for the diagram */
+typedef struct curve { char label[32]; row fx[5], ad[7]; } curve;
+static curve curves[3];
+static int ncurves;
+
 static int study(const scene_def *d, int n)
 {
     static const double divs[] = {5, 10, 20, 50, 100};
@@ -198,8 +204,58 @@ static int study(const scene_def *d, int n)
         else if (wf < 0) printf("outside the fixed runs' errors |\n");
         else printf("%.2f |\n", wf / ad[k].wall);
     }
+    if (ncurves < 3) {
+        curve *c = &curves[ncurves++];
+        sprintf(c->label, "%s n=%d", d->name, n);
+        memcpy(c->fx, fx, sizeof fx); memcpy(c->ad, ad, sizeof ad);
+    }
     free(ref.mid);
     return 0;
+}
+
+/* bench/adaptive_<precision>.svg: log10(largest error) against log10(wall), per scene and n a
+ * dashed line for fixed dt and a solid one for rtol */
+static void polyline(FILE *f, const row *r, int m, const char *color, int dashed, double x0, double y0, double W,
+                     double H)
+{
+    int k;
+    fprintf(f, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"1.5\"%s points=\"", color,
+            dashed ? " stroke-dasharray=\"5,3\"" : "");
+    for (k = 0; k < m; k++) {
+        double e = r[k].emax < 1e-4 ? 1e-4 : r[k].emax, w = r[k].wall < 1e-3 ? 1e-3 : r[k].wall;
+        if (!r[k].ok) continue;
+        fprintf(f, "%.1f,%.1f ", x0 + (log10(w) + 3) / 3 * W, y0 + (0 - log10(e)) / 4 * H);
+    }
+    fprintf(f, "\"/>\n");
+}
+static void diagram(void)
+{
+    static const char *colors[3] = {"#1f77b4", "#d62728", "#2ca02c"};
+    const char *prec = sizeof(pr_real) == sizeof(float) ? "float" : "double";
+    double x0 = 80, y0 = 40, W = 560, H = 400;
+    char path[64];
+    FILE *f;
+    int k;
+    sprintf(path, "bench/adaptive_%s.svg", prec);
+    f = fopen(path, "w");
+    if (!f) return;
+    fprintf(f, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"860\" height=\"520\" font-family=\"sans-serif\" font-size=\"12\">\n");
+    fprintf(f, "<rect width=\"860\" height=\"520\" fill=\"white\"/>\n");
+    fprintf(f, "<text x=\"%g\" y=\"22\" font-size=\"14\">largest error (f, midpoint, Fx; same-n reference) against wall time, %s</text>\n", x0, prec);
+    fprintf(f, "<rect x=\"%g\" y=\"%g\" width=\"%g\" height=\"%g\" fill=\"none\" stroke=\"black\"/>\n", x0, y0, W, H);
+    for (k = -3; k <= 0; k++)
+        fprintf(f, "<text x=\"%g\" y=\"%g\" text-anchor=\"middle\">1e%d s</text>\n", x0 + (k + 3) / 3.0 * W, y0 + H + 16, k);
+    for (k = -4; k <= 0; k++)
+        fprintf(f, "<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"#ddd\"/><text x=\"%g\" y=\"%g\" text-anchor=\"end\">1e%d</text>\n",
+                x0, y0 - k / 4.0 * H, x0 + W, y0 - k / 4.0 * H, x0 - 6, y0 - k / 4.0 * H + 4, k);
+    for (k = 0; k < ncurves; k++) {
+        polyline(f, curves[k].fx, 5, colors[k], 1, x0, y0, W, H);
+        polyline(f, curves[k].ad, 7, colors[k], 0, x0, y0, W, H);
+        fprintf(f, "<text x=\"%g\" y=\"%g\" fill=\"%s\">%s</text>\n", x0 + W + 12, y0 + 14 + 18 * k, colors[k], curves[k].label);
+    }
+    fprintf(f, "<text x=\"%g\" y=\"%g\">dashed: fixed dt = tau/5 .. tau/100; solid: rtol = 1e-1 .. 1e-4</text>\n", x0, y0 + H + 40);
+    fprintf(f, "</svg>\n");
+    fclose(f);
 }
 
 /* The Fig. 2 scene against the converged reference of bench_workprec (n =
@@ -244,5 +300,6 @@ int main(int argc, char **argv)
     }
     printf("# bench_adaptive: error-controlled steps against fixed steps at the same n\n");
     if (study(&scenes[0], 24) || study(&scenes[0], 32) || study(&scenes[1], 32)) return 3;
+    diagram();
     return 0;
 }
