@@ -1308,18 +1308,14 @@ PHOTOROD_DEF int pr_band_factor(int n, int kl, int ku, pr_real *ab, int ldab,
     return pr_band_factor_tol(n, kl, ku, ab, ldab, ipiv, PHOTOROD_R(kl + ku + 1) * PHOTOROD_EPS);
 }
 
-PHOTOROD_DEF int pr_band_factor_tol(int n, int kl, int ku, pr_real *ab, int ldab,
-                                    int *ipiv, pr_real rel_tol)
+/* The elimination itself, for a shape already checked: a pivot not above
+ * tiny, or not finite, is PR_ERR_SINGULAR. The Newton solver calls it
+ * directly with tiny = 0 (pr__newton): the public entry's scan of the whole
+ * band for inf and NaN cost 8% of a step (Fig. 2, n = 24, tau/10), and a
+ * NaN there shows up as a NaN pivot or a NaN update, which Newton refuses. */
+static int pr__band_factor_checked(int n, int kl, int ku, pr_real *ab, int ldab, int *ipiv, pr_real tiny)
 {
-    int kv, j, ju = 0;
-    pr_real amax, tiny;
-    if (ab == NULL || ipiv == NULL || !pr__band_shape_ok(n, kl, ku, ldab))
-        return PR_ERR_ARG;
-    kv = kl + ku; /* only now known not to overflow */
-    amax = pr__band_maxabs(n, kl, ku, ab, ldab);
-    if (amax < PHOTOROD_R(0.0)) return PR_ERR_SINGULAR; /* inf or NaN in A */
-    if (!(rel_tol >= PHOTOROD_R(0.0)) || !pr__band_finite(rel_tol)) return PR_ERR_ARG;
-    tiny = rel_tol * amax;
+    int kv = kl + ku, j, ju = 0;
     pr__band_clear_fill(n, kl, ab, ldab);
     for (j = 0; j < n; j++) {
         /* candidates: rows j..j+km of column j (the band ends km below) */
@@ -1338,6 +1334,18 @@ PHOTOROD_DEF int pr_band_factor_tol(int n, int kl, int ku, pr_real *ab, int ldab
         pr__band_eliminate(ab, ldab, kv, j, km, ju);
     }
     return PR_OK;
+}
+
+PHOTOROD_DEF int pr_band_factor_tol(int n, int kl, int ku, pr_real *ab, int ldab,
+                                    int *ipiv, pr_real rel_tol)
+{
+    pr_real amax;
+    if (ab == NULL || ipiv == NULL || !pr__band_shape_ok(n, kl, ku, ldab))
+        return PR_ERR_ARG;
+    amax = pr__band_maxabs(n, kl, ku, ab, ldab);
+    if (amax < PHOTOROD_R(0.0)) return PR_ERR_SINGULAR; /* inf or NaN in A */
+    if (!(rel_tol >= PHOTOROD_R(0.0)) || !pr__band_finite(rel_tol)) return PR_ERR_ARG;
+    return pr__band_factor_checked(n, kl, ku, ab, ldab, ipiv, rel_tol * amax);
 }
 
 /* ---- solve helpers ---- */
@@ -3872,7 +3880,7 @@ static int pr__newton(pr_sim *s, const pr__ctx *cx, int *iters)
         s->st.newton_iters++;
         s->st.total_newton++;
         if (!chord) {
-            rc = pr_band_factor_tol(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, PHOTOROD_R(0));
+            rc = pr__band_factor_checked(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, PHOTOROD_R(0));
             if (rc != PR_OK) return rc;
             have_lu = 1;
         }
