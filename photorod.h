@@ -4163,7 +4163,7 @@ static int pr__step(pr_sim *s, pr_real dt, int halvings)
 
 PHOTOROD_DEF int pr_step(pr_sim *s, pr_real dt) { return s ? pr__step(s, dt, s->sc.substep_max) : PR_ERR_ARG; }
 
-/* ==== error-controlled steps (rtol > 0; PHYSICS.md section 16) =============
+/* ==== error-controlled steps (rtol > 0; PHYSICS.md section 17) =============
  * pr_advance picks each step from an estimate of its local error, Milne's
  * device as BDF codes use it: the step's result against a predictor of the
  * same order built from the history alone. For y''' smooth, the predictor
@@ -4478,7 +4478,7 @@ static void pr__prestress_spread_twist(pr_sim *s, pr_real dphi)
         s->q[i] = pr__q_update(s->q[i], pr_v3(0, 0, dphi * ((pr_real)i + PHOTOROD_R(0.5)) / (pr_real)s->n));
 }
 
-/* The joint twist the rod cannot hold (PHYSICS.md section 17): the discrete twist energy (2 GJ /
+/* The joint twist the rod cannot hold (PHYSICS.md section 18): the discrete twist energy (2 GJ /
  * l) sin^2(theta/2) of a joint (PHYSICS.md section 3) gives the torque (GJ
  * / l) sin(theta), largest at theta = 90 deg: beyond it more twist takes
  * less torque and the continuation cannot go on. It stops at 80 degrees.
