@@ -46,9 +46,10 @@
  *     create    pr_sim_size + pr_sim_init (your memory), or pr_sim_create /
  *               pr_sim_destroy; pr_prestress (buckle, twist, clamp), pr_set_state,
  *               pr_set_kappa0, pr_set_clamp (move an end)
- *     step      pr_step (one step of dt), pr_advance (to a time, steps of scene.dt),
- *               pr_run (to scene.t_end), pr_equilibrium (static), pr_get_stats,
- *               pr_last_error
+ *     step      pr_step (one step of dt), pr_advance (to a time, steps of scene.dt,
+ *               or error-controlled with scene.rtol > 0), pr_advance_step (one
+ *               error-controlled step), pr_run (to scene.t_end), pr_equilibrium
+ *               (static), pr_get_stats, pr_last_error
  *     read      pr_time, pr_segments, pr_nodes, pr_velocities, pr_frames,
  *               pr_angular_velocities, pr_curvatures (kappa, kappa0),
  *               pr_internal_forces, pr_end_reactions, pr_energies, pr_cis_points,
@@ -479,6 +480,12 @@ enum { PR_KINETICS_LINEAR = 0, PR_KINETICS_SATURATING = 1 };
       "end conditions at s = 0 and s = L") \
     X(REAL, dt, 1e-3, 0, 1e6, 1, 0, "s", "time step of pr_advance and pr_run") \
     X(REAL, t_end, 2, 0, 1e9, 0, 0, "s", "simulated time of pr_run") \
+    X(REAL, rtol, 0, 0, 1, 0, 0, "-", \
+      "pr_advance, pr_run: relative tolerance of each step's local error (dt then only the first step); " \
+      "0 = fixed steps of dt") \
+    X(REAL, atol, 0, 0, 1e3, 0, 0, "m, rad", \
+      "with rtol > 0: absolute tolerance, in metres for node positions and radians for frames and the " \
+      "light's kappa0 per joint; 0 = rtol L and rtol rad") \
     X(ENUM, stepper, PR_STEPPER_BDF2, 0, 0, 0, "euler|bdf2|trapezoid", "-", "time stepper") \
     X(REAL, rho_inf, 0, 0, 1, 0, 0, "-", \
       "bdf2 only: spectral radius at infinite stiffness, 0 (= BDF2, strongest damping of unresolved " \
@@ -623,8 +630,17 @@ PHOTOROD_DEF int pr_step(pr_sim *sim, pr_real dt);
  * below 1e-6 dt is dropped: no sliver steps). On an error
  * the sim stays at the last step that succeeded; t not after pr_time is
  * PR_OK with nothing done, t not finite is PR_ERR_DT. pr_run advances to
- * scene.t_end. */
+ * scene.t_end.
+ * With scene.rtol > 0 the steps are error-controlled instead: each step's
+ * local error estimate (positions against atol + rtol |x|, frame rotations
+ * and the light's kappa0 angle per joint against atol) must be below 1 in
+ * the RMS, else the step is retried shorter; dt is only the first step, the
+ * next one is proposed from the estimate (stats.rejected counts the retries). */
 PHOTOROD_DEF int pr_advance(pr_sim *sim, pr_real t);
+/* rtol > 0 only: one accepted error-controlled step toward t, never past it
+ * (to sample a run at the steps the error control takes); PR_ERR_ARG with
+ * rtol = 0. */
+PHOTOROD_DEF int pr_advance_step(pr_sim *sim, pr_real t);
 PHOTOROD_DEF int pr_run(pr_sim *sim);
 /* Static equilibrium with the current kappa0 and clamps (Newton from the
  * current shape); velocities are zeroed. */
@@ -673,6 +689,7 @@ typedef struct pr_stats {
     long total_newton;    /* since creation */
     long total_steps;     /* accepted (sub-)steps since creation */
     long total_substeps;  /* steps that had to be split */
+    long rejected;        /* rtol > 0: steps pr_advance tried and took back (error test or Newton) */
 } pr_stats;
 PHOTOROD_DEF int pr_get_stats(const pr_sim *sim, pr_stats *st);
 /* Light (PHYSICS.md section 4): propagation direction e_L of the scene's
@@ -794,7 +811,10 @@ PHOTOROD_DEF int pr_body_load(pr_sim *sim, pr_vec3 F, pr_vec3 T);
 /* Move the whole swimmer rigidly so that its body has centre `centre` and
  * frame `frame`: nodes, frames, velocities, clamps, body and their history
  * (the body light history in body components is kept: turn the light with
- * it for the same motion). Sets the body if it is not set yet. */
+ * it for the same motion). Sets the body if it is not set yet. PR_ERR_VALUE
+ * (nothing changed) for a centre or frame not finite, a zero frame or one
+ * whose norm overflows. pr_prestress starts from the straight rod at the
+ * origin: place the body after it. */
 PHOTOROD_DEF int pr_body_place(pr_sim *sim, pr_vec3 centre, pr_quat frame);
 
 /* ---- the flow the fiber drives (PHYSICS.md section 13) ---------------------
@@ -1130,6 +1150,34 @@ PHOTOROD_DEF int pr_turn_drift(pr_sim *sim, pr_real b, pr_real *rate, pr_real *G
 #else
 #define PHOTOROD__NOINLINE
 #endif
+/* The small leaf functions of the step path (vec3, quaternion and 3x3
+ * algebra, the band and Jacobian accessors) are marked inline: gcc -O2
+ * inlines an unmarked function only below 15 instructions (--param
+ * max-inline-insns-auto; 30 at -O3), so at the Makefile's -O2 they were
+ * calls, and the step ran 1.6x slower than at -O3 (issue 17). The public
+ * ones among them get the mark in C only (a C++ inline function need not
+ * be emitted for other files to link to), and only those that call no hook
+ * (a user's static PHOTOROD_SQRT may not be called from an inline function
+ * with external linkage). Inlining changes no result: C99 forbids
+ * contracting a * b + c across statements and gcc and clang do not contract
+ * at -std=c99, so every operation rounds as before. */
+#if defined(__cplusplus) || (defined(__STDC_VERSION__) && __STDC_VERSION__ >= 199901L)
+#define PHOTOROD__INLINE inline
+#else
+#define PHOTOROD__INLINE /* C89 has no inline */
+#endif
+#if !defined(__cplusplus) && defined(__STDC_VERSION__) && __STDC_VERSION__ >= 199901L
+#define PHOTOROD__RESTRICT restrict
+#elif defined(__GNUC__) || defined(__clang__)
+#define PHOTOROD__RESTRICT __restrict__
+#else
+#define PHOTOROD__RESTRICT
+#endif
+#if !defined(__cplusplus) && defined(__STDC_VERSION__) && __STDC_VERSION__ >= 199901L && !defined(__GNUC_GNU_INLINE__)
+#define PHOTOROD__INLINE_PUBLIC inline /* with the extern declaration: the external definition */
+#else
+#define PHOTOROD__INLINE_PUBLIC /* C++, or gcc's gnu89 inline (which would emit no symbol) */
+#endif
 #define PHOTOROD__CAT2(a, b) a##b
 #define PHOTOROD__CAT(a, b) PHOTOROD__CAT2(a, b)
 #if PHOTOROD__CAT(PHOTOROD__IS_FLOAT_, PHOTOROD_REAL)
@@ -1201,18 +1249,18 @@ PHOTOROD_DEF int pr_turn_drift(pr_sim *sim, pr_real b, pr_real *rate, pr_real *G
 
 
 /* ==== vec3 and quaternions ================================================ */
-PHOTOROD_DEF pr_vec3 pr_v3(pr_real x, pr_real y, pr_real z) { pr_vec3 r; r.x = x; r.y = y; r.z = z; return r; }
-PHOTOROD_DEF pr_vec3 pr_v3_add(pr_vec3 a, pr_vec3 b) { return pr_v3(a.x + b.x, a.y + b.y, a.z + b.z); }
-PHOTOROD_DEF pr_vec3 pr_v3_sub(pr_vec3 a, pr_vec3 b) { return pr_v3(a.x - b.x, a.y - b.y, a.z - b.z); }
-PHOTOROD_DEF pr_vec3 pr_v3_scale(pr_vec3 a, pr_real s) { return pr_v3(a.x * s, a.y * s, a.z * s); }
-PHOTOROD_DEF pr_real pr_v3_dot(pr_vec3 a, pr_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-PHOTOROD_DEF pr_vec3 pr_v3_cross(pr_vec3 a, pr_vec3 b)
+PHOTOROD_DEF PHOTOROD__INLINE_PUBLIC pr_vec3 pr_v3(pr_real x, pr_real y, pr_real z) { pr_vec3 r; r.x = x; r.y = y; r.z = z; return r; }
+PHOTOROD_DEF PHOTOROD__INLINE_PUBLIC pr_vec3 pr_v3_add(pr_vec3 a, pr_vec3 b) { return pr_v3(a.x + b.x, a.y + b.y, a.z + b.z); }
+PHOTOROD_DEF PHOTOROD__INLINE_PUBLIC pr_vec3 pr_v3_sub(pr_vec3 a, pr_vec3 b) { return pr_v3(a.x - b.x, a.y - b.y, a.z - b.z); }
+PHOTOROD_DEF PHOTOROD__INLINE_PUBLIC pr_vec3 pr_v3_scale(pr_vec3 a, pr_real s) { return pr_v3(a.x * s, a.y * s, a.z * s); }
+PHOTOROD_DEF PHOTOROD__INLINE_PUBLIC pr_real pr_v3_dot(pr_vec3 a, pr_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+PHOTOROD_DEF PHOTOROD__INLINE_PUBLIC pr_vec3 pr_v3_cross(pr_vec3 a, pr_vec3 b)
 {
     return pr_v3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
 }
 PHOTOROD_DEF pr_real pr_v3_norm(pr_vec3 a) { return PHOTOROD_SQRT(pr_v3_dot(a, a)); }
 
-PHOTOROD_DEF pr_quat pr_q_mul(pr_quat a, pr_quat b)
+PHOTOROD_DEF PHOTOROD__INLINE_PUBLIC pr_quat pr_q_mul(pr_quat a, pr_quat b)
 {
     pr_quat r;
     r.w = a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z;
@@ -1221,34 +1269,41 @@ PHOTOROD_DEF pr_quat pr_q_mul(pr_quat a, pr_quat b)
     r.z = a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w;
     return r;
 }
-PHOTOROD_DEF pr_quat pr_q_conj(pr_quat q) { q.x = -q.x; q.y = -q.y; q.z = -q.z; return q; }
-PHOTOROD_DEF pr_real pr_q_norm(pr_quat q) { return PHOTOROD_SQRT(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z); }
-PHOTOROD_DEF pr_quat pr_q_normalize(pr_quat q)
+PHOTOROD_DEF PHOTOROD__INLINE_PUBLIC pr_quat pr_q_conj(pr_quat q) { q.x = -q.x; q.y = -q.y; q.z = -q.z; return q; }
+/* The functions below call libm through the hooks: each is a static inline
+ * pr__ body that the step path calls, and a public wrapper. */
+static PHOTOROD__INLINE pr_real pr__q_norm(pr_quat q)
 {
-    pr_real n = pr_q_norm(q), s = n > PHOTOROD_R(0) ? PHOTOROD_R(1) / n : PHOTOROD_R(0);
+    return PHOTOROD_SQRT(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
+}
+static PHOTOROD__INLINE pr_quat pr__q_normalize(pr_quat q)
+{
+    pr_real n = pr__q_norm(q), s = n > PHOTOROD_R(0) ? PHOTOROD_R(1) / n : PHOTOROD_R(0);
     q.w *= s; q.x *= s; q.y *= s; q.z *= s;
     return q;
 }
+PHOTOROD_DEF pr_real pr_q_norm(pr_quat q) { return pr__q_norm(q); }
+PHOTOROD_DEF pr_quat pr_q_normalize(pr_quat q) { return pr__q_normalize(q); }
 /* v' = v + 2 w (u x v) + 2 u x (u x v), u the vector part: two cross products,
  * no matrix. */
-PHOTOROD_DEF pr_vec3 pr_q_rotate(pr_quat q, pr_vec3 v)
+PHOTOROD_DEF PHOTOROD__INLINE_PUBLIC pr_vec3 pr_q_rotate(pr_quat q, pr_vec3 v)
 {
     pr_vec3 u = pr_v3(q.x, q.y, q.z);
     pr_vec3 t = pr_v3_scale(pr_v3_cross(u, v), PHOTOROD_R(2));
     return pr_v3_add(pr_v3_add(v, pr_v3_scale(t, q.w)), pr_v3_cross(u, t));
 }
-PHOTOROD_DEF pr_vec3 pr_q_rotate_T(pr_quat q, pr_vec3 v) { return pr_q_rotate(pr_q_conj(q), v); }
+PHOTOROD_DEF PHOTOROD__INLINE_PUBLIC pr_vec3 pr_q_rotate_T(pr_quat q, pr_vec3 v) { return pr_q_rotate(pr_q_conj(q), v); }
 
 /* sin(a)/a, accurate at small a (Taylor series below a^2 < 1e-4: the next
  * term a^6/5040 is then below 2e-16) */
-static pr_real pr__sinc(pr_real a)
+static PHOTOROD__INLINE pr_real pr__sinc(pr_real a)
 {
     pr_real a2 = a * a;
     if (a2 < PHOTOROD_R(1e-4))
         return PHOTOROD_R(1) - a2 / PHOTOROD_R(6) * (PHOTOROD_R(1) - a2 / PHOTOROD_R(20));
     return PHOTOROD_SIN(a) / a;
 }
-PHOTOROD_DEF pr_quat pr_q_exp(pr_vec3 v)
+static PHOTOROD__INLINE pr_quat pr__q_exp(pr_vec3 v)
 {
     pr_real a = pr_v3_norm(v), s = pr__sinc(a);
     pr_quat q;
@@ -1257,7 +1312,7 @@ PHOTOROD_DEF pr_quat pr_q_exp(pr_vec3 v)
 }
 /* log: the angle is atan2(|u|, w), well conditioned at 0 and at pi alike;
  * at tiny |u| the ratio angle/|u| tends to 1/w. */
-PHOTOROD_DEF pr_vec3 pr_q_log(pr_quat q)
+static PHOTOROD__INLINE pr_vec3 pr__q_log(pr_quat q)
 {
     pr_vec3 u = pr_v3(q.x, q.y, q.z);
     pr_real s = pr_v3_norm(u), k;
@@ -1267,22 +1322,26 @@ PHOTOROD_DEF pr_vec3 pr_q_log(pr_quat q)
         k = PHOTOROD_ATAN2(s, q.w) / s;
     return pr_v3_scale(u, k);
 }
-PHOTOROD_DEF pr_vec3 pr_q_rotvec(pr_quat q)
+static PHOTOROD__INLINE pr_vec3 pr__q_rotvec(pr_quat q)
 {
     if (q.w < PHOTOROD_R(0)) { q.w = -q.w; q.x = -q.x; q.y = -q.y; q.z = -q.z; }
-    return pr_v3_scale(pr_q_log(q), PHOTOROD_R(2));
+    return pr_v3_scale(pr__q_log(q), PHOTOROD_R(2));
 }
+static PHOTOROD__INLINE pr_quat pr__q_update(pr_quat q, pr_vec3 theta)
+{
+    return pr__q_normalize(pr_q_mul(q, pr__q_exp(pr_v3_scale(theta, PHOTOROD_R(0.5)))));
+}
+PHOTOROD_DEF pr_quat pr_q_exp(pr_vec3 v) { return pr__q_exp(v); }
+PHOTOROD_DEF pr_vec3 pr_q_log(pr_quat q) { return pr__q_log(q); }
+PHOTOROD_DEF pr_vec3 pr_q_rotvec(pr_quat q) { return pr__q_rotvec(q); }
+PHOTOROD_DEF pr_quat pr_q_update(pr_quat q, pr_vec3 theta) { return pr__q_update(q, theta); }
 PHOTOROD_DEF pr_quat pr_q_axis_angle(pr_vec3 axis, pr_real angle)
 {
     pr_real n = pr_v3_norm(axis);
     if (!(n > PHOTOROD_R(0))) { pr_quat one = {1, 0, 0, 0}; return one; }
     return pr_q_exp(pr_v3_scale(axis, PHOTOROD_R(0.5) * angle / n));
 }
-PHOTOROD_DEF pr_quat pr_q_update(pr_quat q, pr_vec3 theta)
-{
-    return pr_q_normalize(pr_q_mul(q, pr_q_exp(pr_v3_scale(theta, PHOTOROD_R(0.5)))));
-}
-PHOTOROD_DEF pr_vec3 pr_q_curvature(pr_quat qa, pr_quat qb, pr_real ds)
+PHOTOROD_DEF PHOTOROD__INLINE_PUBLIC pr_vec3 pr_q_curvature(pr_quat qa, pr_quat qb, pr_real ds)
 {
     pr_quat p = pr_q_mul(pr_q_conj(qa), qb);
     pr_real s = (p.w < PHOTOROD_R(0) ? PHOTOROD_R(-2) : PHOTOROD_R(2)) / ds;
@@ -1305,22 +1364,22 @@ PHOTOROD_DEF pr_vec3 pr_q_curvature(pr_quat qa, pr_quat qb, pr_real ds)
  */
 #include <limits.h> /* INT_MAX, for pr_band_ldab */
 
-static int pr__band_imin(int a, int b) { return a < b ? a : b; }
-static int pr__band_imax(int a, int b) { return a > b ? a : b; }
+static PHOTOROD__INLINE int pr__band_imin(int a, int b) { return a < b ? a : b; }
+static PHOTOROD__INLINE int pr__band_imax(int a, int b) { return a > b ? a : b; }
 
 /* x is finite iff x - x is exactly 0: inf - inf and NaN - NaN are NaN.
  * (Avoids isfinite(), whose float/double selection is a macro dance, and
  * needs no <float.h> limits.  Not valid under -ffast-math.) */
-static int pr__band_finite(pr_real x) { return x - x == PHOTOROD_R(0.0); }
+static PHOTOROD__INLINE int pr__band_finite(pr_real x) { return x - x == PHOTOROD_R(0.0); }
 
 /* Start of column j of the band storage.  size_t arithmetic so that
  * j * ldab cannot overflow an int for big problems. */
-static pr_real *pr__band_col(pr_real *ab, int ldab, int j)
+static PHOTOROD__INLINE pr_real *pr__band_col(pr_real *ab, int ldab, int j)
 {
     return ab + (size_t)j * (size_t)ldab;
 }
 
-static const pr_real *pr__band_ccol(const pr_real *ab, int ldab, int j)
+static PHOTOROD__INLINE const pr_real *pr__band_ccol(const pr_real *ab, int ldab, int j)
 {
     return ab + (size_t)j * (size_t)ldab;
 }
@@ -1418,6 +1477,25 @@ static void pr__band_swap_rows(pr_real *ab, int ldab, int kv, int j, int p,
     }
 }
 
+/* y[r] -= u x[r], r = 0..m-1, for two slices of different columns (which
+ * never overlap: hence restrict). Four independent statements a pass let
+ * gcc -O2 pack them into SIMD instructions (its -O2 vectorizer refuses a
+ * loop of unknown length that needs an alias check or a remainder; -O3
+ * accepts it); each element is still one rounded multiply and subtract,
+ * so the result is the same bits. */
+static PHOTOROD__INLINE void pr__band_axpy(pr_real *PHOTOROD__RESTRICT y, const pr_real *PHOTOROD__RESTRICT x,
+                                           pr_real u, int m)
+{
+    int r = 0;
+    for (; r + 4 <= m; r += 4) {
+        y[r] -= x[r] * u;
+        y[r + 1] -= x[r + 1] * u;
+        y[r + 2] -= x[r + 2] * u;
+        y[r + 3] -= x[r + 3] * u;
+    }
+    for (; r < m; r++) y[r] -= x[r] * u;
+}
+
 /* One elimination step below pivot (j,j): the multipliers
  * l_r = A(j+r,j) / A(j,j), r = 1..km, overwrite the entries they annihilate,
  * then rows j+1..j+km of columns j+1..ju lose l_r times row j.  Column by
@@ -1433,7 +1511,7 @@ static void pr__band_eliminate(pr_real *ab, int ldab, int kv, int j, int km,
         pr_real *cc = pr__band_col(ab, ldab, c);
         pr_real u = cc[kv + j - c]; /* U(j,c) */
         if (u == PHOTOROD_R(0.0)) continue; /* common in sparse KKT bands */
-        for (r = 1; r <= km; r++) cc[kv + j + r - c] -= cj[kv + r] * u;
+        pr__band_axpy(cc + kv + j + 1 - c, cj + kv + 1, u, km);
     }
 }
 
@@ -1445,18 +1523,14 @@ PHOTOROD_DEF int pr_band_factor(int n, int kl, int ku, pr_real *ab, int ldab,
     return pr_band_factor_tol(n, kl, ku, ab, ldab, ipiv, PHOTOROD_R(kl + ku + 1) * PHOTOROD_EPS);
 }
 
-PHOTOROD_DEF int pr_band_factor_tol(int n, int kl, int ku, pr_real *ab, int ldab,
-                                    int *ipiv, pr_real rel_tol)
+/* The elimination itself, for a shape already checked: a pivot not above
+ * tiny, or not finite, is PR_ERR_SINGULAR. The Newton solver calls it
+ * directly with tiny = 0 (pr__newton): the public entry's scan of the whole
+ * band for inf and NaN cost 8% of a step (Fig. 2, n = 24, tau/10), and a
+ * NaN there shows up as a NaN pivot or a NaN update, which Newton refuses. */
+static int pr__band_factor_checked(int n, int kl, int ku, pr_real *ab, int ldab, int *ipiv, pr_real tiny)
 {
-    int kv, j, ju = 0;
-    pr_real amax, tiny;
-    if (ab == NULL || ipiv == NULL || !pr__band_shape_ok(n, kl, ku, ldab))
-        return PR_ERR_ARG;
-    kv = kl + ku; /* only now known not to overflow */
-    amax = pr__band_maxabs(n, kl, ku, ab, ldab);
-    if (amax < PHOTOROD_R(0.0)) return PR_ERR_SINGULAR; /* inf or NaN in A */
-    if (!(rel_tol >= PHOTOROD_R(0.0)) || !pr__band_finite(rel_tol)) return PR_ERR_ARG;
-    tiny = rel_tol * amax;
+    int kv = kl + ku, j, ju = 0;
     pr__band_clear_fill(n, kl, ab, ldab);
     for (j = 0; j < n; j++) {
         /* candidates: rows j..j+km of column j (the band ends km below) */
@@ -1475,6 +1549,18 @@ PHOTOROD_DEF int pr_band_factor_tol(int n, int kl, int ku, pr_real *ab, int ldab
         pr__band_eliminate(ab, ldab, kv, j, km, ju);
     }
     return PR_OK;
+}
+
+PHOTOROD_DEF int pr_band_factor_tol(int n, int kl, int ku, pr_real *ab, int ldab,
+                                    int *ipiv, pr_real rel_tol)
+{
+    pr_real amax;
+    if (ab == NULL || ipiv == NULL || !pr__band_shape_ok(n, kl, ku, ldab))
+        return PR_ERR_ARG;
+    amax = pr__band_maxabs(n, kl, ku, ab, ldab);
+    if (amax < PHOTOROD_R(0.0)) return PR_ERR_SINGULAR; /* inf or NaN in A */
+    if (!(rel_tol >= PHOTOROD_R(0.0)) || !pr__band_finite(rel_tol)) return PR_ERR_ARG;
+    return pr__band_factor_checked(n, kl, ku, ab, ldab, ipiv, rel_tol * amax);
 }
 
 /* ---- solve helpers ---- */
@@ -1501,7 +1587,7 @@ static int pr__band_check_factors(int n, int kl, int ku, const pr_real *ab,
 static void pr__band_forward(int n, int kl, int ku, const pr_real *ab,
                              int ldab, const int *ipiv, pr_real *x)
 {
-    int kv = kl + ku, j, r;
+    int kv = kl + ku, j;
     for (j = 0; j < n - 1; j++) {
         const pr_real *cj = pr__band_ccol(ab, ldab, j);
         int km = pr__band_imin(kl, n - 1 - j), p = ipiv[j];
@@ -1509,7 +1595,7 @@ static void pr__band_forward(int n, int kl, int ku, const pr_real *ab,
         x[p] = x[j];
         x[j] = t;
         if (t == PHOTOROD_R(0.0)) continue;
-        for (r = 1; r <= km; r++) x[j + r] -= cj[kv + r] * t;
+        pr__band_axpy(x + j + 1, cj + kv + 1, t, km);
     }
 }
 
@@ -1525,7 +1611,8 @@ static void pr__band_backward(int n, int kl, int ku, const pr_real *ab,
         pr_real t = x[j] / cj[kv];
         x[j] = t;
         if (t == PHOTOROD_R(0.0)) continue;
-        for (i = pr__band_imax(0, j - kv); i < j; i++) x[i] -= cj[kv + i - j] * t;
+        i = pr__band_imax(0, j - kv);
+        pr__band_axpy(x + i, cj + kv + i - j, t, j - i);
     }
 }
 
@@ -2029,7 +2116,7 @@ PHOTOROD_DEF int pr_section_intensity(const pr_section *sec, pr_real depth,
 typedef struct pr__m3 { pr_real a[3][3]; } pr__m3;
 
 /* rotation matrix of q: its columns are the directors d1, d2, d3 */
-static pr__m3 pr__m3_rot(pr_quat q)
+static PHOTOROD__INLINE pr__m3 pr__m3_rot(pr_quat q)
 {
     pr__m3 m;
     pr_vec3 c[3];
@@ -2047,44 +2134,44 @@ static pr__m3 pr__m3_rot(pr_quat q)
  * 72-byte (double) temporary for each such call, which made the step path
  * need 3 KB of stack on a Cortex-M4F (issue 16); each element is the same
  * expression as before, so the results are the same bits. */
-static void pr__m3_diag_to(pr__m3 *o, pr_real x, pr_real y, pr_real z)
+static PHOTOROD__INLINE void pr__m3_diag_to(pr__m3 *o, pr_real x, pr_real y, pr_real z)
 {
     memset(o, 0, sizeof *o);
     o->a[0][0] = x; o->a[1][1] = y; o->a[2][2] = z;
 }
-static void pr__m3_skew_to(pr__m3 *o, pr_vec3 v)
+static PHOTOROD__INLINE void pr__m3_skew_to(pr__m3 *o, pr_vec3 v)
 {
     memset(o, 0, sizeof *o);
     o->a[0][1] = -v.z; o->a[0][2] = v.y;
     o->a[1][0] = v.z;  o->a[1][2] = -v.x;
     o->a[2][0] = -v.y; o->a[2][1] = v.x;
 }
-static void pr__m3_mul_to(pr__m3 *o, const pr__m3 *x, const pr__m3 *y)
+static PHOTOROD__INLINE void pr__m3_mul_to(pr__m3 *o, const pr__m3 *x, const pr__m3 *y)
 {
     int i, j;
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
             o->a[i][j] = x->a[i][0] * y->a[0][j] + x->a[i][1] * y->a[1][j] + x->a[i][2] * y->a[2][j];
 }
-static void pr__m3_add_to(pr__m3 *o, const pr__m3 *x, const pr__m3 *y)
+static PHOTOROD__INLINE void pr__m3_add_to(pr__m3 *o, const pr__m3 *x, const pr__m3 *y)
 {
     int i, j;
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++) o->a[i][j] = x->a[i][j] + y->a[i][j];
 }
-static void pr__m3_scale_to(pr__m3 *o, const pr__m3 *x, pr_real s)
+static PHOTOROD__INLINE void pr__m3_scale_to(pr__m3 *o, const pr__m3 *x, pr_real s)
 {
     int i, j;
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++) o->a[i][j] = x->a[i][j] * s;
 }
-static void pr__m3_T_to(pr__m3 *o, const pr__m3 *x)
+static PHOTOROD__INLINE void pr__m3_T_to(pr__m3 *o, const pr__m3 *x)
 {
     int i, j;
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++) o->a[i][j] = x->a[j][i];
 }
-static void pr__m3_outer_to(pr__m3 *o, pr_vec3 a, pr_vec3 b)
+static PHOTOROD__INLINE void pr__m3_outer_to(pr__m3 *o, pr_vec3 a, pr_vec3 b)
 {
     pr_real u[3], w[3];
     int i, j;
@@ -2092,9 +2179,9 @@ static void pr__m3_outer_to(pr__m3 *o, pr_vec3 a, pr_vec3 b)
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++) o->a[i][j] = u[i] * w[j];
 }
-static pr_vec3 pr__v3_mulc(pr_vec3 a, const pr_real *b) { return pr_v3(a.x * b[0], a.y * b[1], a.z * b[2]); }
-static int pr__finite(pr_real x) { return x == x && x - x == PHOTOROD_R(0); }
-static int pr__v3_finite(pr_vec3 v) { return pr__finite(v.x) && pr__finite(v.y) && pr__finite(v.z); }
+static PHOTOROD__INLINE pr_vec3 pr__v3_mulc(pr_vec3 a, const pr_real *b) { return pr_v3(a.x * b[0], a.y * b[1], a.z * b[2]); }
+static PHOTOROD__INLINE int pr__finite(pr_real x) { return x == x && x - x == PHOTOROD_R(0); }
+static PHOTOROD__INLINE int pr__v3_finite(pr_vec3 v) { return pr__finite(v.x) && pr__finite(v.y) && pr__finite(v.z); }
 
 /* ==== errors ============================================================== */
 PHOTOROD_DEF const char *pr_error_string(int err)
@@ -2714,6 +2801,13 @@ static const char *pr__scene_cross_check(const pr_scene *sc)
         if (!(sc->bead_radius > PHOTOROD_R(0))) return "bead_radius";
         if (!(sc->mu > PHOTOROD_R(0))) return "mu";
         if (sc->bc != PR_BC_CLAMPED_CLAMPED) return "bc";
+        /* the body has no inertia, so its balance is algebraic: a method that
+         * weights the old forces (b1 != 0: trapezoid, or bdf2 with rho_inf > 0)
+         * leaves its alternating mode undamped (rho = -1 for a massless drag
+         * balance) and the body's torque balance then never closes
+         * (PHYSICS.md 12.2): euler or bdf2 with rho_inf = 0 only */
+        if (sc->stepper == PR_STEPPER_TRAPEZOID) return "stepper";
+        if (sc->stepper == PR_STEPPER_BDF2 && sc->rho_inf != PHOTOROD_R(0)) return "rho_inf";
         if (!pr__finite(PHOTOROD_R(8) * PHOTOROD_PI * sc->mu * sc->bead_radius * sc->bead_radius * sc->bead_radius) ||
             !(PHOTOROD_R(8) * PHOTOROD_PI * sc->mu * sc->bead_radius * sc->bead_radius * sc->bead_radius >= PHOTOROD__REAL_MIN))
             return "bead_radius";
@@ -2766,6 +2860,7 @@ typedef struct pr__head {
     pr_real t;          /* [s] time: the sum of all steps, rounded once (see pr__time_add) */
     pr_real t_c;        /* [s] what that rounding left out */
     pr_real dt_prev;    /* [s] last accepted step (variable-step BDF2) */
+    pr_real dt_next;    /* [s] rtol > 0: the step the error control proposes next (0: scene.dt) */
     int have_prev;      /* the history x1, v1, q1, w1 is valid */
     int have_light;     /* lb_prev holds the body light of the previous step */
     pr_vec3 bead;       /* [m] bead position, int V dt */
@@ -2800,6 +2895,7 @@ struct pr_sim {
     int kl, ku, ldab;    /* band of the Newton matrix */
     int err;             /* last error */
     const char *detail;  /* its cause */
+    char detail_text[128]; /* a cause with a number in it (pr__fail_twist) */
     int heap;            /* 1 if made by pr_sim_create */
     int mem_offset;      /* bytes from the malloc'ed pointer to the struct */
     pr__end end[2];      /* s = 0 / s = L: what is held (from scene.bc) */
@@ -2822,6 +2918,7 @@ struct pr_sim {
     pr_real rmag[3];     /* largest scaled term of the last residual assembly, per
                             row kind: node force, torque, constraint */
     pr_real rtol;        /* Newton also stops when the scaled residual is below this */
+    int adaptive;        /* inside an error-controlled pr_advance: the quadratic predictor */
     pr_stats st;
     /* state region */
     unsigned char *state, *backup;
@@ -3024,6 +3121,7 @@ static int pr__derive(pr_sim *s)
     s->creg = PHOTOROD__CREG;
     s->sreg = PHOTOROD__SREG;
     s->rtol = PHOTOROD_R(8) * PHOTOROD_EPS;
+    s->adaptive = 0;
     s->wline = sc->rho * s->area;
     s->has_body_forces = sc->gravity_x != PHOTOROD_R(0) || sc->gravity_y != PHOTOROD_R(0) || sc->gravity_z != PHOTOROD_R(0);
     s->sec = sec;
@@ -3264,7 +3362,7 @@ static pr_vec3 pr__chart_rate(const pr_sim *s, const pr__coef *c, int i, pr_vec3
 {
     pr_vec3 u = pr_v3_scale(y, c->a2);
     if (c->a0 != PHOTOROD_R(0))
-        u = pr_v3_add(u, pr_v3_scale(pr_q_rotvec(pr_q_mul(pr_q_conj(s->q[i]), s->q1[i])), c->a0));
+        u = pr_v3_add(u, pr_v3_scale(pr__q_rotvec(pr_q_mul(pr_q_conj(s->q[i]), s->q1[i])), c->a0));
     u = pr_v3_sub(u, pr_v3_scale(s->w[i], c->dt * c->b1));
     return pr_v3_scale(u, PHOTOROD_R(1) / (c->dt * c->b2));
 }
@@ -3275,7 +3373,7 @@ static pr_vec3 pr__chart_rate(const pr_sim *s, const pr__coef *c, int i, pr_vec3
  * methods need). */
 static pr_vec3 pr__new_omega(const pr_sim *s, const pr__coef *c, int i)
 {
-    pr_vec3 y = pr_q_rotvec(pr_q_mul(pr_q_conj(s->q[i]), s->qt[i])), u, yu;
+    pr_vec3 y = pr__q_rotvec(pr_q_mul(pr_q_conj(s->q[i]), s->qt[i])), u, yu;
     u = pr__chart_rate(s, c, i, y);
     yu = pr_v3_cross(y, u);
     return pr_v3_add(pr_v3_sub(u, pr_v3_scale(yu, PHOTOROD_R(0.5))),
@@ -3290,7 +3388,7 @@ static pr_vec3 pr__new_omega(const pr_sim *s, const pr__coef *c, int i)
 static void pr__rot_inertia_jacobian(const pr_sim *s, const pr__coef *c, int i, pr_vec3 w, const pr_real *Jd,
                                      pr__m3 *out)
 {
-    pr_vec3 y = pr_q_rotvec(pr_q_mul(pr_q_conj(s->q[i]), s->qt[i])), u;
+    pr_vec3 y = pr__q_rotvec(pr_q_mul(pr_q_conj(s->q[i]), s->qt[i])), u;
     pr_real cv = c->a2 / (c->dt * c->b2);
     pr__m3 I, Y, Y2, U, A, C, dfdy, dydth, J;
     pr__m3_diag_to(&I, 1, 1, 1);
@@ -3333,29 +3431,29 @@ static void pr__rot_inertia_jacobian(const pr_sim *s, const pr__coef *c, int i, 
 }
 
 /* entry A(i, j) of the band storage of the Newton matrix, LAPACK layout */
-static pr_real *pr__jac_at(pr_sim *s, int i, int j)
+static PHOTOROD__INLINE pr_real *pr__jac_at(pr_sim *s, int i, int j)
 {
     return s->ab + ((size_t)(s->kl + s->ku + i - j) + (size_t)j * (size_t)s->ldab);
 }
-static pr_real pr__jac_get(const pr_sim *s, int i, int j)
+static PHOTOROD__INLINE pr_real pr__jac_get(const pr_sim *s, int i, int j)
 {
     return s->ab[(size_t)(s->kl + s->ku + i - j) + (size_t)j * (size_t)s->ldab];
 }
-static void pr__jadd(pr_sim *s, int row0, int col0, const pr__m3 *M, pr_real scale)
+static PHOTOROD__INLINE void pr__jadd(pr_sim *s, int row0, int col0, const pr__m3 *M, pr_real scale)
 {
     int i, j;
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++) *pr__jac_at(s, row0 + i, col0 + j) += scale * M->a[i][j];
 }
 /* the row kind of row r: 0 node force, 1 torque, 2 constraint */
-static void pr__rmag(pr_sim *s, int row, pr_real a)
+static PHOTOROD__INLINE void pr__rmag(pr_sim *s, int row, pr_real a)
 {
     int kind = (row % PR_SEGMENT_UNKNOWNS) / 3;
     if (a > s->rmag[kind]) s->rmag[kind] = a;
 }
 /* add a term to three residual rows; remember the largest term, whose
  * rounding sets the floor below which the residual is noise */
-static void pr__radd(pr_sim *s, int row0, pr_vec3 v, pr_real scale)
+static PHOTOROD__INLINE void pr__radd(pr_sim *s, int row0, pr_vec3 v, pr_real scale)
 {
     pr_real a = PHOTOROD_FABS(scale) * (PHOTOROD_FABS(v.x) + PHOTOROD_FABS(v.y) + PHOTOROD_FABS(v.z));
     s->r[row0] += scale * v.x; s->r[row0 + 1] += scale * v.y; s->r[row0 + 2] += scale * v.z;
@@ -4208,7 +4306,7 @@ static int pr__newton_solve(pr_sim *s, const pr__ctx *cx, int factor)
 {
     int rc;
     if (factor) {
-        rc = pr_band_factor_tol(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, PHOTOROD_R(0));
+        rc = pr__band_factor_checked(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, PHOTOROD_R(0));
         if (rc != PR_OK) return rc;
         if (pr__body_on(s, cx) && (rc = pr__body_factor(s)) != PR_OK) return rc;
     }
@@ -4500,7 +4598,7 @@ static int pr__apply_update(pr_sim *s, const pr__ctx *cx, pr_real *step_out)
     }
     for (i = 0; i < s->n; i++) {
         const pr_real *d = s->r + PHOTOROD__ITH(i), *l = s->r + PHOTOROD__ILA(i);
-        s->qt[i] = pr_q_update(s->qt[i], pr_v3(-damp * d[0], -damp * d[1], -damp * d[2]));
+        s->qt[i] = pr__q_update(s->qt[i], pr_v3(-damp * d[0], -damp * d[1], -damp * d[2]));
         s->lt[i] = pr_v3_sub(s->lt[i], pr_v3_scale(pr_v3(l[0], l[1], l[2]), damp * s->cL));
     }
     *step_out = step * damp;
@@ -4737,6 +4835,29 @@ static int pr__state_finite(const pr_sim *s)
     return 1;
 }
 
+/* x0 + h v0 + c h^2 with c = (back - x0 + h1 v0) / h1^2: the quadratic
+ * with slope v0 at x0 that passes through `back` a step h1 earlier */
+static pr_vec3 pr__predict_quadratic(pr_vec3 x0, pr_vec3 v0, pr_vec3 back, pr_real h, pr_real h1)
+{
+    pr_vec3 c = pr_v3_scale(pr_v3_add(pr_v3_sub(back, x0), pr_v3_scale(v0, h1)), PHOTOROD_R(1) / (h1 * h1));
+    return pr_v3_add(pr_v3_add(x0, pr_v3_scale(v0, h)), pr_v3_scale(c, h * h));
+}
+
+/* Newton's starting point in an error-controlled step: the quadratic
+ * through the last two states with the last velocity (positions, and the
+ * frames in body rotation vectors, theta(-h1) = rotvec(q* q1)), one order
+ * closer than x + dt v: 10-15% fewer Newton iterations (bench_adaptive) */
+static void pr__predict_motion_quadratic(pr_sim *s, pr_real dt)
+{
+    pr_real h1 = s->hd->dt_prev;
+    int i;
+    for (i = 0; i <= s->n; i++) s->xt[i] = pr__predict_quadratic(s->x[i], s->v[i], s->x1[i], dt, h1);
+    for (i = 0; i < s->n; i++) {
+        pr_vec3 back = pr__q_rotvec(pr_q_mul(pr_q_conj(s->q[i]), s->q1[i]));
+        s->qt[i] = pr__q_update(s->q[i], pr__predict_quadratic(pr_v3(0, 0, 0), s->w[i], back, dt, h1));
+    }
+}
+
 /* Newton's starting point: the state carried on at its velocities,
  * x + dt v and q exp(dt w / 2) (held nodes at their clamps). It is one
  * Newton iteration closer than the old state when the motion is smooth, and
@@ -4745,10 +4866,16 @@ PHOTOROD__NOINLINE static void pr__predict_motion(pr_sim *s, const pr__ctx *cx, 
 {
     int i;
     if (!s->hd->have_prev) return;
+    if (s->adaptive && s->hd->dt_prev > PHOTOROD_R(0)) {
+        pr__predict_motion_quadratic(s, dt);
+        if (s->end[0].pos_fixed) s->xt[0] = cx->xc[0];
+        if (s->end[1].pos_fixed) s->xt[s->n] = cx->xc[1];
+        return;
+    }
     for (i = 0; i <= s->n; i++) s->xt[i] = pr_v3_add(s->x[i], pr_v3_scale(s->v[i], dt));
     if (s->end[0].pos_fixed) s->xt[0] = cx->xc[0];
     if (s->end[1].pos_fixed) s->xt[s->n] = cx->xc[1];
-    for (i = 0; i < s->n; i++) s->qt[i] = pr_q_update(s->q[i], pr_v3_scale(s->w[i], dt));
+    for (i = 0; i < s->n; i++) s->qt[i] = pr__q_update(s->q[i], pr_v3_scale(s->w[i], dt));
 }
 
 /* The free body at the start of a step (PHYSICS.md section 12): set on the
@@ -4854,7 +4981,7 @@ static int pr__walk_next(pr__walk *w)
 /* it failed: its left half next */
 static void pr__walk_split(pr__walk *w) { w->k <<= 1; w->depth++; w->unit *= PHOTOROD_R(0.5); }
 
-static int pr__advance(pr_sim *s, const pr__span *sp)
+static int pr__advance(pr_sim *s, const pr__span *sp, int halvings)
 {
     pr__walk w;
     int rc;
@@ -4867,7 +4994,7 @@ static int pr__advance(pr_sim *s, const pr__span *sp)
             if (pr__walk_next(&w)) return PR_OK;
             continue;
         }
-        if (w.depth >= s->sc.substep_max || rc == PR_ERR_BUDGET) return rc;
+        if (w.depth >= halvings || rc == PR_ERR_BUDGET) return rc;
         if (w.depth == 0) s->st.total_substeps++;
         pr__walk_split(&w);
     }
@@ -4879,7 +5006,8 @@ static int pr__fail(pr_sim *s, int rc, const char *detail)
     return rc;
 }
 
-PHOTOROD_DEF int pr_step(pr_sim *s, pr_real dt)
+/* pr_step with at most `halvings` halvings of a failing step */
+static int pr__step(pr_sim *s, pr_real dt, int halvings)
 {
     pr__span sp;
     pr_real next;
@@ -4900,7 +5028,7 @@ PHOTOROD_DEF int pr_step(pr_sim *s, pr_real dt)
     memcpy(s->backup, s->state, s->state_bytes);
     for (e = 0; e < 2; e++) { sp.xc0[e] = s->hd->xc[e]; sp.qc0[e] = s->hd->qc[e]; }
     sp.T = dt;
-    rc = pr__advance(s, &sp);
+    rc = pr__advance(s, &sp, halvings);
     if (rc != PR_OK) {
         memcpy(s->state, s->backup, s->state_bytes);
         return pr__fail(s, rc, rc == PR_ERR_BUDGET ? "pr_step: the Newton budget of the step is spent"
@@ -4910,11 +5038,207 @@ PHOTOROD_DEF int pr_step(pr_sim *s, pr_real dt)
     return PR_OK;
 }
 
+PHOTOROD_DEF int pr_step(pr_sim *s, pr_real dt) { return s ? pr__step(s, dt, s->sc.substep_max) : PR_ERR_ARG; }
+
+/* ==== error-controlled steps (rtol > 0; PHYSICS.md section 17) =============
+ * pr_advance picks each step from an estimate of its local error, Milne's
+ * device as BDF codes use it: the step's result against a predictor of the
+ * same order built from the history alone. For y''' smooth, the predictor
+ * misses y(t + h) by Cp h^3 y''' and the corrector (the stepper) by
+ * C h^3 y''', so their difference is (C + Cp) h^3 y''' and the error is
+ * C / (C + Cp) times it. */
+
+/* the pre-step copy of a state array, in the backup pr_step made */
+static const void *pr__before(const pr_sim *s, const void *p)
+{
+    return s->backup + ((const unsigned char *)p - s->state);
+}
+
+/* C: the stepper's local error per h^3 x''' (per h^2 x'' for Euler).
+ * The bdf2 family's x-equation is c BDF2 + (1 - c) trapezoid; on the exact
+ * solution BDF2's left side leaves -h^3 x'''/3 with leading coefficient
+ * 3/2, the trapezoid's -h^3 x'''/12 with 1: C = (c/3 + (1 - c)/12) / (1 + c/2),
+ * 2/9 for BDF2, 1/12 for the trapezoid (constant steps; the variable-step
+ * constants differ by O(h/h_prev - 1), which the safety factor absorbs). */
+static pr_real pr__error_constant(const pr_sim *s)
+{
+    pr_real c = PHOTOROD_R(0);
+    if (s->sc.stepper == PR_STEPPER_EULER) return PHOTOROD_R(0.5);
+    if (s->sc.stepper == PR_STEPPER_BDF2) c = (PHOTOROD_R(1) - s->sc.rho_inf) / (PHOTOROD_R(1) + s->sc.rho_inf);
+    return (c / PHOTOROD_R(3) + (PHOTOROD_R(1) - c) / PHOTOROD_R(12)) / (PHOTOROD_R(1) + PHOTOROD_R(0.5) * c);
+}
+
+/* The order the error estimate sees: 2 (error ~ h^3) for the bdf2 family
+ * with a history, 1 otherwise (Euler; and the first step, whose predictor
+ * is x + h v only). */
+static int pr__estimate_order(const pr_sim *s, const pr__head *hd0)
+{
+    return s->sc.stepper != PR_STEPPER_EULER && hd0->have_prev && hd0->dt_prev > PHOTOROD_R(0) ? 2 : 1;
+}
+
+/* The predictor of a node from the pre-step state: the quadratic through
+ * x0 with slope v0 that passes through x1 a step h1 back
+ * (pr__predict_quadratic; x0 + h v0 without a history). It misses x(t + h)
+ * by x''' h^2 (h + h1) / 6: Cp = (1 + h1/h) / 6. */
+static pr_vec3 pr__predictor(pr_vec3 x0, pr_vec3 v0, pr_vec3 back, pr_real h, pr_real h1, int order)
+{
+    return order == 2 ? pr__predict_quadratic(x0, v0, back, h, h1) : pr_v3_add(x0, pr_v3_scale(v0, h));
+}
+
+/* weighted sum of squares of one error vector, component by component */
+static pr_real pr__wsq(pr_vec3 e, pr_vec3 scale)
+{
+    pr_real a = e.x / scale.x, b = e.y / scale.y, c = e.z / scale.z;
+    return a * a + b * b + c * c;
+}
+
+/* The light's share (the explicit half of the splitting, PHYSICS.md section
+ * 14): the step drove kappa0 with the body light l1 extrapolated from the
+ * last two steps; against the light the new frames actually see, the
+ * reduced law's kappa0 would differ by Gamma g (dl_y, -dl_x) (h - tau (1 -
+ * e^-h/tau)) / h. Times L that is an angle [rad]: what such an error of
+ * kappa0 all along the fiber turns its far end by. (The full model's linear
+ * law is the reduced one, PHYSICS.md section 4.) Measured: it is this share
+ * that sets the steps of the Fig. 2 and Fig. 5B scenes (bench_adaptive;
+ * weighted by the segment length instead, the steps came out 2x longer and
+ * the frequency error 10x larger at the same rtol). */
+static pr_real pr__light_error_sq(pr_sim *s, pr_real h, pr_real t0, const pr__head *hd0, pr_real atol_r, int *count)
+{
+    const pr_vec3 *lb_before = (const pr_vec3 *)pr__before(s, s->lb_prev);
+    pr_vec3 eL = pr_light_direction(&s->sc);
+    pr_real one_m_E = -PHOTOROD_EXPM1(-h / s->sc.tau), f = (h - s->sc.tau * one_m_E) / h, sum = PHOTOROD_R(0);
+    int j;
+    if (s->sc.light_model == PR_LIGHT_OFF) return PHOTOROD_R(0);
+    for (j = 0; j <= s->n; j++) {
+        pr__body_light bl;
+        pr_vec3 l1 = s->lb_prev[j], dl, dk; /* lb_prev is now the pre-step l0 */
+        if (!pr__joint_light(s, j, eL, t0 + PHOTOROD_R(0.5) * h, h, &bl)) continue;
+        if (hd0->have_light && hd0->dt_prev > PHOTOROD_R(0))
+            l1 = pr_v3_add(l1, pr_v3_scale(pr_v3_sub(l1, lb_before[j]), h / hd0->dt_prev));
+        dl = pr_v3_sub(bl.l0, l1);
+        dk = pr_v3(s->gamma1 * bl.g * dl.y * f, -s->gamma2 * bl.g * dl.x * f, 0);
+        sum += pr__wsq(pr_v3_scale(dk, s->sc.L), pr_v3(atol_r, atol_r, atol_r));
+        *count += 2;
+    }
+    return sum;
+}
+
+/* The weighted RMS of the local error of the step just taken (h, from the
+ * state in the backup to the state now): node positions against atol_x +
+ * rtol |x|, the light's kappa0 angles against atol_r. Below 1 the step is
+ * accurate enough. The frames are not in it: their bending follows the
+ * positions (x_{i+1} - x_i = h d3), and their twist has a mode of its own,
+ * the section's rotational inertia against GJ (period about 1 us at n = 32),
+ * which no fluid torque damps in this model (PHYSICS.md section 6): estimated,
+ * it holds the step at microseconds once a snap has excited it (measured:
+ * the psi1 = 90 scene), while steps longer than its period damp it (BDF2). */
+static pr_real pr__step_error(pr_sim *s, pr_real h, pr_real atol_x, pr_real atol_r)
+{
+    const pr__head *hd0 = (const pr__head *)pr__before(s, s->hd);
+    const pr_vec3 *x0 = (const pr_vec3 *)pr__before(s, s->x), *v0 = (const pr_vec3 *)pr__before(s, s->v);
+    const pr_vec3 *xb = (const pr_vec3 *)pr__before(s, s->x1);
+    int order = pr__estimate_order(s, hd0), i, count = 0;
+    pr_real h1 = hd0->dt_prev, C = pr__error_constant(s), K, sum = PHOTOROD_R(0), rtol = s->sc.rtol;
+    /* K = C / (C + Cp); without a history the whole difference counts */
+    K = order == 2 ? C / (C + (PHOTOROD_R(1) + h1 / h) / PHOTOROD_R(6))
+                   : (s->sc.stepper == PR_STEPPER_EULER && hd0->have_prev ? PHOTOROD_R(0.5) : PHOTOROD_R(1));
+    for (i = 0; i <= s->n; i++) {
+        pr_vec3 p = pr__predictor(x0[i], v0[i], xb[i], h, h1, order), sc;
+        sc = pr_v3(atol_x + rtol * PHOTOROD_FABS(s->x[i].x), atol_x + rtol * PHOTOROD_FABS(s->x[i].y),
+                   atol_x + rtol * PHOTOROD_FABS(s->x[i].z));
+        sum += pr__wsq(pr_v3_scale(pr_v3_sub(s->x[i], p), K), sc);
+        count += 3;
+    }
+    sum += pr__light_error_sq(s, h, hd0->t, hd0, atol_r, &count);
+    return PHOTOROD_SQRT(sum / (pr_real)count);
+}
+
+/* the step factor the controller proposes for an error estimate err:
+ * SAFETY err^(-1/(order + 1)), between 0.2 and GROW_MAX (below 1 + sqrt 2,
+ * where variable-step BDF2 stops being zero-stable; and at most 1 right
+ * after a rejection, which keeps a step from failing twice) */
+#define PHOTOROD__SAFETY PHOTOROD_R(0.8)
+#define PHOTOROD__GROW_MAX PHOTOROD_R(1.5)
+static pr_real pr__step_factor(pr_real err, int order, int after_reject)
+{
+    pr_real f, hi = after_reject ? PHOTOROD_R(1) : PHOTOROD__GROW_MAX;
+    if (err == PHOTOROD_R(0)) return hi;          /* nothing moved */
+    if (!(err > PHOTOROD_R(0)) || !pr__finite(err)) return PHOTOROD_R(0.2); /* NaN or inf: shrink */
+    f = PHOTOROD__SAFETY * PHOTOROD_EXP(-PHOTOROD_LOG(err) / (pr_real)(order + 1));
+    return f < PHOTOROD_R(0.2) ? PHOTOROD_R(0.2) : f > hi ? hi : f;
+}
+
+/* pr_advance with rtol > 0: steps of the proposed size (scene.dt first),
+ * the last one shortened to land on t; a step whose error estimate exceeds
+ * 1 is taken back and retried shorter, as is one where Newton fails (a
+ * quarter of the step; no halvings inside it: on the psi1 = 90 scene they
+ * cost 1.6x the time to 8 s); at most 40 retries in a row.
+ * With `one`, back after the first accepted step. On an error the sim stays
+ * at the last step that succeeded. */
+static int pr__adaptive_steps(pr_sim *s, pr_real t, int one)
+{
+    pr_real atol_x = s->sc.atol > PHOTOROD_R(0) ? s->sc.atol : s->sc.rtol * s->sc.L;
+    pr_real atol_r = s->sc.atol > PHOTOROD_R(0) ? s->sc.atol : s->sc.rtol;
+    int retries = 0, halvings = 0; /* the controller shortens a failing step itself */
+    while (t - s->hd->t > PHOTOROD_R(1e-6) * s->sc.dt) {
+        pr_real left = t - s->hd->t, h = s->hd->dt_next > PHOTOROD_R(0) ? s->hd->dt_next : s->sc.dt, err, f;
+        pr_real proposed = h;
+        long steps = s->st.total_steps;
+        int rc, landing = 0;
+        if (h >= PHOTOROD_R(0.99) * left) { h = left; landing = 1; } /* no sliver after this one */
+        rc = pr__step(s, h, halvings);
+        if (rc == PR_OK) {
+            int order = pr__estimate_order(s, (const pr__head *)pr__before(s, s->hd));
+            err = pr__step_error(s, h, atol_x, atol_r);
+            f = pr__step_factor(err, order, retries > 0);
+            /* Newton's effort too: a step that needed a retry or sub-steps
+             * (more than newton_max iterations) was too long for Newton, one
+             * that needed more than 6 is as long as it should get */
+            if (s->st.newton_iters > s->sc.newton_max) f = f < PHOTOROD_R(0.5) ? f : PHOTOROD_R(0.5);
+            else if (s->st.newton_iters > 6 && f > PHOTOROD_R(1)) f = PHOTOROD_R(1);
+            if (err <= PHOTOROD_R(1)) {
+                s->hd->dt_next = landing && proposed > h * f ? proposed : h * f;
+                retries = 0;
+                if (one) return PR_OK;
+                continue;
+            }
+            memcpy(s->state, s->backup, s->state_bytes); /* rejected: as before the step */
+            s->st.total_steps = steps;
+        } else if (rc == PR_ERR_NEWTON) {
+            f = PHOTOROD_R(0.25);
+        } else {
+            return rc; /* the state is as before the step (pr_step) */
+        }
+        s->st.rejected++;
+        if (++retries > 40)
+            return pr__fail(s, PR_ERR_NEWTON, "pr_advance: 40 steps in a row failed the error test or Newton");
+        s->hd->dt_next = h * f;
+    }
+    return PR_OK;
+}
+
+/* Inside the error control Newton starts from the quadratic predictor and,
+ * with the automatic newton_tol, stops at a scaled update of rtol / 10
+ * (lengths / L: a tenth of the error the step may make; CVODE's rule) */
+static int pr__advance_adaptive(pr_sim *s, pr_real t, int one)
+{
+    pr_real tol = s->tol;
+    int rc;
+    if (s->sc.newton_tol == PHOTOROD_R(0) && PHOTOROD_R(0.1) * s->sc.rtol > s->tol)
+        s->tol = PHOTOROD_R(0.1) * s->sc.rtol;
+    s->adaptive = 1;
+    rc = pr__adaptive_steps(s, t, one);
+    s->adaptive = 0;
+    s->tol = tol;
+    return rc;
+}
+
 PHOTOROD_DEF int pr_advance(pr_sim *s, pr_real t)
 {
     int rc;
     if (!s) return PR_ERR_ARG;
     if (!pr__finite(t)) return pr__fail(s, PR_ERR_DT, "pr_advance: t");
+    if (s->sc.rtol > PHOTOROD_R(0)) return pr__advance_adaptive(s, t, 0);
     while (t - s->hd->t > PHOTOROD_R(1e-6) * s->sc.dt) {
         pr_real left = t - s->hd->t;
         /* whole steps of dt while they fit (to 1e-6 dt: a target k dt away
@@ -4923,6 +5247,14 @@ PHOTOROD_DEF int pr_advance(pr_sim *s, pr_real t)
         if (rc != PR_OK) return rc;
     }
     return PR_OK;
+}
+
+PHOTOROD_DEF int pr_advance_step(pr_sim *s, pr_real t)
+{
+    if (!s) return PR_ERR_ARG;
+    if (!pr__finite(t)) return pr__fail(s, PR_ERR_DT, "pr_advance_step: t");
+    if (!(s->sc.rtol > PHOTOROD_R(0))) return pr__fail(s, PR_ERR_ARG, "pr_advance_step: needs scene.rtol > 0");
+    return pr__advance_adaptive(s, t, 1);
 }
 
 PHOTOROD_DEF int pr_run(pr_sim *s) { return s ? pr_advance(s, s->sc.t_end) : PR_ERR_ARG; }
@@ -4993,14 +5325,82 @@ static void pr__prestress_ends(const pr_sim *s, pr_real p, pr__ctx *cx)
     cx->qc[1] = pr_q_mul(pr_q_axis_angle(pr_v3(1, 0, 0), p * s->sc.phi), pr__q_reference());
 }
 
-/* the continuation from p = 0 to 1; returns the last solve's code */
-static int pr__prestress_continue(pr_sim *s, pr__ctx *cx)
+/* the largest rotation [rad] between neighbouring segments (twist and
+ * bending together) */
+static pr_real pr__max_joint_angle(const pr_sim *s)
+{
+    pr_real amax = PHOTOROD_R(0);
+    int i;
+    for (i = 0; i + 1 < s->n; i++) {
+        pr_quat p = pr_q_mul(pr_q_conj(s->q[i]), s->q[i + 1]);
+        pr_real u = PHOTOROD_SQRT(p.x * p.x + p.y * p.y + p.z * p.z);
+        pr_real a = PHOTOROD_R(2) * PHOTOROD_ATAN2(u, PHOTOROD_FABS(p.w));
+        if (a > amax) amax = a;
+    }
+    return amax;
+}
+
+/* A heavily twisted rod (issue 17): beyond one turn the continuation's
+ * predictor also turns every frame about its tangent by its share of the
+ * load step's end rotation, dphi (i + 1/2) / n, so each joint starts with
+ * its share dphi / n, not the end joint with all of dphi: the same load
+ * steps take 2.4x fewer Newton iterations (27 turns, n = 400) and end on
+ * the same equilibrium. (Up to one turn the continuation is as it was: the
+ * figures' pre-stresses stay the same bits.) */
+#define PHOTOROD__TWIST_SPREAD (PHOTOROD_R(2) * PHOTOROD_PI)
+static void pr__prestress_spread_twist(pr_sim *s, pr_real dphi)
+{
+    int i;
+    for (i = 0; i < s->n; i++)
+        s->q[i] = pr__q_update(s->q[i], pr_v3(0, 0, dphi * ((pr_real)i + PHOTOROD_R(0.5)) / (pr_real)s->n));
+}
+
+/* The joint twist the rod cannot hold (PHYSICS.md section 18): the discrete twist energy (2 GJ /
+ * l) sin^2(theta/2) of a joint (PHYSICS.md section 3) gives the torque (GJ
+ * / l) sin(theta), largest at theta = 90 deg: beyond it more twist takes
+ * less torque and the continuation cannot go on. It stops at 80 degrees.
+ * The message names an n for which the twist would stay below: that of
+ * the uniform twist |phi| / n, or, if more, the largest joint twist
+ * reached (theta at load fraction p) carried on to the full load and
+ * spread over more joints, n theta / (p 80 deg), with 20% to spare: the
+ * twist gathers as the load grows (27 turns on 0.1 m, Lb 0.97: n = 100
+ * fails at p = 0.82 with theta = 80 deg; 128 .. 146 fail too, 150 succeeds;
+ * the message says 154). */
+#define PHOTOROD__TWIST_MAX (PHOTOROD_R(80) * PHOTOROD_PI / PHOTOROD_R(180))
+static int pr__fail_twist(pr_sim *s, pr_real theta, pr_real p)
+{
+    static const char head[] = "pr_prestress: twist per segment above 80 deg (the discrete twist torque peaks at 90): use n >= ";
+    char digits[24];
+    /* in pr_real: the float build does no double arithmetic (test-mcu) */
+    pr_real need = PHOTOROD_FABS(s->sc.phi) / PHOTOROD__TWIST_MAX * PHOTOROD_R(1.0001); /* a tie is not below */
+    pr_real reached = PHOTOROD_R(1.2) * (pr_real)s->n * theta / (p * PHOTOROD__TWIST_MAX);
+    long nmin;
+    int k = 0, j;
+    if (reached > need) need = reached;
+    nmin = need < PHOTOROD_R(99999) ? (long)need + 1 : 100000; /* the scene's largest n */
+    do { digits[k++] = (char)('0' + nmin % 10); nmin /= 10; } while (nmin > 0 && k < 23);
+    memcpy(s->detail_text, head, sizeof head - 1);
+    for (j = 0; j < k; j++) s->detail_text[sizeof head - 1 + (size_t)j] = digits[k - 1 - j];
+    s->detail_text[sizeof head - 1 + (size_t)k] = '\0';
+    s->err = PR_ERR_NEWTON;
+    s->detail = s->detail_text;
+    return PR_ERR_NEWTON;
+}
+
+/* the continuation from p = 0 to 1; returns the last solve's code (and
+ * PR__TWIST_LIMIT when a joint's twist reached PHOTOROD__TWIST_MAX, with
+ * that twist and the load fraction in limit[0], limit[1]) */
+#define PR__TWIST_LIMIT 1
+static int pr__prestress_continue(pr_sim *s, pr__ctx *cx, pr_real limit[2])
 {
     pr_real p = PHOTOROD_R(0), dp = PHOTOROD_R(1) / PHOTOROD_R(16), dp_max = PHOTOROD_R(0.25), scale;
-    int rc = PR_OK, it, i;
+    int rc = PR_OK, it, i, spread = PHOTOROD_FABS(s->sc.phi) > PHOTOROD__TWIST_SPREAD;
     /* at most 30 degrees of end rotation per load step: each joint must
      * follow the clamp continuously (a quaternion does not tell a turn by
-     * 2 pi from none) */
+     * 2 pi from none), and the load path must stay on its branch (measured,
+     * 27 turns: with 120 degrees per load step and the twist spread it ended
+     * on an unstable helix, 10 unstable modes; with 30 and 60 on the stable
+     * state of the old path) */
     if (PHOTOROD_FABS(s->sc.phi) * dp_max > PHOTOROD_PI / PHOTOROD_R(6))
         dp_max = PHOTOROD_PI / PHOTOROD_R(6) / PHOTOROD_FABS(s->sc.phi);
     if (dp > dp_max) dp = dp_max;
@@ -5011,8 +5411,13 @@ static int pr__prestress_continue(pr_sim *s, pr__ctx *cx)
         memcpy(s->backup, s->state, s->state_bytes);
         scale = cx->xc[1].x / s->hd->xc[1].x;
         for (i = 0; i <= s->n; i++) s->x[i].x *= scale;
+        if (spread) pr__prestress_spread_twist(s, (pn - p) * s->sc.phi);
         rc = pr__static_solve(s, cx, &it);
         if (rc == PR_ERR_BUDGET) break; /* no halving helps: the call's work is spent */
+        if (rc == PR_OK && spread && (limit[0] = pr__max_joint_angle(s)) > PHOTOROD__TWIST_MAX) {
+            limit[1] = pn;
+            return PR__TWIST_LIMIT;
+        }
         if (rc == PR_OK) {
             p = pn;
             if (it <= 6) dp = dp * PHOTOROD_R(1.5) > dp_max ? dp_max : dp * PHOTOROD_R(1.5);
@@ -5028,7 +5433,7 @@ static int pr__prestress_continue(pr_sim *s, pr__ctx *cx)
 PHOTOROD_DEF int pr_prestress(pr_sim *s)
 {
     pr__ctx cx;
-    pr_real Bmin;
+    pr_real Bmin, limit[2] = {0, 1};
     int rc, it;
     if (!s) return PR_ERR_ARG;
     /* nothing to do but straighten: the straight rod is the pre-stressed
@@ -5055,7 +5460,11 @@ PHOTOROD_DEF int pr_prestress(pr_sim *s)
     cx.F_imp = s->sc.Lb < PHOTOROD_R(1)
                    ? PHOTOROD_R(1e-3) * PHOTOROD_R(4) * PHOTOROD_PI * PHOTOROD_PI * Bmin / (s->sc.L * s->sc.L)
                    : PHOTOROD_R(0);
-    rc = pr__prestress_continue(s, &cx);
+    rc = pr__prestress_continue(s, &cx, limit);
+    if (rc == PR__TWIST_LIMIT) {
+        pr__set_straight(s);
+        return pr__fail_twist(s, limit[0], limit[1]);
+    }
     cx.F_imp = PHOTOROD_R(0);
     if (rc == PR_OK) rc = pr__static_solve(s, &cx, &it);
     if (rc != PR_OK) {
@@ -5353,8 +5762,8 @@ PHOTOROD_DEF int pr_body_place(pr_sim *s, pr_vec3 centre, pr_quat frame)
     if (!s) return PR_ERR_ARG;
     if (!s->sc.free) return pr__fail(s, PR_ERR_BC, "pr_body_place: the scene is not free");
     if (!pr__v3_finite(centre) || !pr__finite(frame.w) || !pr__finite(frame.x) || !pr__finite(frame.y) ||
-        !pr__finite(frame.z) || !(pr_q_norm(frame) > PHOTOROD_R(0)))
-        return pr__fail(s, PR_ERR_VALUE, "pr_body_place: centre or frame not finite");
+        !pr__finite(frame.z) || !(pr_q_norm(frame) > PHOTOROD_R(0)) || !pr__finite(pr_q_norm(frame)))
+        return pr__fail(s, PR_ERR_VALUE, "pr_body_place: centre or frame not finite (or its norm not)");
     hd = s->hd;
     if (!hd->body_set) pr__body_init(s);
     c0 = pr__body_centre(s, hd->bc, hd->bq); q0 = hd->bq;

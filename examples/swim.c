@@ -469,8 +469,10 @@ static void swim(const pr_scene *scene, const char *name, double phi, double t_t
         const char *caption[6];
         int k;
         snprintf(c1, sizeof c1, "Lb %g, phi %g deg, %g W/m^2, psi1 %g, psi2 %g deg, mu %g Pa s; %s, f = %.4g Hz",
-                 (double)sc.Lb, phi / EX_DEG, (double)sc.intensity, (double)sc.psi1 / EX_DEG,
-                 (double)sc.psi2 / EX_DEG, (double)sc.mu, pr_motion_name(res.motion), (double)res.frequency);
+                 (double)sc.Lb, phi / EX_DEG, (double)pr_schedule_value(&sc, PR_SCHEDULE_INTENSITY, 0),
+                 (double)pr_schedule_value(&sc, PR_SCHEDULE_PSI1, 0) / EX_DEG,
+                 (double)pr_schedule_value(&sc, PR_SCHEDULE_PSI2, 0) / EX_DEG, (double)sc.mu,
+                 pr_motion_name(res.motion), (double)res.frequency);
         if (watch_planar && s.planar_lost >= 0)
             snprintf(c2, sizeof c2, "planar until %.3g s (flapping, snaps every %.3g s; mean Fx there %.3g nN), "
                      "then out of the plane", s.planar_lost, flap_freq > 0 ? 0.5 / flap_freq : 0, 1e9 * flap_mean[0]);
@@ -478,8 +480,10 @@ static void swim(const pr_scene *scene, const char *name, double phi, double t_t
             snprintf(c2, sizeof c2, "means over %d whole periods after t = %g s", res.periods, t_transient);
         plot_force(out, name, &s, mean, c1, c2);
         snprintf(l[0], sizeof l[0], "%s swimmer: Lb %g, phi %g deg", name, (double)sc.Lb, phi / EX_DEG);
-        snprintf(l[1], sizeof l[1], "%g W/m^2, psi1 %g deg, psi2 %g deg", (double)sc.intensity,
-                 (double)sc.psi1 / EX_DEG, (double)sc.psi2 / EX_DEG);
+        snprintf(l[1], sizeof l[1], "%g W/m^2, psi1 %g deg, psi2 %g deg", /* at t = 0 if scheduled */
+                 (double)pr_schedule_value(&sc, PR_SCHEDULE_INTENSITY, 0),
+                 (double)pr_schedule_value(&sc, PR_SCHEDULE_PSI1, 0) / EX_DEG,
+                 (double)pr_schedule_value(&sc, PR_SCHEDULE_PSI2, 0) / EX_DEG);
         snprintf(l[2], sizeof l[2], "%s, f = %.4g Hz (after %g s)", pr_motion_name(res.motion),
                  (double)res.frequency, t_transient);
         snprintf(l[3], sizeof l[3], "bead drag C_b = %.3g N s/m, V = -F / C_b", Cb);
@@ -667,13 +671,16 @@ static void swim_free(const pr_scene *scene, const char *name, double phi, doubl
         const char *caption[6];
         int k;
         snprintf(c1, sizeof c1, "free swimmer, bead a = %g um: Lb %g, phi %g deg, %g W/m^2, psi1 %g, psi2 %g deg",
-                 1e6 * a, (double)sc.Lb, phi / EX_DEG, (double)sc.intensity, (double)sc.psi1 / EX_DEG,
-                 (double)sc.psi2 / EX_DEG);
+                 1e6 * a, (double)sc.Lb, phi / EX_DEG, (double)pr_schedule_value(&sc, PR_SCHEDULE_INTENSITY, 0),
+                 (double)pr_schedule_value(&sc, PR_SCHEDULE_PSI1, 0) / EX_DEG,
+                 (double)pr_schedule_value(&sc, PR_SCHEDULE_PSI2, 0) / EX_DEG);
         snprintf(c2, sizeof c2, "means after t = %g s; the bead's drag balances this force", t_transient);
         plot_force(out, name, &s, mean, c1, c2);
         snprintf(l[0], sizeof l[0], "free %s swimmer, bead a = %g um", name, 1e6 * a);
-        snprintf(l[1], sizeof l[1], "%g W/m^2, psi1 %g deg, psi2 %g deg (t = 0)", (double)sc.intensity,
-                 (double)sc.psi1 / EX_DEG, (double)sc.psi2 / EX_DEG);
+        snprintf(l[1], sizeof l[1], "%g W/m^2, psi1 %g deg, psi2 %g deg (t = 0)",
+                 (double)pr_schedule_value(&sc, PR_SCHEDULE_INTENSITY, 0),
+                 (double)pr_schedule_value(&sc, PR_SCHEDULE_PSI1, 0) / EX_DEG,
+                 (double)pr_schedule_value(&sc, PR_SCHEDULE_PSI2, 0) / EX_DEG);
         snprintf(l[2], sizeof l[2], "speed %.3g um/s = %.3g body lengths/s", 1e6 * speed, speed / body_length);
         snprintf(l[3], sizeof l[3], "body rolls at %.3g rad/s", roll);
         snprintf(l[4], sizeof l[4], "whirl %.3g rad/s in the body, %.3g in the lab", whirl_body, whirl_lab);
@@ -742,9 +749,22 @@ int main(int argc, char **argv)
     ex_put_real("dt", (double)sc.dt);
     ex_put_real("t_end", (double)sc.t_end);
     ex_put_real("Lb", (double)sc.Lb);
-    ex_put_real("intensity_W_m2", (double)sc.intensity);
-    ex_put_real("psi1_deg", (double)sc.psi1 / EX_DEG);
-    ex_put_real("psi2_deg", (double)sc.psi2 / EX_DEG);
+    /* the light at t = 0 (a scheduled key's first value, not the plain field
+     * it leaves alone), and which keys follow a schedule */
+    ex_put_real("intensity_W_m2", (double)pr_schedule_value(&sc, PR_SCHEDULE_INTENSITY, 0));
+    ex_put_real("psi1_deg", (double)pr_schedule_value(&sc, PR_SCHEDULE_PSI1, 0) / EX_DEG);
+    ex_put_real("psi2_deg", (double)pr_schedule_value(&sc, PR_SCHEDULE_PSI2, 0) / EX_DEG);
+    {
+        static const char *const names[PR_SCHEDULE_FIELDS] = {"intensity", "psi1", "psi2"};
+        char list[40] = "";
+        int f;
+        for (f = 0; f < PR_SCHEDULE_FIELDS; f++)
+            if (sc.schedule[f].count) {
+                if (list[0]) strcat(list, ",");
+                strcat(list, names[f]);
+            }
+        if (list[0]) ex_put_str("light_scheduled", list);
+    }
     ex_put_real("mu_Pa_s", (double)sc.mu);
     ex_put_real("bead_drag_N_s_m", (double)pr_bead_drag(&sc)); /* C_b */
     if (sc.free) ex_put_int("free", 1);

@@ -172,12 +172,15 @@ static const char *const fig2[][2] = {
     {"D", "15e-6"}, {"L", "0.015"}, {"dt", "1e-3"}, {"mu", "1.0e-3"}, {"tau", "0.1"},
 };
 
-static int scene(pr_scene *sc, const char *light_model, const char *section, const char *n, const char *quad)
+static int scene(pr_scene *sc, const char *light_model, const char *section, const char *n, const char *quad,
+                 const char *bead)
 {
     int i;
     *sc = pr_scene_default();
     for (i = 0; i < (int)(sizeof fig2 / sizeof fig2[0]); i++)
         if (pr_scene_set(sc, fig2[i][0], fig2[i][1]) != PR_OK) return 0;
+    /* bead: the free swimmer's bead radius as text, NULL for the clamped scene */
+    if (bead && (pr_scene_set(sc, "free", "1") != PR_OK || pr_scene_set(sc, "bead_radius", bead) != PR_OK)) return 0;
     return pr_scene_set(sc, "n", n) == PR_OK && sc->n <= MCU_N /* the nodes array holds MCU_N + 1 */ &&
            pr_scene_set(sc, "light_model", light_model) == PR_OK && pr_scene_set(sc, "section", section) == PR_OK &&
            pr_scene_set(sc, "quad_skin", quad) == PR_OK && pr_scene_set(sc, "quad_core", quad) == PR_OK;
@@ -185,7 +188,7 @@ static int scene(pr_scene *sc, const char *light_model, const char *section, con
 
 /* one phase: set up (scene, init, pre-stress), then advance by steps of dt */
 static int phase(const char *name, const char *light_model, const char *section, const char *n, const char *quad,
-                 int steps)
+                 const char *bead, int steps)
 {
     pr_scene sc;
     pr_sim *sim;
@@ -197,7 +200,7 @@ static int phase(const char *name, const char *light_model, const char *section,
     stack_paint();
 #endif
     put("phase="); put(name); put("\n");
-    if (!scene(&sc, light_model, section, n, quad)) { put("error=scene\n"); return 0; }
+    if (!scene(&sc, light_model, section, n, quad, bead)) { put("error=scene\n"); return 0; }
     bytes = pr_sim_size(&sc);
     put_int("pr_sim_size", (long long)bytes);
     sim = pr_sim_init(sim_memory, sizeof sim_memory, &sc, &err);
@@ -251,12 +254,14 @@ int main(void)
         put_int("calibration_ticks", (long long)(c1 - c0));
     }
 #endif
-    ok = phase("reduced", "reduced", "circle", MCU_TEXT(MCU_N), "6", 1000);
-    ok = phase("full", "full", "circle", MCU_TEXT(MCU_N), "6", MCU_FULL_STEPS) && ok;
+    ok = phase("reduced", "reduced", "circle", MCU_TEXT(MCU_N), "6", 0, 1000);
+    ok = phase("full", "full", "circle", MCU_TEXT(MCU_N), "6", 0, MCU_FULL_STEPS) && ok;
+    /* the free swimmer (issue 15): its bordered step is the deepest path */
+    ok = phase("free", "reduced", "circle", MCU_TEXT(MCU_N), "6", "20e-6", 100) && ok;
     /* the full light model on a square section (side = D): the rectangle's
      * quadrature is the largest setup frame; n 4 and 2 Gauss points per
      * panel keep its block small (at n 16 with the default 6 it is 527 KB) */
-    ok = phase("full_square", "full", "square", "4", "2", 5) && ok;
+    ok = phase("full_square", "full", "square", "4", "2", 0, 5) && ok;
     put(ok ? "result=ok\n" : "result=FAILED\n");
     return ok ? 0 : 1;
 }
