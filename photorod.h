@@ -1085,6 +1085,76 @@ PHOTOROD_DEF int pr_linear_stability(pr_sim *sim, const pr_linear_opts *opts, vo
  * saturating kinetics, or a free swimmer). */
 PHOTOROD_DEF int pr_turn_drift(pr_sim *sim, pr_real b, pr_real *rate, pr_real *G, pr_real *m_b);
 
+/* PERIODIC ORBITS BY SHOOTING (PHYSICS.md 16.6). The one-period map P_T of
+ * the scene's implicit stepper (steps of scene.dt, the last one shortened
+ * to land on T), acting on the state y (pr_orbit_state_size(sim) reals,
+ * scaled to O(1), in this order):
+ *     x / L      3 (n+1) node positions (held nodes: 0, not part of the map)
+ *     v T0 / L   3 (n+1) node velocities, T0 = opts.period (the guess)
+ *     theta      3 n rotation vectors [rad] of the frames about reference
+ *                frames (those of the starting state): q = q_ref exp(theta)
+ *     w T0       3 n body angular velocities
+ *     kappa0 L   2 (n+1) bending components of kappa0 at the joint slots
+ *     n_c        (n+1) npts cis fractions (full model)
+ * Each period starts like a fresh pr_step: without the two-step history
+ * (BDF2's first step is backward Euler, the light not extrapolated), so
+ * the map is a function of y alone (16.6). Newton-Krylov on
+ *     P_T(y) - y = 0,   y_sec - y_sec(start) = 0
+ * for (y, T): the phase condition is a Poincare section, the coordinate
+ * opts.coord of node opts.node at its value in the starting state (start
+ * the call at a crossing, e.g. of the midpoint's y through its mean). GMRES
+ * on the Jacobian [[M - I, dP/dT], [e_sec, 0]], M = dP/dy the monodromy,
+ * each action one finite-difference integration over one period. Then, if
+ * opts.multipliers > 0, the Floquet multipliers: the eigenvalues of M by
+ * Arnoldi (opts.krylov finite-difference actions) and a dense Hessenberg
+ * QR; the one whose Ritz vector lies along the flow dP/dT is the trivial
+ * multiplier 1 (reported apart), the others are returned by decreasing
+ * modulus. On success the sim is left at the orbit's section point (time
+ * unchanged, no history); on error the state is left as it was. Needs an
+ * autonomous scene: no light schedule, pulses or duration, the light's ramp
+ * over, clamps at rest; the stepper euler, or bdf2 with rho_inf = 0 (a
+ * trapezoid part needs the last step's forces: history). */
+typedef struct pr_orbit_opts {
+    pr_real period;        /* [s] the guess of T (required, at least 2 dt) */
+    int node;              /* section node, -1 (or 0) = the midpoint n/2 */
+    int coord;             /* section coordinate: 0 = y, 1 = z, 2 = x */
+    int max_iter;          /* Newton iterations, 0 = 20 */
+    int krylov;            /* GMRES and Arnoldi vectors, 0 = 30 (capped by the state size) */
+    int multipliers;       /* non-trivial Floquet multipliers wanted, 0 = none (at most krylov - 1) */
+    pr_real tol;           /* [-] Newton stops when |dT| / T and the largest |dy| are below this;
+                              0 = 1e-10 (double), 1e-4 (float) */
+    pr_real fd;            /* [-] the finite-difference step on y's scale, 0 = 10 sqrt(eps) */
+} pr_orbit_opts;
+typedef struct pr_orbit {
+    pr_real period;        /* [s] T */
+    pr_real frequency;     /* [Hz] 1 / T */
+    pr_real residual;      /* [-] largest |P_T(y) - y| of the scaled state at the end */
+    pr_real correction;    /* [-] the last Newton correction |dT| / T */
+    int iterations;        /* Newton iterations */
+    int gmres;             /* GMRES iterations in all */
+    int flows;             /* integrations over one period */
+    long steps;            /* time steps in all */
+    int state_size;        /* pr_orbit_state_size */
+    int count;             /* non-trivial multipliers returned */
+    pr_real trivial_re, trivial_im; /* the multiplier along the flow (1 in theory) */
+    pr_real trivial_align; /* |cos| of the angle between its Ritz vector and the flow dP/dT */
+    pr_real largest;       /* the largest |mu| of the non-trivial ones returned */
+    pr_real ritz_residual; /* [-] the largest Arnoldi residual |M v - mu v| of the returned pairs */
+} pr_orbit;
+/* Entries of y. */
+PHOTOROD_DEF int pr_orbit_state_size(const pr_sim *sim);
+/* Bytes of caller memory pr_periodic_orbit needs (0 for bad arguments). */
+PHOTOROD_DEF size_t pr_orbit_work_size(const pr_sim *sim, const pr_orbit_opts *opts);
+/* re, im (opts.multipliers entries each, may be NULL): the non-trivial
+ * multipliers; modes (may be NULL): 2 multipliers state vectors, mode k's
+ * real part at modes + 2 k S, imaginary part at modes + (2 k + 1) S. Returns
+ * PR_OK, PR_ERR_ARG, PR_ERR_MEMORY (work too small), PR_ERR_SCENE (a free
+ * swimmer, a non-autonomous scene, or a stepper with history), PR_ERR_BC
+ * (clamps moving), PR_ERR_NEWTON (no convergence in max_iter), PR_ERR_EIGEN
+ * (the projected QR failed), or the error of a failed step. */
+PHOTOROD_DEF int pr_periodic_orbit(pr_sim *sim, const pr_orbit_opts *opts, void *work, size_t work_bytes,
+                                   pr_orbit *res, pr_real *re, pr_real *im, pr_real *modes);
+
 #ifdef __cplusplus
 }
 #endif
@@ -7769,6 +7839,513 @@ PHOTOROD_DEF int pr_photostationary_continue(pr_sim *s, pr_real ds, pr_real lref
     memcpy(s->state, s->backup, s->state_bytes);
     s->sc.intensity = keep;
     return pr__fail(s, rc, "pr_photostationary_continue: Newton failed");
+}
+
+/* ---- periodic orbits by shooting (PHYSICS.md 16.6) -------------------------- */
+/* the one-period map's bookkeeping: the state copies it starts from */
+typedef struct pr__orb {
+    int S, sec;              /* state size; the index of the section coordinate in y */
+    int ou, oth, ow, ok, onc;/* offsets of y's parts (x at 0) */
+    pr_real T0, dt, fd;      /* [s] the time scale of the velocities; the step; the FD step */
+    unsigned char *base;     /* the starting state block (reference frames, multipliers' guesses) */
+    unsigned char *mid;      /* the state before the last, shortened step */
+    const pr_quat *qref;     /* the reference frames (in base) */
+    int flows;
+    long steps;
+} pr__orb;
+
+PHOTOROD_DEF int pr_orbit_state_size(const pr_sim *s)
+{
+    return s ? 12 * s->n + 6 + 2 * (s->n + 1) + s->npts * (s->n + 1) : 0;
+}
+
+/* kappa0 (and the cis field) of slot j evolve: the light is on and the slot has a joint */
+static int pr__orb_slot_active(const pr_sim *s, int j)
+{
+    pr_quat qa, qb;
+    int ia, ib;
+    pr_real ell;
+    return s->sc.light_model != PR_LIGHT_OFF && pr__joint_slot(s, s->q, s->hd->qc, j, &qa, &qb, &ia, &ib, &ell);
+}
+
+/* y from the sim's state (the layout of pr_periodic_orbit) */
+static void pr__orb_pack(const pr_sim *s, const pr__orb *o, pr_real *y)
+{
+    const pr_real L = s->sc.L, vs = o->T0 / L;
+    int i, c;
+    memset(y, 0, (size_t)o->S * sizeof(pr_real));
+    for (i = 0; i <= s->n; i++) {
+        if (pr__node_held(s, i)) continue;
+        y[3 * i] = s->x[i].x / L; y[3 * i + 1] = s->x[i].y / L; y[3 * i + 2] = s->x[i].z / L;
+        y[o->ou + 3 * i] = s->v[i].x * vs; y[o->ou + 3 * i + 1] = s->v[i].y * vs; y[o->ou + 3 * i + 2] = s->v[i].z * vs;
+    }
+    for (i = 0; i < s->n; i++) {
+        pr_vec3 th = pr_q_rotvec(pr_q_mul(pr_q_conj(o->qref[i]), s->q[i]));
+        y[o->oth + 3 * i] = th.x; y[o->oth + 3 * i + 1] = th.y; y[o->oth + 3 * i + 2] = th.z;
+        y[o->ow + 3 * i] = s->w[i].x * o->T0; y[o->ow + 3 * i + 1] = s->w[i].y * o->T0;
+        y[o->ow + 3 * i + 2] = s->w[i].z * o->T0;
+    }
+    for (i = 0; i <= s->n; i++) {
+        if (!pr__orb_slot_active(s, i)) continue;
+        y[o->ok + 2 * i] = s->kappa0[i].x * L; y[o->ok + 2 * i + 1] = s->kappa0[i].y * L;
+        for (c = 0; c < s->npts; c++) y[o->onc + i * s->npts + c] = s->nc[(size_t)i * (size_t)s->npts + (size_t)c];
+    }
+}
+
+/* the sim's state from y: the starting block with y's entries written in,
+ * without history (every period starts like a fresh step, 16.6) */
+static void pr__orb_unpack(pr_sim *s, const pr__orb *o, const pr_real *y)
+{
+    const pr_real L = s->sc.L, vs = L / o->T0;
+    int i, c;
+    memcpy(s->state, o->base, s->state_bytes);
+    for (i = 0; i <= s->n; i++) {
+        if (pr__node_held(s, i)) continue;
+        s->x[i] = pr_v3(L * y[3 * i], L * y[3 * i + 1], L * y[3 * i + 2]);
+        s->v[i] = pr_v3(vs * y[o->ou + 3 * i], vs * y[o->ou + 3 * i + 1], vs * y[o->ou + 3 * i + 2]);
+    }
+    for (i = 0; i < s->n; i++) {
+        pr_vec3 th = pr_v3(y[o->oth + 3 * i], y[o->oth + 3 * i + 1], y[o->oth + 3 * i + 2]);
+        s->q[i] = pr_q_normalize(pr_q_mul(o->qref[i], pr_q_exp(pr_v3_scale(th, PHOTOROD_R(0.5)))));
+        s->w[i] = pr_v3(y[o->ow + 3 * i] / o->T0, y[o->ow + 3 * i + 1] / o->T0, y[o->ow + 3 * i + 2] / o->T0);
+    }
+    for (i = 0; i <= s->n; i++) {
+        if (!pr__orb_slot_active(s, i)) continue;
+        s->kappa0[i].x = y[o->ok + 2 * i] / L; s->kappa0[i].y = y[o->ok + 2 * i + 1] / L;
+        for (c = 0; c < s->npts; c++) s->nc[(size_t)i * (size_t)s->npts + (size_t)c] = y[o->onc + i * s->npts + c];
+    }
+    s->hd->have_prev = 0;
+    s->hd->have_light = 0;
+    s->hd->dt_prev = PHOTOROD_R(0);
+}
+
+/* the steps of one period T: k whole steps of dt, then the rest r in
+ * [0.01 dt, 1.01 dt] (a sliver below 0.01 dt joins the last whole step) */
+static int pr__orb_split(const pr__orb *o, pr_real T, pr_real *r)
+{
+    int k = (int)PHOTOROD_FLOOR(T / o->dt);
+    *r = T - (pr_real)k * o->dt;
+    if (*r < PHOTOROD_R(0.01) * o->dt && k > 0) { k--; *r += o->dt; }
+    return k;
+}
+
+/* out = P_T(y) (the sim ends there); if fT, also fT = T0 dP/dT by central
+ * differences in the last step's length */
+static int pr__orb_flow(pr_sim *s, pr__orb *o, const pr_real *y, pr_real T, pr_real *out, pr_real *fT, pr_real *scratch)
+{
+    pr_real r, d;
+    int k = pr__orb_split(o, T, &r), i, rc = PR_OK;
+    pr__orb_unpack(s, o, y);
+    o->flows++;
+    for (i = 0; i < k && rc == PR_OK; i++) rc = pr_step(s, o->dt);
+    if (rc != PR_OK) return rc;
+    memcpy(o->mid, s->state, s->state_bytes);
+    rc = pr_step(s, r);
+    o->steps += k + 1;
+    if (rc != PR_OK) return rc;
+    pr__orb_pack(s, o, out);
+    if (!fT) return PR_OK;
+    d = PHOTOROD_R(0.05) * r;
+    memcpy(s->state, o->mid, s->state_bytes);
+    rc = pr_step(s, r + d);
+    if (rc != PR_OK) return rc;
+    pr__orb_pack(s, o, fT);
+    memcpy(s->state, o->mid, s->state_bytes);
+    rc = pr_step(s, r - d);
+    o->steps += 2;
+    if (rc != PR_OK) return rc;
+    pr__orb_pack(s, o, scratch);
+    for (i = 0; i < o->S; i++) fT[i] = o->T0 * (fT[i] - scratch[i]) / (PHOTOROD_R(2) * d);
+    return PR_OK;
+}
+
+/* Mv = (P_T(y + e v) - P) / e, the monodromy's action by a finite difference
+ * (P = P_T(y)); yt is scratch */
+static int pr__orb_monodromy(pr_sim *s, pr__orb *o, const pr_real *y, pr_real T, const pr_real *P, const pr_real *v,
+                             pr_real *Mv, pr_real *yt)
+{
+    pr_real vn = PHOTOROD_R(0), yn = PHOTOROD_R(0), e;
+    int i, rc;
+    for (i = 0; i < o->S; i++) {
+        if (PHOTOROD_FABS(v[i]) > vn) vn = PHOTOROD_FABS(v[i]);
+        if (PHOTOROD_FABS(y[i]) > yn) yn = PHOTOROD_FABS(y[i]);
+    }
+    if (!(vn > PHOTOROD_R(0))) { memset(Mv, 0, (size_t)o->S * sizeof(pr_real)); return PR_OK; }
+    e = o->fd * (PHOTOROD_R(1) + yn) / vn;
+    for (i = 0; i < o->S; i++) yt[i] = y[i] + e * v[i];
+    rc = pr__orb_flow(s, o, yt, T, Mv, 0, 0);
+    if (rc != PR_OK) return rc;
+    for (i = 0; i < o->S; i++) Mv[i] = (Mv[i] - P[i]) / e;
+    return PR_OK;
+}
+
+/* ---- Arnoldi on a caller-supplied linear map: its dominant eigenvalues ---- */
+typedef int (*pr__map_fn)(void *ctx, const pr_real *in, pr_real *out);
+typedef struct pr__map_eig {
+    pr_real *V;              /* (m+1) x S: the orthonormal Krylov basis */
+    pr_real *H;              /* (m+1) x m, row stride m */
+    pr_real *Hq, *wr, *wi;   /* m x m copy for the QR; the Ritz values */
+    pr_real *cr, *ci, *yr, *yi; /* m x m each: complex LU scratch; Ritz vectors (row c: pair c) */
+    pr_real *res;            /* m: the Ritz residuals |h_{m+1,m} y_m| */
+    int *piv;                /* m */
+} pr__map_eig;
+
+/* mm <= m Arnoldi steps of map from the unit vector V[0] (classical
+ * Gram-Schmidt twice); then the Ritz values and vectors of H. Returns PR_OK,
+ * the map's error, or PR_ERR_EIGEN (QR not converged). */
+static int pr__map_arnoldi(int S, int m, pr__map_fn map, void *ctx, pr__map_eig *w, int *mm)
+{
+    int j, i, k, pass, rc;
+    *mm = m;
+    memset(w->H, 0, (size_t)(m + 1) * (size_t)m * sizeof(pr_real));
+    for (j = 0; j < m; j++) {
+        pr_real *vj = w->V + (size_t)(j + 1) * (size_t)S, nrm = PHOTOROD_R(0);
+        rc = map(ctx, w->V + (size_t)j * (size_t)S, vj);
+        if (rc != PR_OK) return rc;
+        for (pass = 0; pass < 2; pass++)
+            for (i = 0; i <= j; i++) {
+                const pr_real *vi = w->V + (size_t)i * (size_t)S;
+                pr_real d = PHOTOROD_R(0);
+                for (k = 0; k < S; k++) d += vi[k] * vj[k];
+                for (k = 0; k < S; k++) vj[k] -= d * vi[k];
+                w->H[i * m + j] += d;
+            }
+        for (k = 0; k < S; k++) nrm += vj[k] * vj[k];
+        nrm = PHOTOROD_SQRT(nrm);
+        w->H[(j + 1) * m + j] = nrm;
+        if (!(nrm > PHOTOROD_R(1e3) * PHOTOROD_EPS * (PHOTOROD_FABS(w->H[j * m + j]) + PHOTOROD_R(1e-30)))) {
+            *mm = j + 1; /* an invariant subspace: its eigenvalues are exact */
+            w->H[(j + 1) * m + j] = PHOTOROD_R(0);
+            break;
+        }
+        for (k = 0; k < S; k++) vj[k] /= nrm;
+    }
+    for (i = 0; i < *mm; i++)
+        for (j = 0; j < *mm; j++) w->Hq[i * *mm + j] = w->H[i * m + j];
+    if (pr__hqr(w->Hq, *mm, *mm, w->wr, w->wi)) return PR_ERR_EIGEN;
+    for (k = 0; k < *mm; k++) {
+        pr_real *yr = w->yr + (size_t)k * (size_t)m, *yi = w->yi + (size_t)k * (size_t)m, last;
+        pr__hess_eigvec(w->H, m, *mm, w->wr[k], w->wi[k], w->cr, w->ci, w->piv, yr, yi);
+        last = PHOTOROD_SQRT(yr[*mm - 1] * yr[*mm - 1] + yi[*mm - 1] * yi[*mm - 1]);
+        w->res[k] = w->H[*mm * m + *mm - 1] * last;
+    }
+    return PR_OK;
+}
+
+/* the full-space vector V y (y of mm entries) into out */
+static void pr__map_ritz_vector(const pr__map_eig *w, int S, int mm, const pr_real *y, pr_real *out)
+{
+    int j, k;
+    memset(out, 0, (size_t)S * sizeof(pr_real));
+    for (j = 0; j < mm; j++)
+        for (k = 0; k < S; k++) out[k] += y[j] * w->V[(size_t)j * (size_t)S + (size_t)k];
+}
+
+/* the layout of pr__map_eig in base (or only its size) */
+static size_t pr__map_eig_layout(size_t S, size_t m, unsigned char *base, pr__map_eig *w)
+{
+    size_t at = 0, R = sizeof(pr_real), o[10];
+    o[0] = pr__take(&at, pr__size_mul(m + 1, S), R);
+    o[1] = pr__take(&at, (m + 1) * m, R);
+    o[2] = pr__take(&at, m * m, R);
+    o[3] = pr__take(&at, m, R);
+    o[4] = pr__take(&at, m, R);
+    o[5] = pr__take(&at, m * m, R);
+    o[6] = pr__take(&at, m * m, R);
+    o[7] = pr__take(&at, 2 * m * m, R); /* yr, then yi */
+    o[8] = pr__take(&at, m, R);
+    o[9] = pr__take(&at, m, sizeof(int));
+    if (base && w && at != PHOTOROD__SIZE_BAD) {
+        w->V = (pr_real *)(void *)(base + o[0]); w->H = (pr_real *)(void *)(base + o[1]);
+        w->Hq = (pr_real *)(void *)(base + o[2]); w->wr = (pr_real *)(void *)(base + o[3]);
+        w->wi = (pr_real *)(void *)(base + o[4]); w->cr = (pr_real *)(void *)(base + o[5]);
+        w->ci = (pr_real *)(void *)(base + o[6]); w->yr = (pr_real *)(void *)(base + o[7]);
+        w->yi = w->yr + m * m; w->res = (pr_real *)(void *)(base + o[8]);
+        w->piv = (int *)(void *)(base + o[9]);
+    }
+    return at;
+}
+
+/* the map of the Arnoldi on the monodromy */
+typedef struct pr__orb_map { pr_sim *s; pr__orb *o; const pr_real *y, *P; pr_real T, *yt; } pr__orb_map;
+static int pr__orb_map_apply(void *ctx, const pr_real *in, pr_real *out)
+{
+    pr__orb_map *c = (pr__orb_map *)ctx;
+    return pr__orb_monodromy(c->s, c->o, c->y, c->T, c->P, in, out, c->yt);
+}
+
+/* everything pr_periodic_orbit keeps in the caller's memory */
+typedef struct pr__orb_work {
+    pr__map_eig e;           /* its V ((m+1) x (S+1)) is also the GMRES basis */
+    pr_real *y, *P, *fT, *t1, *t2, *g, *cs, *sn, *Hg; /* Hg: GMRES Hessenberg (m+1) x m */
+} pr__orb_work;
+
+static size_t pr__orb_layout(size_t S, size_t m, size_t bytes_state, unsigned char *base, pr__orb_work *w,
+                             unsigned char **b0, unsigned char **b1)
+{
+    size_t at = 0, R = sizeof(pr_real), o[12];
+    o[0] = pr__take(&at, 1, bytes_state);
+    o[1] = pr__take(&at, 1, bytes_state);
+    o[2] = pr__take(&at, S + 1, R);
+    o[3] = pr__take(&at, S + 1, R);
+    o[4] = pr__take(&at, S + 1, R);
+    o[5] = pr__take(&at, S + 1, R);
+    o[6] = pr__take(&at, S + 1, R);
+    o[7] = pr__take(&at, m + 1, R);
+    o[8] = pr__take(&at, m + 1, R);
+    o[9] = pr__take(&at, m + 1, R);
+    o[10] = pr__take(&at, (m + 1) * m, R);
+    o[11] = pr__take(&at, 1, pr__map_eig_layout(S + 1, m, 0, 0));
+    if (base && w && at != PHOTOROD__SIZE_BAD) {
+        *b0 = base + o[0]; *b1 = base + o[1];
+        w->y = (pr_real *)(void *)(base + o[2]); w->P = (pr_real *)(void *)(base + o[3]);
+        w->fT = (pr_real *)(void *)(base + o[4]); w->t1 = (pr_real *)(void *)(base + o[5]);
+        w->t2 = (pr_real *)(void *)(base + o[6]); w->g = (pr_real *)(void *)(base + o[7]);
+        w->cs = (pr_real *)(void *)(base + o[8]); w->sn = (pr_real *)(void *)(base + o[9]);
+        w->Hg = (pr_real *)(void *)(base + o[10]);
+        pr__map_eig_layout(S + 1, m, base + o[11], &w->e);
+    }
+    return at == PHOTOROD__SIZE_BAD ? at : at + 16u;
+}
+
+static int pr__orb_krylov(const pr_sim *s, const pr_orbit_opts *op)
+{
+    int m = op->krylov > 0 ? op->krylov : 30, S = pr_orbit_state_size(s);
+    if (m > S) m = S;
+    if (m > 200) m = 200;
+    return m;
+}
+
+PHOTOROD_DEF size_t pr_orbit_work_size(const pr_sim *s, const pr_orbit_opts *op)
+{
+    if (!s || !op || op->krylov < 0 || op->multipliers < 0) return 0;
+    return pr__orb_layout((size_t)pr_orbit_state_size(s), (size_t)pr__orb_krylov(s, op), s->state_bytes, 0, 0, 0, 0);
+}
+
+/* J v for the Newton-Krylov system in (y, T / T0): (M v_y - v_y + fT v_T, v_y[sec]) */
+static int pr__orb_jac(pr_sim *s, pr__orb *o, pr__orb_work *w, pr_real T, const pr_real *v, pr_real *Jv)
+{
+    int i, rc = pr__orb_monodromy(s, o, w->y, T, w->P, v, Jv, w->t2);
+    if (rc != PR_OK) return rc;
+    for (i = 0; i < o->S; i++) Jv[i] += w->fT[i] * v[o->S] - v[i];
+    Jv[o->S] = v[o->sec];
+    return PR_OK;
+}
+
+/* GMRES (no restart, zero start) for J d = rhs (length S + 1, in t1): d into
+ * t1; stops at |r| <= eta |rhs| or after m iterations; *its counts them */
+static int pr__orb_gmres(pr_sim *s, pr__orb *o, pr__orb_work *w, int m, pr_real T, pr_real eta, int *its)
+{
+    const int S1 = o->S + 1;
+    pr_real *V = w->e.V, *H = w->Hg, beta = pr__lin_norm(w->t1, S1);
+    int j, i, k, rc, jm = 0;
+    *its = 0;
+    if (!(beta > PHOTOROD_R(0))) return PR_OK;
+    for (k = 0; k < S1; k++) V[k] = w->t1[k] / beta;
+    memset(w->g, 0, (size_t)(m + 1) * sizeof(pr_real));
+    w->g[0] = beta;
+    for (j = 0; j < m; j++) {
+        pr_real *vj = V + (size_t)(j + 1) * (size_t)S1, h, t;
+        rc = pr__orb_jac(s, o, w, T, V + (size_t)j * (size_t)S1, vj);
+        if (rc != PR_OK) return rc;
+        (*its)++;
+        for (i = 0; i <= j; i++) { /* modified Gram-Schmidt */
+            const pr_real *vi = V + (size_t)i * (size_t)S1;
+            pr_real d = PHOTOROD_R(0);
+            for (k = 0; k < S1; k++) d += vi[k] * vj[k];
+            for (k = 0; k < S1; k++) vj[k] -= d * vi[k];
+            H[i * m + j] = d;
+        }
+        h = pr__lin_norm(vj, S1);
+        H[(j + 1) * m + j] = h;
+        if (h > PHOTOROD_R(0))
+            for (k = 0; k < S1; k++) vj[k] /= h;
+        for (i = 0; i < j; i++) { /* the earlier Givens rotations */
+            t = w->cs[i] * H[i * m + j] + w->sn[i] * H[(i + 1) * m + j];
+            H[(i + 1) * m + j] = -w->sn[i] * H[i * m + j] + w->cs[i] * H[(i + 1) * m + j];
+            H[i * m + j] = t;
+        }
+        t = PHOTOROD_SQRT(H[j * m + j] * H[j * m + j] + h * h);
+        w->cs[j] = t > PHOTOROD_R(0) ? H[j * m + j] / t : PHOTOROD_R(1);
+        w->sn[j] = t > PHOTOROD_R(0) ? h / t : PHOTOROD_R(0);
+        H[j * m + j] = t;
+        H[(j + 1) * m + j] = PHOTOROD_R(0);
+        w->g[j + 1] = -w->sn[j] * w->g[j];
+        w->g[j] *= w->cs[j];
+        jm = j + 1;
+        if (PHOTOROD_FABS(w->g[j + 1]) <= eta * beta || !(h > PHOTOROD_R(0))) break;
+    }
+    for (i = jm - 1; i >= 0; i--) { /* back substitution into g */
+        for (k = i + 1; k < jm; k++) w->g[i] -= H[i * m + k] * w->g[k];
+        if (!(PHOTOROD_FABS(H[i * m + i]) > PHOTOROD_R(0))) return PR_ERR_SINGULAR;
+        w->g[i] /= H[i * m + i];
+    }
+    memset(w->t1, 0, (size_t)S1 * sizeof(pr_real));
+    for (i = 0; i < jm; i++)
+        for (k = 0; k < S1; k++) w->t1[k] += w->g[i] * V[(size_t)i * (size_t)S1 + (size_t)k];
+    return PR_OK;
+}
+
+/* the scene is an autonomous system with a one-step state (16.6) */
+static const char *pr__orb_refusal(const pr_sim *s)
+{
+    int f;
+    if (s->sc.free) return "pr_periodic_orbit: a free swimmer (its body is not in the orbit's state)";
+    for (f = 0; f < PR_SCHEDULE_FIELDS; f++)
+        if (s->sc.schedule[f].count > 0) return "pr_periodic_orbit: a light schedule (not autonomous)";
+    if (s->sc.light_model != PR_LIGHT_OFF &&
+        (s->sc.pulse_period > PHOTOROD_R(0) || s->sc.light_duration > PHOTOROD_R(0) ||
+         s->hd->t < s->sc.light_t_on + s->sc.light_ramp))
+        return "pr_periodic_orbit: the light changes in time (pulses, duration, or before its ramp ends)";
+    if (s->sc.stepper == PR_STEPPER_TRAPEZOID || (s->sc.stepper == PR_STEPPER_BDF2 && s->sc.rho_inf != PHOTOROD_R(0)))
+        return "pr_periodic_orbit: a trapezoid part in the stepper (its step needs the last step's forces)";
+    return 0;
+}
+
+/* the Floquet multipliers at the converged orbit (y, P, fT in w) */
+static int pr__orb_multipliers(pr_sim *s, pr__orb *o, pr__orb_work *w, int m, pr_real T, int want, pr_orbit *res,
+                               pr_real *re, pr_real *im, pr_real *modes)
+{
+    pr__orb_map mc;
+    pr_real fn = pr__lin_norm(w->fT, o->S), best = PHOTOROD_R(-1);
+    int mm, k, c, j, rc, triv = -1, order[200];
+    mc.s = s; mc.o = o; mc.y = w->y; mc.P = w->P; mc.T = T; mc.yt = w->t2;
+    pr__lin_start(o->S, w->e.V);
+    {
+        pr_real nrm = pr__lin_norm(w->e.V, o->S);
+        for (k = 0; k < o->S; k++) w->e.V[k] /= nrm;
+    }
+    rc = pr__map_arnoldi(o->S, m, pr__orb_map_apply, &mc, &w->e, &mm);
+    if (rc != PR_OK) return rc;
+    /* the trivial multiplier: the Ritz vector closest to the flow's direction */
+    for (k = 0; k < mm; k++) {
+        pr_real ar, ai, al;
+        pr__map_ritz_vector(&w->e, o->S, mm, w->e.yr + (size_t)k * (size_t)m, w->t1);
+        pr__map_ritz_vector(&w->e, o->S, mm, w->e.yi + (size_t)k * (size_t)m, w->t2);
+        ar = ai = PHOTOROD_R(0);
+        for (j = 0; j < o->S; j++) { ar += w->t1[j] * w->fT[j]; ai += w->t2[j] * w->fT[j]; }
+        al = PHOTOROD_SQRT(ar * ar + ai * ai) / (fn > PHOTOROD_R(0) ? fn : PHOTOROD_R(1));
+        if (al > best) { best = al; triv = k; }
+    }
+    res->trivial_re = w->e.wr[triv]; res->trivial_im = w->e.wi[triv]; res->trivial_align = best;
+    for (k = 0, c = 0; k < mm; k++) /* the rest by decreasing modulus */
+        if (k != triv) {
+            pr_real a = w->e.wr[k] * w->e.wr[k] + w->e.wi[k] * w->e.wi[k];
+            for (j = c; j > 0; j--) {
+                pr_real b = w->e.wr[order[j - 1]] * w->e.wr[order[j - 1]] + w->e.wi[order[j - 1]] * w->e.wi[order[j - 1]];
+                if (b >= a) break;
+                order[j] = order[j - 1];
+            }
+            order[j] = k;
+            c++;
+        }
+    res->count = want < c ? want : c;
+    res->ritz_residual = w->e.res[triv];
+    for (c = 0; c < res->count; c++) {
+        k = order[c];
+        if (re) re[c] = w->e.wr[k];
+        if (im) im[c] = w->e.wi[k];
+        if (c == 0) res->largest = PHOTOROD_SQRT(w->e.wr[k] * w->e.wr[k] + w->e.wi[k] * w->e.wi[k]);
+        if (w->e.res[k] > res->ritz_residual) res->ritz_residual = w->e.res[k];
+        if (modes) {
+            pr__map_ritz_vector(&w->e, o->S, mm, w->e.yr + (size_t)k * (size_t)m, modes + 2 * (size_t)c * (size_t)o->S);
+            pr__map_ritz_vector(&w->e, o->S, mm, w->e.yi + (size_t)k * (size_t)m, modes + (2 * (size_t)c + 1) * (size_t)o->S);
+        }
+    }
+    return PR_OK;
+}
+
+PHOTOROD_DEF int pr_periodic_orbit(pr_sim *s, const pr_orbit_opts *op, void *work, size_t bytes, pr_orbit *res,
+                                   pr_real *re, pr_real *im, pr_real *modes)
+{
+    pr_orbit local;
+    pr__orb o;
+    pr__orb_work w;
+    unsigned char *base;
+    const char *why;
+    pr_real T, tol, level;
+    int m, it, k, rc = PR_OK, node, conv = 0, e;
+    if (!res) res = &local;
+    memset(res, 0, sizeof *res);
+    if (!s || !op || !work || !pr__finite(op->period) || !pr__finite(op->tol) || !pr__finite(op->fd) ||
+        op->tol < PHOTOROD_R(0) || op->fd < PHOTOROD_R(0) || op->coord < 0 || op->coord > 2 || op->max_iter < 0 ||
+        op->node < -1 || op->node > s->n || op->krylov < 0 || op->multipliers < 0)
+        return s ? pr__fail(s, PR_ERR_ARG, "pr_periodic_orbit: arguments") : PR_ERR_ARG;
+    if ((why = pr__orb_refusal(s)) != 0) return pr__fail(s, PR_ERR_SCENE, why);
+    for (e = 0; e < 2; e++)
+        if (pr_v3_norm(pr_v3_sub(s->xc_to[e], s->hd->xc[e])) > PHOTOROD_R(0) ||
+            s->qc_to[e].w != s->hd->qc[e].w || s->qc_to[e].x != s->hd->qc[e].x || s->qc_to[e].y != s->hd->qc[e].y ||
+            s->qc_to[e].z != s->hd->qc[e].z)
+            return pr__fail(s, PR_ERR_BC, "pr_periodic_orbit: a clamp is moving (not autonomous)");
+    if (!(op->period >= PHOTOROD_R(2) * s->sc.dt)) return pr__fail(s, PR_ERR_ARG, "pr_periodic_orbit: period below 2 dt");
+    m = pr__orb_krylov(s, op);
+    if (op->multipliers >= m) return pr__fail(s, PR_ERR_ARG, "pr_periodic_orbit: multipliers >= krylov");
+    o.S = pr_orbit_state_size(s);
+    if (bytes < pr__orb_layout((size_t)o.S, (size_t)m, s->state_bytes, 0, 0, 0, 0))
+        return pr__fail(s, PR_ERR_MEMORY, "pr_periodic_orbit: work too small (pr_orbit_work_size)");
+    base = (unsigned char *)work;
+    base += (16u - ((size_t)base & 15u)) & 15u;
+    pr__orb_layout((size_t)o.S, (size_t)m, s->state_bytes, base, &w, &o.base, &o.mid);
+    memcpy(o.base, s->state, s->state_bytes);
+    memcpy(s->backup, s->state, s->state_bytes); /* pr_step overwrites backup: base is the copy that counts */
+    o.qref = (const pr_quat *)(const void *)(o.base + ((const unsigned char *)s->q - s->state));
+    o.ou = 3 * (s->n + 1); o.oth = 2 * o.ou; o.ow = o.oth + 3 * s->n; o.ok = o.ow + 3 * s->n;
+    o.onc = o.ok + 2 * (s->n + 1);
+    o.T0 = op->period; o.dt = s->sc.dt;
+    o.fd = op->fd > PHOTOROD_R(0) ? op->fd : PHOTOROD_R(10) * PHOTOROD_SQRT(PHOTOROD_EPS);
+    o.flows = 0; o.steps = 0;
+    node = op->node < 0 || op->node == 0 ? s->n / 2 : op->node;
+    if (pr__node_held(s, node)) return pr__fail(s, PR_ERR_ARG, "pr_periodic_orbit: the section node is held");
+    o.sec = 3 * node + (op->coord == 0 ? 1 : op->coord == 1 ? 2 : 0);
+    tol = op->tol > PHOTOROD_R(0) ? op->tol : sizeof(pr_real) < sizeof(double) ? PHOTOROD_R(1e-4) : PHOTOROD_R(1e-10);
+    pr__orb_pack(s, &o, w.y);
+    level = w.y[o.sec];
+    w.y[o.S] = PHOTOROD_R(1); /* T / T0 */
+    for (it = 0; it < (op->max_iter > 0 ? op->max_iter : 20); it++) {
+        pr_real fmax = PHOTOROD_R(0), dmax = PHOTOROD_R(0), ymax = PHOTOROD_R(0);
+        int its;
+        T = o.T0 * w.y[o.S];
+        if (!(T >= PHOTOROD_R(2) * o.dt)) { rc = PR_ERR_NEWTON; break; }
+        rc = pr__orb_flow(s, &o, w.y, T, w.P, w.fT, w.t1);
+        if (rc != PR_OK) break;
+        for (k = 0; k < o.S; k++) {
+            w.t1[k] = w.y[k] - w.P[k]; /* the right-hand side -F */
+            if (PHOTOROD_FABS(w.t1[k]) > fmax) fmax = PHOTOROD_FABS(w.t1[k]);
+        }
+        w.t1[o.S] = level - w.y[o.sec];
+        res->residual = fmax;
+        if (conv) break; /* the residual at the converged point, P and fT there */
+        rc = pr__orb_gmres(s, &o, &w, m, T, sizeof(pr_real) < sizeof(double) ? PHOTOROD_R(1e-3) : PHOTOROD_R(1e-7), &its);
+        res->gmres += its;
+        res->iterations++;
+        if (rc != PR_OK) break;
+        for (k = 0; k < o.S; k++) {
+            if (PHOTOROD_FABS(w.t1[k]) > dmax) dmax = PHOTOROD_FABS(w.t1[k]);
+            if (PHOTOROD_FABS(w.y[k]) > ymax) ymax = PHOTOROD_FABS(w.y[k]);
+        }
+        if (dmax > PHOTOROD_R(0.1) * (PHOTOROD_R(1) + ymax)) /* a damped step far from the orbit */
+            for (k = 0; k <= o.S; k++) w.t1[k] *= PHOTOROD_R(0.1) * (PHOTOROD_R(1) + ymax) / dmax;
+        for (k = 0; k <= o.S; k++) w.y[k] += w.t1[k];
+        res->correction = PHOTOROD_FABS(w.t1[o.S]) / w.y[o.S];
+        if (res->correction < tol && dmax < tol * (PHOTOROD_R(1) + ymax)) conv = 1;
+    }
+    res->flows = o.flows; res->steps = o.steps; res->state_size = o.S;
+    T = o.T0 * w.y[o.S];
+    res->period = T; res->frequency = PHOTOROD_R(1) / T;
+    if (rc == PR_OK && !conv) rc = PR_ERR_NEWTON;
+    if (rc == PR_OK && op->multipliers > 0) {
+        rc = pr__orb_multipliers(s, &o, &w, m, T, op->multipliers, res, re, im, modes);
+        res->flows = o.flows; res->steps = o.steps;
+    }
+    if (rc != PR_OK) {
+        memcpy(s->state, o.base, s->state_bytes);
+        return pr__fail(s, rc, rc == PR_ERR_NEWTON ? "pr_periodic_orbit: Newton did not converge"
+                               : rc == PR_ERR_EIGEN ? "pr_periodic_orbit: the projected QR did not converge"
+                                                    : "pr_periodic_orbit: a step of the shooting failed");
+    }
+    pr__orb_unpack(s, &o, w.y); /* the section point, at the starting time (base's) */
+    s->err = PR_OK;
+    return PR_OK;
 }
 #endif /* PHOTOROD_IMPLEMENTATION_DONE */
 #endif /* PHOTOROD_IMPLEMENTATION */
