@@ -5814,6 +5814,199 @@ static void test_dyn_modes_satisfy_the_pencil(void)
     pr_sim_destroy(s);
 }
 
+
+/* ---- periodic orbits by shooting (PHYSICS.md 16.6) ---------------------- */
+/* The exact flow over T of x' = A x, A = Q D Q (Q = I - 2 u u^T a reflection,
+ * D block diagonal: pairs a_k +- i b_k, then real a_k): its eigenvalues are
+ * exp(a_k T) (cos, sin)(b_k T), known in closed form. */
+typedef struct to_linear { int S, pairs; double T, a[8], b[8], u[8]; } to_linear;
+static void to_reflect(const to_linear *c, double *v)
+{
+    double d = 0;
+    int k;
+    for (k = 0; k < c->S; k++) d += c->u[k] * v[k];
+    for (k = 0; k < c->S; k++) v[k] -= 2 * d * c->u[k];
+}
+static int to_linear_flow(void *ctx, const pr_real *in, pr_real *out)
+{
+    const to_linear *c = (const to_linear *)ctx;
+    double v[8], w[8];
+    int k;
+    for (k = 0; k < c->S; k++) v[k] = (double)in[k];
+    to_reflect(c, v);
+    for (k = 0; k < c->S; k++) {
+        double g = exp(c->a[k] * c->T);
+        if (k < 2 * c->pairs) { /* the rotation of the pair (k, k + 1) by b T */
+            double cs = cos(c->b[k] * c->T), sn = sin(c->b[k] * c->T);
+            w[k] = g * (cs * v[k] - sn * v[k + 1]);
+            w[k + 1] = g * (sn * v[k] + cs * v[k + 1]);
+            k++;
+        } else
+            w[k] = g * v[k];
+    }
+    to_reflect(c, w);
+    for (k = 0; k < c->S; k++) out[k] = (pr_real)w[k];
+    return PR_OK;
+}
+
+/* Arnoldi on a linear flow with a known monodromy gives its multipliers exactly */
+static void test_orbit_arnoldi_known_monodromy(void)
+{
+    to_linear c;
+    pr__map_eig w;
+    static unsigned char mem[1 << 16];
+    double nu = 0;
+    int k, j, mm, found = 0;
+    c.S = 8; c.pairs = 2; c.T = 0.7;
+    c.a[0] = c.a[1] = -0.3; c.b[0] = c.b[1] = 2.0;  /* mu = e^(-0.21) e^(+-1.4 i) */
+    c.a[2] = c.a[3] = -2.0; c.b[2] = c.b[3] = 0.5;
+    c.a[4] = 0; c.a[5] = 0.8; c.a[6] = -1.0; c.a[7] = -4.0; /* mu = 1 (the scalar x' = 0), e^(0.56), ... */
+    for (k = 0; k < 8; k++) { c.u[k] = 1 + 0.3 * k; nu += c.u[k] * c.u[k]; }
+    for (k = 0; k < 8; k++) c.u[k] /= sqrt(nu);
+    CHECK(pr__map_eig_layout(8, 8, 0, 0) <= sizeof mem);
+    pr__map_eig_layout(8, 8, mem, &w);
+    pr__lin_start(8, w.V);
+    { pr_real n0 = pr__lin_norm(w.V, 8); for (k = 0; k < 8; k++) w.V[k] /= n0; }
+    CHECK(pr__map_arnoldi(8, 8, to_linear_flow, &c, &w, &mm) == PR_OK);
+    CHECK(mm == 8);
+    for (k = 0; k < 8; k++) { /* every exact multiplier is among the Ritz values */
+        double g = exp(c.a[k] * c.T), er = g, ei = 0, best = 1e300;
+        if (k < 4) { double sg = k % 2 ? -1 : 1; er = g * cos(c.b[k] * c.T); ei = sg * g * sin(c.b[k] * c.T); }
+        for (j = 0; j < mm; j++) {
+            double d = hypot((double)w.wr[j] - er, (double)w.wi[j] - ei) / g;
+            if (d < best) best = d;
+        }
+        if (best < TOL(1e-12, 2e-5)) found++;
+        else printf("  multiplier %d (%.6f %+.6fi): nearest Ritz value off by %.2e relative\n", k, er, ei, best);
+    }
+    printf("  linear flow, 8 states: %d of 8 multipliers exact (to %.0e relative)\n", found, TOL(1e-12, 2e-5));
+    CHECK(found == 8);
+}
+
+/* the Fig. 2 whirl at n = 8 run to t_run, then to the next upward crossing of
+ * the midpoint's y through the tracker's mean; m holds the tracker */
+static pr_sim *to_whirl(double dt, double t_run, pr_motion *m)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    pr_real x[27], yp, level;
+    int err, k;
+    sc.n = 8; sc.dt = (pr_real)dt;
+    s = pr_sim_create(&sc, &err);
+    CHECK(s && pr_prestress(s) == PR_OK);
+    if (!s) return 0;
+    pr_motion_init(m, s, -1, 2);
+    while (pr_time(s) < (pr_real)t_run) {
+        if (pr_step(s, sc.dt) != PR_OK) { CHECK(0); return s; }
+        pr_motion_update(m, s, NULL);
+    }
+    level = m->y_mean_sum / m->y_mean_t;
+    pr_nodes(s, x);
+    yp = x[13];
+    for (k = 0; k < 100000; k++) {
+        CHECK(pr_step(s, sc.dt) == PR_OK);
+        pr_nodes(s, x);
+        if (yp < level && x[13] >= level) break;
+        yp = x[13];
+    }
+    return s;
+}
+
+/* A small whirl's orbit converges; its period is the long run's (to the one
+ * backward-Euler step per period that starts the map: (omega dt)^2,
+ * PHYSICS.md 16.6); its trivial multiplier is 1 to the same order, along the
+ * flow; the others are inside the unit circle; the sim is left on the orbit. */
+static void test_orbit_small_whirl(void)
+{
+    const double dt = 2e-3;
+    pr_motion m;
+    pr_motion_result mr;
+    pr_orbit_opts op;
+    pr_orbit r;
+    pr_real re[6], im[6], x0[27], x1[27];
+    pr_sim *s = to_whirl(dt, 12, &m);
+    double om, bound, d = 0;
+    void *work;
+    size_t wb;
+    int i;
+    if (!s) return;
+    pr_motion_get(&m, &mr);
+    CHECK(mr.motion == PR_MOTION_WHIRLING && mr.periods >= 10);
+    memset(&op, 0, sizeof op);
+    op.period = 1 / mr.frequency;
+    op.multipliers = 6;
+    wb = pr_orbit_work_size(s, &op);
+    work = malloc(wb);
+    CHECK(work && pr_periodic_orbit(s, &op, work, wb, &r, re, im, 0) == PR_OK);
+    om = 2 * M_PI * (double)r.frequency;
+    bound = om * dt * om * dt;
+    printf("  Fig. 2, n = 8, dt = 2 ms: orbit %.9f Hz, tracker %.9f Hz (%.2e relative, bound (omega dt)^2 = %.1e); "
+           "%d Newton, %d GMRES, %d flows\n", (double)r.frequency, (double)mr.frequency,
+           (double)(r.frequency / mr.frequency - 1), bound, r.iterations, r.gmres, r.flows);
+    printf("  trivial multiplier %.7f %+.1ei (along the flow: %.5f), largest other |mu| %.5f\n", (double)r.trivial_re,
+           (double)r.trivial_im, (double)r.trivial_align, (double)r.largest);
+    CHECK_REL(r.frequency, mr.frequency, bound + TOL(1e-12, 2e-3));
+    CHECK(fabs((double)r.trivial_re - 1) < bound + TOL(1e-6, 3e-2) && r.trivial_im == 0);
+    CHECK(r.trivial_align > TOL(0.999, 0.98));
+    CHECK(r.count == 6 && r.largest < 1);
+    for (i = 0; i < 6; i++) CHECK(hypot((double)re[i], (double)im[i]) <= (double)r.largest * (1 + 1e-6));
+    CHECK(r.residual < TOL(1e-9, 3e-3));
+    /* left on the orbit: one period later the nodes are back */
+    pr_nodes(s, x0);
+    CHECK(pr_advance(s, pr_time(s) + r.period) == PR_OK);
+    pr_nodes(s, x1);
+    for (i = 0; i < 27; i++) d = fmax(d, fabs((double)x1[i] - (double)x0[i]));
+    printf("  one period from the returned state: nodes back to %.2e m (L = %.0e m)\n", d, (double)s->sc.L);
+    CHECK(d < TOL(1e-9, 2e-4) * (double)s->sc.L);
+    free(work);
+    pr_sim_destroy(s);
+}
+
+/* refusals and bad arguments are errors that leave the state as it was */
+static void test_orbit_errors_keep_the_state(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_orbit_opts op;
+    pr_orbit r;
+    pr_real x0[27], x1[27];
+    pr_sim *s;
+    void *work;
+    size_t wb;
+    int err, i, same = 1;
+    sc.n = 8;
+    s = pr_sim_create(&sc, &err);
+    CHECK(s && pr_prestress(s) == PR_OK);
+    if (!s) return;
+    for (i = 0; i < 50; i++) CHECK(pr_step(s, s->sc.dt) == PR_OK);
+    memset(&op, 0, sizeof op);
+    op.period = PHOTOROD_R(0.5);
+    wb = pr_orbit_work_size(s, &op);
+    work = malloc(wb);
+    pr_nodes(s, x0);
+    CHECK(pr_periodic_orbit(s, &op, work, wb - 17, &r, 0, 0, 0) == PR_ERR_MEMORY);
+    CHECK(pr_periodic_orbit(s, &op, 0, wb, &r, 0, 0, 0) == PR_ERR_ARG);
+    CHECK(pr_periodic_orbit(0, &op, work, wb, &r, 0, 0, 0) == PR_ERR_ARG);
+    op.period = s->sc.dt;
+    CHECK(pr_periodic_orbit(s, &op, work, wb, &r, 0, 0, 0) == PR_ERR_ARG);
+    op.period = PHOTOROD_R(0.5); op.multipliers = 30;
+    CHECK(pr_periodic_orbit(s, &op, work, wb, &r, 0, 0, 0) == PR_ERR_ARG);
+    op.multipliers = 0; op.max_iter = 1; /* one Newton step from off the orbit: not converged */
+    CHECK(pr_periodic_orbit(s, &op, work, wb, &r, 0, 0, 0) == PR_ERR_NEWTON);
+    op.max_iter = 0;
+    s->sc.pulse_period = PHOTOROD_R(0.1);
+    CHECK(pr_periodic_orbit(s, &op, work, wb, &r, 0, 0, 0) == PR_ERR_SCENE);
+    s->sc.pulse_period = 0; s->sc.stepper = PR_STEPPER_TRAPEZOID;
+    CHECK(pr_periodic_orbit(s, &op, work, wb, &r, 0, 0, 0) == PR_ERR_SCENE);
+    s->sc.stepper = PR_STEPPER_BDF2; s->sc.free = 1;
+    CHECK(pr_periodic_orbit(s, &op, work, wb, &r, 0, 0, 0) == PR_ERR_SCENE);
+    s->sc.free = 0;
+    pr_nodes(s, x1);
+    for (i = 0; i < 27; i++) same &= x0[i] == x1[i];
+    CHECK(same);
+    free(work);
+    pr_sim_destroy(s);
+}
+
 static const tu_test tu_tests[] = {
     T(test_quat_hamilton_convention), T(test_quat_exp_log_roundtrip), T(test_quat_many_updates),
     T(test_quat_curvature_second_order),
@@ -5856,6 +6049,7 @@ static const tu_test tu_tests[] = {
     T(test_dyn_full_model_steady_state_matches_reduced), T(test_dyn_turn_drift_symmetries),
     T(test_dyn_slow_eigenvalue_is_the_drift_slope), T(test_dyn_arclength_passes_the_fold),
     T(test_dyn_modes_satisfy_the_pencil),
+    T(test_orbit_arnoldi_known_monodromy), T(test_orbit_small_whirl), T(test_orbit_errors_keep_the_state),
 };
 
 /* `--quick` (make check) runs only these: a few fast tests of every area, about
