@@ -1124,6 +1124,8 @@ typedef struct pr_orbit_opts {
     pr_real tol;           /* [-] Newton stops when |dT| / T and the largest |dy| are below this;
                               0 = 1e-10 (double), 1e-4 (float) */
     pr_real fd;            /* [-] the finite-difference step on y's scale, 0 = 10 sqrt(eps) */
+    pr_real step_tol;      /* [-] the steps' Newton tolerance during the shooting (the map is
+                              defined only to it), 0 = the scene's, at most 1e-12 (double) */
 } pr_orbit_opts;
 typedef struct pr_orbit {
     pr_real period;        /* [s] T */
@@ -8255,8 +8257,24 @@ static int pr__orb_multipliers(pr_sim *s, pr__orb *o, pr__orb_work *w, int m, pr
     return PR_OK;
 }
 
+static int pr__periodic_orbit(pr_sim *s, const pr_orbit_opts *op, void *work, size_t bytes, pr_orbit *res,
+                              pr_real *re, pr_real *im, pr_real *modes);
 PHOTOROD_DEF int pr_periodic_orbit(pr_sim *s, const pr_orbit_opts *op, void *work, size_t bytes, pr_orbit *res,
                                    pr_real *re, pr_real *im, pr_real *modes)
+{
+    pr_real keep;
+    int rc;
+    if (!s || !op) return pr__periodic_orbit(s, op, work, bytes, res, re, im, modes);
+    /* the steps' own tolerance: the shooting map is defined only to it (16.6) */
+    keep = s->tol;
+    if (op->step_tol > PHOTOROD_R(0)) s->tol = op->step_tol;
+    else if (sizeof(pr_real) >= sizeof(double) && s->tol > PHOTOROD_R(1e-12)) s->tol = PHOTOROD_R(1e-12);
+    rc = pr__periodic_orbit(s, op, work, bytes, res, re, im, modes);
+    s->tol = keep;
+    return rc;
+}
+static int pr__periodic_orbit(pr_sim *s, const pr_orbit_opts *op, void *work, size_t bytes, pr_orbit *res,
+                              pr_real *re, pr_real *im, pr_real *modes)
 {
     pr_orbit local;
     pr__orb o;
@@ -8268,7 +8286,7 @@ PHOTOROD_DEF int pr_periodic_orbit(pr_sim *s, const pr_orbit_opts *op, void *wor
     if (!res) res = &local;
     memset(res, 0, sizeof *res);
     if (!s || !op || !work || !pr__finite(op->period) || !pr__finite(op->tol) || !pr__finite(op->fd) ||
-        op->tol < PHOTOROD_R(0) || op->fd < PHOTOROD_R(0) || op->coord < 0 || op->coord > 2 || op->max_iter < 0 ||
+        op->tol < PHOTOROD_R(0) || op->fd < PHOTOROD_R(0) || !pr__finite(op->step_tol) || op->step_tol < PHOTOROD_R(0) || op->coord < 0 || op->coord > 2 || op->max_iter < 0 ||
         op->node < -1 || op->node > s->n || op->krylov < 0 || op->multipliers < 0)
         return s ? pr__fail(s, PR_ERR_ARG, "pr_periodic_orbit: arguments") : PR_ERR_ARG;
     if ((why = pr__orb_refusal(s)) != 0) return pr__fail(s, PR_ERR_SCENE, why);
