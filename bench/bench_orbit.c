@@ -39,11 +39,11 @@ static int long_run(pr_sim *s, double t_run, double t_fit0, int flapping, run *r
     double y, yp, z, sx = 0, sy = 0, sxx = 0, sxy = 0, cnt = 0;
     int k;
     pr_motion_init(&m, s, -1, 1);
-    while (pr_time(s) < t_run) {
+    while ((double)pr_time(s) < t_run) {
         if (pr_step(s, pr_sim_scene(s)->dt) != PR_OK) return 1;
         pr_motion_update(&m, s, NULL);
         mid_y(s, x, &y, &z);
-        if (pr_time(s) >= t_fit0 && z > 0) {
+        if ((double)pr_time(s) >= t_fit0 && z > 0) {
             double t = (double)pr_time(s), l = log(z);
             sx += t; sy += l; sxx += t * t; sxy += t * l; cnt++;
         }

@@ -21,7 +21,7 @@ if [ $# -ne 1 ] || [ ! -d "$1" ]; then
     exit 2
 fi
 B=$1
-for e in whirl flap swim buckle sweep mix; do
+for e in whirl flap swim buckle sweep mix orbit; do
     if [ ! -x "$B/$e" ]; then echo "test_examples: $B/$e: no such program (build the examples first)" >&2; exit 2; fi
 done
 dir=$(mktemp -d "${TMPDIR:-/tmp}/photorod_examples.XXXXXX") || exit 2
@@ -286,6 +286,33 @@ rm -rf "$dir/fo"
 run "$B/swim" $FQ --out "$dir/fo"
 check "swim --free 1 --out: the series, the force and the trail" \
     eval 'is 0 && [ -s "$dir/fo/series_spatial.csv" ] && [ -s "$dir/fo/trail_spatial.svg" ] && [ -s "$dir/fo/force_spatial.svg" ]'
+
+# ---- the periodic orbit (build/orbit, PHYSICS.md 16.6): a small whirl, n 8, dt 2 ms ---------
+OQ="--n 8 --dt 0.002 --t_run 4 --multipliers 4 --krylov 12"
+for v in -1 0 nan inf 1e300 x ""; do
+    run "$B/orbit" --t_run "$v"
+    check "orbit --t_run '$v' exits 2" refused
+done
+run "$B/orbit" $OQ --multipliers 12
+check "orbit --multipliers 12 --krylov 12 (not below krylov) exits 2" refused
+run "$B/orbit" --n 8 --dt 0.002 --t_run 4 --intensity 0
+check "orbit in the dark (nothing moves) exits 1, saying so" eval 'is 1 && says "no periodic motion"'
+rm -rf "$dir/orb"
+run "$B/orbit" $OQ --out "$dir/orb"
+check "orbit: a small whirl converges and is orbitally stable" eval 'is 0 && has "orbit=orbitally_stable" && no_nan'
+check "orbit: the trivial multiplier is 1 to 1e-2 and along the flow (float: 4e-3 off)" \
+    awk -v r="$(val trivial_re)" -v a="$(val trivial_along_flow)" 'BEGIN { exit !(r > 0.99 && r < 1.01 && a > 0.95) }'
+check "orbit: its frequency is the tracker's to 1e-4" \
+    awk -v d="$(val orbit_vs_tracker)" 'BEGIN { exit !(d < 1e-4 && d > -1e-4) }'
+check "orbit --out: orbit.csv, multipliers.csv (trivial + 4 rows) and multipliers.svg with the unit circle" \
+    eval '[ -s "$dir/orb/orbit.csv" ] && [ "$(wc -l < "$dir/orb/multipliers.csv")" -eq 6 ] && grep -q "unit circle" "$dir/orb/multipliers.svg"'
+if [ -w /dev/full ]; then
+    run_full "$B/orbit" $OQ
+    check "orbit > /dev/full exits 3" is 3
+    rm -rf "$dir/o"; mkdir "$dir/o"; ln -s /dev/full "$dir/o/multipliers.svg"
+    run "$B/orbit" $OQ --out "$dir/o"
+    check "orbit: multipliers.svg on /dev/full exits 3, naming the file" eval 'is 3 && says "multipliers.svg: error writing"'
+fi
 
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
