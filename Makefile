@@ -241,7 +241,7 @@ test-sweep: $(BUILD)/sweep $(SWEEP_OMP) $(BUILD)/sweep_float $(SWEEP_OMP_FLOAT)
 BENCH_RUN := bench_band bench_band_float bench_step bench_step_float bench_eig bench_eig_float \
              bench_switches bench_switches_float bench_workprec bench_workprec_float bench_flow bench_flow_float \
              bench_free bench_free_float \
-             bench_dyn bench_dyn_float bench_onset bench_stiff
+             bench_dyn bench_dyn_float bench_onset bench_stiff bench_orbit
 ifeq ($(HAVE_OMP),1)
   BENCH_FLOW_OMP := $(BUILD)/omp/bench_flow
 endif

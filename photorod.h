@@ -1124,7 +1124,7 @@ typedef struct pr_orbit_opts {
     int krylov;            /* GMRES and Arnoldi vectors, 0 = 30 (capped by the state size) */
     int multipliers;       /* non-trivial Floquet multipliers wanted, 0 = none (at most krylov - 1) */
     pr_real tol;           /* [-] Newton stops when |dT| / T and the largest |dy| are below this;
-                              0 = 1e-10 (double), 1e-4 (float) */
+                              0 = 1e-10 (double), 1e-3 (float: the steps' rounding) */
     pr_real fd;            /* [-] the finite-difference step on y's scale, 0 = 10 sqrt(eps) */
     pr_real step_tol;      /* [-] the steps' Newton tolerance during the shooting (the map is
                               defined only to it), 0 = the scene's, at most 1e-12 (double) */
@@ -8317,7 +8317,7 @@ static int pr__periodic_orbit(pr_sim *s, const pr_orbit_opts *op, void *work, si
     node = op->node < 0 || op->node == 0 ? s->n / 2 : op->node;
     if (pr__node_held(s, node)) return pr__fail(s, PR_ERR_ARG, "pr_periodic_orbit: the section node is held");
     o.sec = 3 * node + (op->coord == 0 ? 1 : op->coord == 1 ? 2 : 0);
-    tol = op->tol > PHOTOROD_R(0) ? op->tol : sizeof(pr_real) < sizeof(double) ? PHOTOROD_R(1e-4) : PHOTOROD_R(1e-10);
+    tol = op->tol > PHOTOROD_R(0) ? op->tol : sizeof(pr_real) < sizeof(double) ? PHOTOROD_R(1e-3) : PHOTOROD_R(1e-10);
     pr__orb_pack(s, &o, w.y);
     level = w.y[o.sec];
     w.y[o.S] = PHOTOROD_R(1); /* T / T0 */

@@ -28,6 +28,11 @@
  * ((max - min) / max of it: above 0.1 the tracker calls a turning motion
  * coupled flapping-whirling), bulge_x_min_m, bulge_x_max_m (where along X
  * the farthest node travels), steps, newton_iters (pre-stress and run), status.
+ * With --orbit 1, before status: orbit_period_s and orbit_largest_mu (the
+ * periodic orbit computed from t_end by shooting, pr_periodic_orbit, and its
+ * largest non-trivial Floquet multiplier's modulus; above 1: unstable) and
+ * orbit_status (ok, none when the run found no periodic motion, or
+ * "failed CODE" with the PR_ERR_ code); their cells are empty when there is no orbit.
  *
  * Parallel and sharded runs give the same bytes as a serial one:
  *   - built with OpenMP (make OPENMP=1) the points run in parallel; results
@@ -72,13 +77,18 @@ typedef struct point_result {
     int motion, periods;
     double frequency, spread, turns, F[3], rb_min, rb_max, xb_min, xb_max;
     long steps, newton_iters;
+    double orbit_period, orbit_mu; /* --orbit 1: the periodic orbit's period, its largest non-trivial |mu| (NaN: none) */
+    int orbit_rc;                  /* PR_OK, the orbit's error, or 1: no periodic motion to start from */
 } point_result;
+
+static int sweep_orbit = 0; /* --orbit 1: the orbit columns (PHYSICS.md 16.6) */
 
 /* the summary columns --plot may name */
 static const char *const plot_columns[] = {"frequency_hz", "frequency_spread_hz", "periods", "whirl_turns",
                                            "mean_Fx_N", "mean_Fy_N", "mean_Fz_N", "bulge_radius_min_m",
                                            "bulge_radius_max_m", "radius_swing", "bulge_x_min_m",
-                                           "bulge_x_max_m", "steps", "newton_iters", NULL};
+                                           "bulge_x_max_m", "steps", "newton_iters", "orbit_period_s",
+                                           "orbit_largest_mu", NULL};
 
 static double column_value(const point_result *r, int col)
 {
@@ -97,7 +107,9 @@ static double column_value(const point_result *r, int col)
     case 10: return r->xb_min;
     case 11: return r->xb_max;
     case 12: return (double)r->steps;
-    default: return (double)r->newton_iters;
+    case 13: return (double)r->newton_iters;
+    case 14: return sweep_orbit ? r->orbit_period : NAN;
+    default: return sweep_orbit ? r->orbit_mu : NAN;
     }
 }
 
@@ -239,6 +251,46 @@ static void check_points(const pr_scene *base, const sweep_key *keys, int nkeys,
     }
 }
 
+/* --orbit 1: from the end of the run, on to the next upward crossing of the midpoint's y through
+ * the tracker's mean, then the periodic orbit from there (pr_periodic_orbit, 4 multipliers) */
+static void point_orbit(pr_sim *sim, const pr_motion *m, const pr_motion_result *res, point_result *r)
+{
+    pr_orbit_opts op;
+    pr_orbit o;
+    pr_real re[4], im[4], *x;
+    void *work;
+    size_t wb;
+    int n = pr_segments(sim), k, rc = PR_OK;
+    double level, y, yp, dt = (double)pr_sim_scene(sim)->dt;
+    r->orbit_period = r->orbit_mu = NAN;
+    r->orbit_rc = 1;
+    if (!(res->frequency > 0) || res->motion == PR_MOTION_STATIONARY || res->motion == PR_MOTION_UNKNOWN ||
+        !(m->y_mean_t > 0))
+        return;
+    level = (double)(m->y_mean_sum / m->y_mean_t);
+    x = ex_alloc(3 * (size_t)(n + 1), sizeof(pr_real));
+    pr_nodes(sim, x);
+    yp = (double)x[3 * (n / 2) + 1];
+    for (k = 0; rc == PR_OK; k++) {
+        if ((double)k * dt > 10 / (double)res->frequency) { free(x); return; } /* no crossing */
+        rc = pr_step(sim, pr_sim_scene(sim)->dt);
+        pr_nodes(sim, x);
+        y = (double)x[3 * (n / 2) + 1];
+        if (yp < level && y >= level) break;
+        yp = y;
+    }
+    free(x);
+    if (rc != PR_OK) { r->orbit_rc = rc; return; }
+    memset(&op, 0, sizeof op);
+    op.period = 1 / res->frequency;
+    op.multipliers = 4;
+    wb = pr_orbit_work_size(sim, &op);
+    work = ex_alloc(wb, 1);
+    r->orbit_rc = pr_periodic_orbit(sim, &op, work, wb, &o, re, im, 0);
+    if (r->orbit_rc == PR_OK) { r->orbit_period = (double)o.period; r->orbit_mu = (double)o.largest; }
+    free(work);
+}
+
 /* Run one point: set its values on a copy of base, pre-stress, step to t_end with the tracker. */
 static void run_point(const pr_scene *base, const sweep_key *keys, int nkeys, long p, double t_transient,
                       point_result *r)
@@ -284,6 +336,7 @@ static void run_point(const pr_scene *base, const sweep_key *keys, int nkeys, lo
         r->xb_min = (double)res.bulge_x_min;
         r->xb_max = (double)res.bulge_x_max;
         r->newton_iters = st.total_newton;
+        if (sweep_orbit) point_orbit(sim, &m, &res, r);
     }
     r->rc = rc;
     pr_sim_destroy(sim);
@@ -318,9 +371,17 @@ static void write_row(FILE *f, long p, const point_result *r, const sweep_key *k
         put_cell(f, column_value(r, 9));
         put_cell(f, r->xb_min);
         put_cell(f, r->xb_max);
-        fprintf(f, ",%ld,%ld,ok\n", r->steps, r->newton_iters);
+        fprintf(f, ",%ld,%ld", r->steps, r->newton_iters);
+        if (sweep_orbit) {
+            put_cell(f, r->orbit_period);
+            put_cell(f, r->orbit_mu);
+            if (r->orbit_rc == PR_OK || r->orbit_rc == 1) fputs(r->orbit_rc == PR_OK ? ",ok" : ",none", f);
+            else fprintf(f, ",failed %d", r->orbit_rc); /* the PR_ERR_ code (its text may hold a comma) */
+        }
+        fputs(",ok\n", f);
     } else
-        fprintf(f, ",,,,,,,,,,,,,,,,%s%s%s\n", pr_error_string(r->rc), r->bad ? ": " : "", r->bad ? r->bad : "");
+        fprintf(f, ",,,,,,,,,,,,,,,,%s%s%s%s\n", sweep_orbit ? ",,," : "", pr_error_string(r->rc), r->bad ? ": " : "",
+                r->bad ? r->bad : "");
 }
 
 #define MAX_PLOTS 8
@@ -588,8 +649,9 @@ static void write_csv(FILE *csv, int header, const sweep_key *keys, int nkeys, l
         fputs("point", csv);
         for (k = 0; k < nkeys; k++) fprintf(csv, ",%s", keys[k].name);
         fputs(",motion,frequency_hz,frequency_spread_hz,periods,whirl_turns,mean_Fx_N,mean_Fy_N,mean_Fz_N,"
-              "bulge_radius_min_m,bulge_radius_max_m,radius_swing,bulge_x_min_m,bulge_x_max_m,steps,newton_iters,"
-              "status\n", csv);
+              "bulge_radius_min_m,bulge_radius_max_m,radius_swing,bulge_x_min_m,bulge_x_max_m,steps,newton_iters,", csv);
+        if (sweep_orbit) fputs("orbit_period_s,orbit_largest_mu,orbit_status,", csv);
+        fputs("status\n", csv);
     }
     for (p = p0; p < p1; p++) write_row(csv, p, &res[p - p0], keys, nkeys);
 }
@@ -617,6 +679,8 @@ int main(int argc, char **argv)
          "Y[~X][,...]  summary column Y against the first swept key, or against column X (frequency_hz)", 0, 0},
         {"title", EX_OPT_STR, &title_arg, "TEXT[|TEXT...]  heading of each picture", 0, 0},
         {"t_transient", EX_OPT_REAL, &t_transient, "SECONDS  measure the motion after this time (t_end/3)", 0, 1e6},
+        {"orbit", EX_OPT_INT, &sweep_orbit,
+         "0|1  also the periodic orbit from t_end: columns orbit_period_s, orbit_largest_mu, orbit_status (0)", 0, 1},
         {NULL, 0, NULL, NULL, 0, 0}};
     static const char about[] =
         "Run one scene (the seed's Fig. 3A by default) over a grid of one or two keys and write a summary\n"

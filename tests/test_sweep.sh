@@ -27,6 +27,18 @@ check() { # check NAME CONDITION...
 check "serial run writes 6 rows" test "$(wc -l < "$dir/serial.csv")" -eq 7
 check "4 points ran, with periods measured" test "$(grep -c ',whirling,.*,ok$\|,coupled-flapping-whirling,.*,ok$' "$dir/serial.csv")" -eq 4
 check "2 error rows (intensity -100)" test "$(grep -c '^[01],-100,[0-9]*,,.*out-of-range' "$dir/serial.csv")" -eq 2
+# --orbit 1: the periodic orbit's columns (PHYSICS.md 16.6); an error row keeps the column count
+"$serial" --n 8 --dt 0.002 --t_end 4 --sweep intensity=-100:200:2 --orbit 1 --out "$dir/orbit.csv" 2>/dev/null
+check "--orbit 1: the header names orbit_period_s, orbit_largest_mu, orbit_status before status" \
+    grep -q ',newton_iters,orbit_period_s,orbit_largest_mu,orbit_status,status$' "$dir/orbit.csv"
+check "--orbit 1: every row has the header's number of fields" \
+    awk -F, 'NR == 1 { n = NF } NF != n { bad = 1 } END { exit bad }' "$dir/orbit.csv"
+# (in float the shooting map's rounding may stop Newton: a "failed CODE" status is then allowed)
+case "$serial" in *float*) may_fail=1 ;; *) may_fail=0 ;; esac
+check "--orbit 1: the whirl's orbit is stable and its period is 1 / frequency_hz to 1e-4" \
+    awk -F, -v may_fail=$may_fail '$3 == "whirling" && $(NF - 1) == "ok" { d = $18 * $4 - 1; ok = (d < 1e-4 && d > -1e-4 && $19 < 1 && $19 > 0) }
+             $3 == "whirling" && may_fail && $(NF - 1) ~ /^failed -[0-9]+$/ && $18 == "" { ok = 1 }
+             END { exit !ok }' "$dir/orbit.csv"
 "$serial" --sweep D=1.2e-2,15e-6 --t_end 0.01 --out "$dir/d.csv" 2>/dev/null
 check "an inconsistent scene names its field" grep -q '^0,1.2e-2,.*inconsistent.*: D$' "$dir/d.csv"
 check "both SVGs written" test -s "$dir/f.svg" -a -s "$dir/fx.svg"
