@@ -6365,7 +6365,11 @@ static int pr__motion_periods(const pr_motion_events *e, pr_motion_result *res)
     return 1;
 }
 
-/* Classification: at rest if the fastest node is slower than speed_tol;
+/* Classification: at rest if the fastest node is slower than speed_tol at
+ * the last update and it has not turned twice since the transient (a fiber
+ * just above a saddle-node on the circle of turned states turns through
+ * slow spots where its speed dips below speed_tol: it is turning, not at
+ * rest, wherever the run ends; issue 14's e = 0.01 rectangle);
  * turning if at least two full turns after the transient, then whirling when
  * the bulge radius (the largest node radius: the fiber's radius about X, not
  * the midpoint's, which moves along the fiber as the shape turns) holds
@@ -6390,7 +6394,10 @@ PHOTOROD_DEF int pr_motion_get(const pr_motion *m, pr_motion_result *res)
     res->speed_end = m->speed_last;
     res->motion = PR_MOTION_UNKNOWN;
     if (!m->started || m->t < m->t_transient || m->samples < 3) return PR_OK; /* too little to tell */
-    if (m->speed_last < m->speed_tol) { res->motion = PR_MOTION_STATIONARY; return PR_OK; }
+    if (m->speed_last < m->speed_tol && PHOTOROD_FABS(turns) < PHOTOROD_R(2)) {
+        res->motion = PR_MOTION_STATIONARY;
+        return PR_OK;
+    }
     if (PHOTOROD_FABS(turns) >= PHOTOROD_R(2) && pr__motion_periods(&m->turns, res)) {
         res->motion = (m->rb_max - m->rb_min) <= PHOTOROD_R(0.1) * m->rb_max ? PR_MOTION_WHIRLING : PR_MOTION_COUPLED;
     } else if (PHOTOROD_FABS(turns) < PHOTOROD_R(0.75) && m->flaps.count >= 3 && pr__motion_periods(&m->flaps, res)) {

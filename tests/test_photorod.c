@@ -4724,6 +4724,76 @@ static void test_motion_needs_data_and_a_sane_threshold(void)
     pr_sim_destroy(s);
 }
 
+/* A fiber that turns through slow spots is turning, not at rest, even when
+ * the run ends in one (the e = 0.01 rectangle just above its fold, issue 14).
+ * Synthetic: the pre-stressed shape turned rigidly about X by
+ * b(t) = w0 t + (a / 2) sin(2 w0 t), so b' = w0 (1 + a cos(2 w0 t)): twice a
+ * turn the speed dips to (1 - a) of its mean. w0 puts the fastest node at 10x
+ * speed_tol on average, a = 0.98 its slow spots at 0.2 speed_tol; the feed
+ * ends in a slow spot. Expected: whirling at w0 / 2 pi (a rigid turn keeps the
+ * bulge radius); the same shape held still: photo-stationary. */
+static void test_motion_turning_through_slow_spots_is_not_rest(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    pr_motion m;
+    pr_motion_result res;
+    pr_real x0[27], x[27], v[27];
+    pr_quat q0[8], q[8];
+    double rmax = 0, w0, a = 0.98, T, t, dt;
+    int err, i, k, steps;
+    sc.n = 8;
+    s = pr_sim_create(&sc, &err);
+    if (!s) { CHECK(s != 0); return; }
+    CHECK(pr_prestress(s) == PR_OK);
+    pr_nodes(s, x0); pr_frames(s, q0);
+    for (i = 0; i <= 8; i++) {
+        double r = sqrt((double)x0[3 * i + 1] * (double)x0[3 * i + 1] + (double)x0[3 * i + 2] * (double)x0[3 * i + 2]);
+        if (r > rmax) rmax = r;
+    }
+    CHECK(pr_motion_init(&m, s, -1, PHOTOROD_R(0.5)) == PR_OK);
+    w0 = 10 * (double)m.speed_tol / rmax;
+    T = 2 * M_PI / w0;
+    steps = 400 * 6; dt = 6 * T / steps; /* six turns; the last sample at b' = w0 (1 - a) */
+    for (k = 0; k <= steps + steps / 24; k++) {
+        double b, bd, c, sn;
+        t = k * dt;
+        b = w0 * t + 0.5 * a * sin(2 * w0 * t);
+        bd = w0 * (1 + a * cos(2 * w0 * t));
+        c = cos(b); sn = sin(b);
+        for (i = 0; i <= 8; i++) {
+            double y = (double)x0[3 * i + 1], z = (double)x0[3 * i + 2];
+            x[3 * i] = x0[3 * i];
+            x[3 * i + 1] = (pr_real)(c * y - sn * z);
+            x[3 * i + 2] = (pr_real)(sn * y + c * z);
+            v[3 * i] = 0;
+            v[3 * i + 1] = (pr_real)(-bd * (double)x[3 * i + 2]);
+            v[3 * i + 2] = (pr_real)(bd * (double)x[3 * i + 1]);
+        }
+        for (i = 0; i < 8; i++) q[i] = pr_q_mul(pr_q_axis_angle(pr_v3(1, 0, 0), (pr_real)b), q0[i]);
+        CHECK(pr_set_state(s, x, q, v, 0) == PR_OK);
+        s->hd->t = (pr_real)t;
+        pr_motion_update(&m, s, 0);
+    }
+    pr_motion_get(&m, &res);
+    printf("  rigid turn with slow spots: ends at %.3g of speed_tol, %.2f turns: %s, f %.6g Hz (w0 / 2 pi %.6g)\n",
+           (double)res.speed_end / (double)m.speed_tol, (double)res.whirl_turns, pr_motion_name(res.motion),
+           (double)res.frequency, w0 / (2 * M_PI));
+    CHECK(res.speed_end < m.speed_tol);
+    CHECK(res.motion == PR_MOTION_WHIRLING);
+    CHECK_NEAR((double)res.frequency, w0 / (2 * M_PI), TOL(1e-3, 1e-3) * w0 / (2 * M_PI));
+    /* the same shape at rest: photo-stationary */
+    CHECK(pr_motion_init(&m, s, -1, PHOTOROD_R(0.5)) == PR_OK);
+    for (k = 0; k <= 400; k++) {
+        CHECK(pr_set_state(s, x0, q0, 0, 0) == PR_OK);
+        s->hd->t = (pr_real)(k * dt);
+        pr_motion_update(&m, s, 0);
+    }
+    pr_motion_get(&m, &res);
+    CHECK(res.motion == PR_MOTION_STATIONARY);
+    pr_sim_destroy(s);
+}
+
 /* ==== the flow the fiber drives (PHYSICS.md section 13) ==================== */
 
 /* the Fig. 2 fiber whirling: n 16, pre-stressed, lit for 0.4 s (the bulge turning) */
@@ -6273,6 +6343,7 @@ static const tu_test tu_tests[] = {
     T(test_free_force_and_torque_zero), T(test_free_rigid_mobility), T(test_free_large_bead_recovers_clamped),
     T(test_free_rotated_scene_rotates_the_trail), T(test_free_reversed_light_reverses_the_swimmer),
     T(test_free_turning_schedule_turns_the_heading), T(test_free_errors_and_failed_step),
+    T(test_motion_turning_through_slow_spots_is_not_rest),
     T(test_dyn_coupled_jacobian_matches_finite_differences), T(test_dyn_straight_rod_steady_state_closed_form),
     T(test_dyn_photostationary_converges), T(test_dyn_eigenvalues_match_dense), T(test_dyn_cantilever_modes_closed_form),
     T(test_dyn_psi1_90_growth_matches_time_domain), T(test_dyn_args_and_state_kept),
