@@ -17,6 +17,8 @@
  * The wall time includes the pre-stress. Prints a table per scene and n, then
  * for each adaptive run the ratio of its wall time to that of fixed steps at
  * the same largest error (log-log interpolation between the fixed runs),
+ * and the same ratio for the Newton iterations (all attempts, the pre-stress's
+ * included: a cost that does not depend on the machine's load),
  * and draws bench/adaptive_<precision>.svg (error against wall time).
  *   build/bench_adaptive                  the study (a minute or two)
  *   build/bench_adaptive one SCENE N KEY VALUE [T_END]   one run (KEY dt or
@@ -155,14 +157,16 @@ static row measure(const scene_def *d, int n, const run_out *ref, double dt, dou
 /* wall time of fixed steps at the largest error e: log-log interpolation
  * between the fixed runs bracketing e (sorted by dt, error falling); -1 if
  * e is outside their range */
-static double fixed_wall_at(const row *fx, int nf, double e)
+static double fixed_cost_at(const row *fx, int nf, double e, int newton)
 {
     int k;
     for (k = 0; k + 1 < nf; k++) {
         double e0 = fx[k].emax, e1 = fx[k + 1].emax;
         if (fx[k].ok && fx[k + 1].ok && ((e0 >= e && e >= e1) || (e0 <= e && e <= e1)) && e0 != e1) {
             double a = (log(e) - log(e0)) / (log(e1) - log(e0));
-            return exp(log(fx[k].wall) + a * (log(fx[k + 1].wall) - log(fx[k].wall)));
+            double c0 = newton ? fx[k].newton * (double)fx[k].steps : fx[k].wall;
+            double c1 = newton ? fx[k + 1].newton * (double)fx[k + 1].steps : fx[k + 1].wall;
+            return exp(log(c0) + a * (log(c1) - log(c0)));
         }
     }
     return -1;
@@ -187,22 +191,23 @@ static int study(const scene_def *d, int n)
     }
     printf("\n### %s, n = %d, %s: reference dt = tau/400: f = %.6f Hz, mean Fx = %.6e N (%.1f s wall)\n\n", d->name, n,
            sizeof(pr_real) == sizeof(float) ? "float" : "double", ref.f, ref.Fx, ref.wall);
-    printf("| setting | wall (s) for %.0f s | steps | rejected | Newton/step | err f | err midpoint | err mean Fx | largest | fixed dt's wall at that error / adaptive's |\n", d->t_end);
-    printf("|---|---|---|---|---|---|---|---|---|---|\n");
+    printf("| setting | wall (s) for %.0f s | steps | rejected | Newton/step | err f | err midpoint | err mean Fx | largest | fixed dt's wall at that error / adaptive's | the same for Newton iterations (all attempts) |\n", d->t_end);
+    printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (k = 0; k < 5; k++) {
         fx[k] = measure(d, n, &ref, TAU / divs[k], 0);
         printf("| dt = tau/%g | %.3f | %ld | - | %.2f | %.2e | %.2e | %.2e | %.2e |%s |\n", divs[k], fx[k].wall, fx[k].steps,
                fx[k].newton, fx[k].ef, fx[k].em, fx[k].eF, fx[k].emax, fx[k].ok ? "" : " failed");
     }
     for (k = 0; k < 7; k++) {
-        double wf;
+        double wf, nf;
         ad[k] = measure(d, n, &ref, 1e-3, rtols[k]);
-        wf = fixed_wall_at(fx, 5, ad[k].emax);
+        wf = fixed_cost_at(fx, 5, ad[k].emax, 0);
+        nf = fixed_cost_at(fx, 5, ad[k].emax, 1);
         printf("| rtol = %.0e | %.3f | %ld | %ld | %.2f | %.2e | %.2e | %.2e | %.2e | ", rtols[k], ad[k].wall, ad[k].steps,
                ad[k].rejected, ad[k].newton, ad[k].ef, ad[k].em, ad[k].eF, ad[k].emax);
         if (!ad[k].ok) printf("failed |\n");
         else if (wf < 0) printf("outside the fixed runs' errors |\n");
-        else printf("%.2f |\n", wf / ad[k].wall);
+        else printf("%.2f | %.2f |\n", wf / ad[k].wall, nf / (ad[k].newton * (double)ad[k].steps));
     }
     if (ncurves < 3) {
         curve *c = &curves[ncurves++];
