@@ -4459,7 +4459,10 @@ static pr_vec3 pr__kappa0_from_cis(const pr_sim *s, const pr_real *n)
  * extrapolated to t + dt from the last step, and g the intensity at the
  * step's midpoint (time profile and spot). Returns 0 for a slot without a
  * joint (an end that holds no frame: nothing to bend). */
-typedef struct pr__body_light { pr_vec3 l0, l1; pr_real g; } pr__body_light;
+typedef struct pr__body_light {
+    pr_vec3 l0, l1, lm; /* lm: l a step back (the quadratic forcing only) */
+    pr_real g;
+} pr__body_light;
 
 static int pr__joint_light(const pr_sim *s, int j, pr_vec3 eL, pr_real tmid, pr_real dt, pr__body_light *bl)
 {
@@ -4477,17 +4480,46 @@ static int pr__joint_light(const pr_sim *s, int j, pr_vec3 eL, pr_real tmid, pr_
     return 1;
 }
 
+/* J = int_0^h s (s - h) e^{-(h - s)/tau} ds / tau = tau^2 ((2 + x)(1 - e^-x) - 2x),
+ * x = h/tau: the weight of the quadratic part of the forcing (PHYSICS.md
+ * section 17). Below x = 1 by its series, sum_{m >= 3} (-1)^m (m - 2) x^m / m!
+ * (-h^3 / (6 tau) to leading order), where the closed form cancels. */
+static pr_real pr__quadratic_weight(pr_real h, pr_real tau)
+{
+    pr_real x = h / tau, term, sum = PHOTOROD_R(0);
+    int m;
+    if (x >= PHOTOROD_R(1))
+        return tau * tau * ((PHOTOROD_R(2) + x) * -PHOTOROD_EXPM1(-x) - PHOTOROD_R(2) * x);
+    term = x * x / PHOTOROD_R(2); /* x^m / m! at m = 2 */
+    for (m = 3; m <= 22; m++) {
+        term *= -x / (pr_real)m; /* (-1)^m x^m / m! */
+        sum += (pr_real)(m - 2) * term;
+    }
+    return tau * tau * sum;
+}
+
 /* Reduced model, one joint: the exact step of
  * tau kappa0' = -(kappa0 - kappa_in) + F, F = Gamma c Lambda linear over
- * the step, c = (e_L.d2, -e_L.d1, 0) (kappa_in = 0; the twist is kept) */
+ * the step, c = (e_L.d2, -e_L.d1, 0) (kappa_in = 0; the twist is kept).
+ * With Jq != 0 (inside the error control, PHYSICS.md section 17) F is the
+ * quadratic through F(t - h1) (from lm), F(t) and F(t + dt): the linear
+ * part plus b s (s - dt), b its second divided difference, which adds b Jq. */
 static pr_vec3 pr__photo_reduced(const pr_sim *s, int j, const pr__body_light *bl, pr_real dt, pr_real E,
-                                 pr_real one_m_E)
+                                 pr_real one_m_E, pr_real Jq)
 {
     pr_vec3 F0 = pr_v3(s->gamma1 * bl->g * bl->l0.y, -s->gamma2 * bl->g * bl->l0.x, 0);
     pr_vec3 F1 = pr_v3(s->gamma1 * bl->g * bl->l1.y, -s->gamma2 * bl->g * bl->l1.x, 0);
     pr_vec3 k = pr_v3_scale(s->kappa0[j], E);
     k = pr_v3_add(k, pr_v3_scale(F0, one_m_E));
     k = pr_v3_add(k, pr_v3_scale(pr_v3_sub(F1, F0), (dt - s->sc.tau * one_m_E) / dt));
+    if (Jq != PHOTOROD_R(0)) {
+        pr_real h1 = s->hd->dt_prev;
+        pr_vec3 Fm = pr_v3(s->gamma1 * bl->g * bl->lm.y, -s->gamma2 * bl->g * bl->lm.x, 0);
+        pr_vec3 b = pr_v3_scale(pr_v3_sub(pr_v3_scale(pr_v3_sub(F1, F0), PHOTOROD_R(1) / dt),
+                                          pr_v3_scale(pr_v3_sub(F0, Fm), PHOTOROD_R(1) / h1)),
+                                PHOTOROD_R(1) / (dt + h1));
+        k = pr_v3_add(k, pr_v3_scale(b, Jq));
+    }
     k.z = s->kappa0[j].z;
     return k;
 }
@@ -4510,14 +4542,44 @@ static pr_vec3 pr__photo_full(pr_sim *s, int j, const pr__body_light *bl, pr_rea
     return k0;
 }
 
+/* Inside the error control (PHYSICS.md section 17) the light at the step's
+ * end, l1, is read on the frames Newton starts from: the quadratic
+ * predictor's (pr__predict_motion_quadratic), which miss the step's result
+ * by O(h^3), where the linear extrapolation of l from the last two steps
+ * misses it by O(h^2). Not for the free swimmer (its clamps are the body's). */
+static int pr__light_on_predictor(const pr_sim *s, const pr__ctx *cx)
+{
+    return s->adaptive && s->hd->have_prev && s->hd->dt_prev > PHOTOROD_R(0) && !pr__body_on(s, cx);
+}
+
+/* the body light of joint j on the frames q (clamp frames qc) for the light
+ * direction eL: (e_L . d1, e_L . d2, 0) in the joint's body frame */
+static pr_vec3 pr__joint_light_on(const pr_sim *s, const pr_quat *q, const pr_quat *qc, int j, pr_vec3 eL)
+{
+    pr_quat qa, qb;
+    int ia, ib;
+    pr_real ell;
+    pr_vec3 eb;
+    if (!pr__joint_slot(s, q, qc, j, &qa, &qb, &ia, &ib, &ell)) return pr_v3(0, 0, 0);
+    eb = pr_q_rotate_T(pr__joint_frame(qa, qb), eL);
+    return pr_v3(eb.x, eb.y, 0);
+}
+
 /* the explicit half of the splitting: kt (and nct) at t + dt from the
- * committed state at t; lb_now gets the body light l(t) of each joint */
-PHOTOROD__NOINLINE static void pr__photo_predict(pr_sim *s, pr_real dt)
+ * committed state at t; lb_now gets the body light l(t) of each joint.
+ * The end light l1 is read on the predictor's frames (the trial state,
+ * clamps cx->qc) inside the error control, else extrapolated. */
+PHOTOROD__NOINLINE static void pr__photo_predict(pr_sim *s, const pr__ctx *cx, pr_real dt)
 {
     const pr_scene *sc = &s->sc;
     pr_vec3 eL = pr_light_direction_at(sc, s->hd->t); /* the light of l(t), section 4.5 */
+    int on_pred = pr__light_on_predictor(s, cx);
+    pr_vec3 eL1 = on_pred ? pr_light_direction_at(sc, s->hd->t + dt) : eL;
     pr_real tmid = s->hd->t + PHOTOROD_R(0.5) * dt;
     pr_real E = PHOTOROD_EXP(-dt / sc->tau), one_m_E = -PHOTOROD_EXPM1(-dt / sc->tau);
+    /* the quadratic forcing: the reduced law with the predictor's l1 and a history */
+    int quad = on_pred && s->hd->have_light && sc->light_model == PR_LIGHT_REDUCED;
+    pr_real Jq = quad ? pr__quadratic_weight(dt, sc->tau) : PHOTOROD_R(0);
     int j;
     for (j = 0; j <= s->n; j++) {
         pr__body_light bl;
@@ -4525,8 +4587,10 @@ PHOTOROD__NOINLINE static void pr__photo_predict(pr_sim *s, pr_real dt)
         if (sc->light_model == PR_LIGHT_OFF) continue;
         if (!pr__joint_light(s, j, eL, tmid, dt, &bl)) { s->lb_now[j] = pr_v3(0, 0, 0); continue; }
         s->lb_now[j] = bl.l0;
+        if (on_pred) bl.l1 = pr__joint_light_on(s, s->qt, cx->qc, j, eL1);
+        bl.lm = s->lb_prev[j];
         switch (sc->light_model) {
-        case PR_LIGHT_REDUCED: s->kt[j] = pr__photo_reduced(s, j, &bl, dt, E, one_m_E); break;
+        case PR_LIGHT_REDUCED: s->kt[j] = pr__photo_reduced(s, j, &bl, dt, E, one_m_E, Jq); break;
         case PR_LIGHT_FULL: s->kt[j] = pr__photo_full(s, j, &bl, dt); break;
         default: break; /* unreachable: pr_scene_check allows no other value */
         }
@@ -4942,11 +5006,11 @@ PHOTOROD__NOINLINE static int pr__try_step(pr_sim *s, const pr__span *sp, pr_rea
     int it = 0, rc;
     cx.c = pr__coef_dynamic(s, dt);
     pr__clamps_at(s, sp, f1, &cx);
-    pr__photo_predict(s, dt);
-    cx.k0 = s->kt;
     pr__trial_from_state(s);
     pr__predict_motion(s, &cx, dt);
     if (pr__body_on(s, &cx)) pr__body_predict(s, dt);
+    pr__photo_predict(s, &cx, dt); /* after the predictor: it may read its frames */
+    cx.k0 = s->kt;
     rc = pr__solve_with_retry(s, &cx, &it);
     if (rc != PR_OK) return rc;
     if (pr__body_on(s, &cx)) pr__body_commit(s, &cx);
@@ -5093,10 +5157,16 @@ static pr_real pr__wsq(pr_vec3 e, pr_vec3 scale)
 }
 
 /* The light's share (the explicit half of the splitting, PHYSICS.md section
- * 14): the step drove kappa0 with the body light l1 extrapolated from the
- * last two steps; against the light the new frames actually see, the
- * reduced law's kappa0 would differ by Gamma g (dl_y, -dl_x) (h - tau (1 -
- * e^-h/tau)) / h. Times L that is an angle [rad]: what such an error of
+ * 14): the error of the fixed steps' light half, whose l1 is extrapolated
+ * from the last two steps; against the light the new frames actually see,
+ * the reduced law's kappa0 would differ by Gamma g (dl_y, -dl_x) (h - tau (1 -
+ * e^-h/tau)) / h. Inside the error control the step itself goes on with the
+ * more accurate light half (l1 on the predictor's frames, the quadratic
+ * forcing: pr__photo_predict), so this is the estimate of the lower-order
+ * method, as embedded Runge-Kutta pairs use it ("local extrapolation";
+ * PHYSICS.md section 17; the estimate of the step's own light error, an
+ * O(h^4) one, let the error follow rtol only as rtol^0.3, measured).
+ * Times L it is an angle [rad]: what such an error of
  * kappa0 all along the fiber turns its far end by. (The full model's linear
  * law is the reduced one, PHYSICS.md section 4.) Measured: it is this share
  * that sets the steps of the Fig. 2 and Fig. 5B scenes (bench_adaptive;

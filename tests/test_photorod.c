@@ -5896,6 +5896,64 @@ static void test_adaptive_estimator_order(void)
     pr_sim_destroy(s);
 }
 
+/* The light half inside the error control (PHYSICS.md section 17): the
+ * reduced law with the forcing quadratic through F(t - h), F(t), F(t + h).
+ * Forcing A sin(w t + 1) (w tau = 1) from kappa0(0) = 0 has the closed form
+ * kappa0(h) = p(h) - p(0) e^{-h/tau}, p(t) = A (sin(w t + 1) - w tau cos(w t + 1)) / (1 + (w tau)^2);
+ * the quadratic forcing's local error falls as h^4, the linear one's (the
+ * fixed steps', with the exact end light) as h^3. And the weight Jq: its
+ * series below x = 1 meets the closed form, and tends to -h^3 / (6 tau). */
+static void test_adaptive_light_quadratic_order(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    double tau, w, A, eq[3], el[3];
+    int k;
+    sc.n = 4;
+    s = tr_make(&sc);
+    if (!s) return;
+    tau = (double)s->sc.tau; w = 1 / tau; A = (double)s->gamma1;
+    for (k = 0; k < 3; k++) {
+        double h = tau / (2 << k), ex;
+        pr_real E = PHOTOROD_EXP(-(pr_real)h / s->sc.tau), one_m_E = -PHOTOROD_EXPM1(-(pr_real)h / s->sc.tau);
+        pr__body_light bl;
+        pr_vec3 kq, kl;
+        bl.g = 1;
+        bl.lm = pr_v3(0, (pr_real)sin(1 - w * h), 0);
+        bl.l0 = pr_v3(0, (pr_real)sin(1.0), 0);
+        bl.l1 = pr_v3(0, (pr_real)sin(1 + w * h), 0);
+        s->kappa0[1] = pr_v3(0, 0, 0);
+        s->hd->dt_prev = (pr_real)h;
+        kq = pr__photo_reduced(s, 1, &bl, (pr_real)h, E, one_m_E, pr__quadratic_weight((pr_real)h, s->sc.tau));
+        kl = pr__photo_reduced(s, 1, &bl, (pr_real)h, E, one_m_E, 0);
+        ex = A / (1 + w * w * tau * tau) *
+             (sin(1 + w * h) - w * tau * cos(1 + w * h) - (sin(1.0) - w * tau * cos(1.0)) * exp(-h / tau));
+        eq[k] = fabs((double)kq.x - ex);
+        el[k] = fabs((double)kl.x - ex);
+        CHECK(fabs((double)kq.y) < 1e-30 && fabs((double)kl.y) < 1e-30);
+    }
+    printf("  forcing A sin(t / tau + 1), h = tau/2, /4, /8: quadratic error %.3e %.3e %.3e (orders %.2f %.2f), linear %.3e %.3e %.3e "
+           "(orders %.2f %.2f)\n", eq[0], eq[1], eq[2], log(eq[0] / eq[1]) / log(2.0), log(eq[1] / eq[2]) / log(2.0), el[0],
+           el[1], el[2], log(el[0] / el[1]) / log(2.0), log(el[1] / el[2]) / log(2.0));
+    for (k = 0; k < (TU_IS_FLOAT ? 1 : 2); k++) {
+        double pq = log(eq[k] / eq[k + 1]) / log(2.0), pl = log(el[k] / el[k + 1]) / log(2.0);
+        CHECK(pq > 3.7 && pq < 4.5);
+        CHECK(pl > 2.7 && pl < 3.3);
+    }
+    CHECK(eq[1] < el[1] / 10);
+    /* the weight: closed form at x = 1 against the series just below, and the leading term */
+    {
+        double tu = 1, j1 = (double)pr__quadratic_weight(PHOTOROD_R(1), PHOTOROD_R(1));
+        double jb = (double)pr__quadratic_weight(PHOTOROD_R(0.999999), PHOTOROD_R(1));
+        double js = (double)pr__quadratic_weight(PHOTOROD_R(1e-3), PHOTOROD_R(1)), x = 1e-3;
+        double jc = 3 * (1 - exp(-1.0)) - 2; /* (2 + x)(1 - e^-x) - 2x at x = 1 */
+        CHECK_REL(j1, jc, TOL(1e-12, 1e-5));
+        CHECK_REL(jb, j1, TOL(1e-5, 1e-4));
+        CHECK_REL(js, tu * x * x * x * (-1.0 / 6 + x / 12 - x * x / 40), TOL(1e-9, 1e-5));
+    }
+    pr_sim_destroy(s);
+}
+
 /* pr_advance_step, stepping the pre-stressed fiber (n = 8) with the light
  * switched on at once at t_on: in the dark the rod is at rest and the steps
  * grow; the switch is a sharp event: a step across it is rejected and the
@@ -5962,25 +6020,36 @@ static void test_adaptive_error_leaves_state(void)
     pr_sim_destroy(s);
 }
 
-/* Tolerance proportionality: the Fig. 2 scene at n = 8 to 0.5 s, the
- * midpoint against a fixed-step run of dt = tau/400 (the same n): the error
- * at rtol 1e-4 at least 10x below that at rtol 1e-2, the steps fewer at the
- * looser tolerance. */
+/* Tolerance proportionality: the Fig. 2 scene at n = 8 to 1 s, the
+ * midpoint against a fixed-step run of dt = tau/400 (the same n): the
+ * largest node error over the run (at every 0.05 s) at rtol 1e-4 at least
+ * 10x below that at rtol 1e-2, the steps fewer at the looser tolerance.
+ * (The largest over the run, not the error at one instant: with the light
+ * half of PHYSICS.md section 17 the error at 0.5 s alone sat in a dip of
+ * the rtol 1e-2 run, 3x below its largest.) */
+static void tp_nodes_at(pr_sim *s, int c, pr_real *x)
+{
+    CHECK(pr_advance(s, (pr_real)(0.05 * (c + 1))) == PR_OK);
+    pr_nodes(s, x);
+}
 static void test_adaptive_error_follows_rtol(void)
 {
     static const double rtols[2] = {1e-2, 1e-4};
     pr_scene sc = pr_scene_default();
     pr_sim *s;
-    pr_real ref[27], x[27];
+    static pr_real ref[20][27];
+    pr_real x[27];
     double e[2];
     long steps[2];
-    int err, k, i;
+    int err, k, i, c;
     sc.n = 8; sc.dt = PHOTOROD_R(2.5e-4);
     s = pr_sim_create(&sc, &err);
     if (!s) { CHECK(0); return; }
     CHECK(pr_prestress(s) == PR_OK);
-    CHECK(pr_advance(s, PHOTOROD_R(0.5)) == PR_OK);
-    pr_nodes(s, ref);
+    for (c = 0; c < 20; c++) { /* steps of dt: pr_advance to a float target can leave a sliver */
+        for (i = 0; i < 200; i++) CHECK(pr_step(s, sc.dt) == PR_OK);
+        pr_nodes(s, ref[c]);
+    }
     pr_sim_destroy(s);
     for (k = 0; k < 2; k++) {
         pr_stats st;
@@ -5989,14 +6058,15 @@ static void test_adaptive_error_follows_rtol(void)
         s = pr_sim_create(&sc, &err);
         if (!s) { CHECK(0); return; }
         CHECK(pr_prestress(s) == PR_OK);
-        CHECK(pr_advance(s, PHOTOROD_R(0.5)) == PR_OK);
-        pr_nodes(s, x);
-        for (i = 0; i < 27; i++) d = fabs((double)(x[i] - ref[i])) > d ? fabs((double)(x[i] - ref[i])) : d;
+        for (c = 0; c < 20; c++) {
+            tp_nodes_at(s, c, x);
+            for (i = 0; i < 27; i++) d = fabs((double)(x[i] - ref[c][i])) > d ? fabs((double)(x[i] - ref[c][i])) : d;
+        }
         pr_get_stats(s, &st);
         e[k] = d; steps[k] = st.total_steps;
         pr_sim_destroy(s);
     }
-    printf("  Fig. 2 scene, n = 8, 0.5 s: largest node error %.2e m (rtol 1e-2, %ld steps), %.2e m (rtol 1e-4, %ld steps)\n",
+    printf("  Fig. 2 scene, n = 8, 1 s: largest node error %.2e m (rtol 1e-2, %ld steps), %.2e m (rtol 1e-4, %ld steps)\n",
            e[0], steps[0], e[1], steps[1]);
     CHECK(e[1] < e[0] / 10);
     CHECK(steps[0] < steps[1]);
@@ -6087,7 +6157,7 @@ static const tu_test tu_tests[] = {
     T(test_dyn_full_model_steady_state_matches_reduced), T(test_dyn_turn_drift_symmetries),
     T(test_dyn_slow_eigenvalue_is_the_drift_slope), T(test_dyn_arclength_passes_the_fold),
     T(test_dyn_modes_satisfy_the_pencil),
-    T(test_adaptive_estimator_order), T(test_adaptive_rejects_at_a_sharp_event), T(test_adaptive_error_leaves_state),
+    T(test_adaptive_estimator_order), T(test_adaptive_light_quadratic_order), T(test_adaptive_rejects_at_a_sharp_event), T(test_adaptive_error_leaves_state),
     T(test_adaptive_error_follows_rtol), T(test_prestress_heavy_twist_named_limit),
 };
 
