@@ -229,6 +229,40 @@ static int phase(const char *name, const char *light_model, const char *section,
     return ok;
 }
 
+#ifdef MCU_RATE_KEY
+/* bench/bench_mcu_rate.sh: with MCU_RATE_KEY and MCU_RATE_VALUE (e.g. "rtol",
+ * "3e-3"; or "dt", "0.01") main runs only this: the Fig. 2 scene at n = MCU_N
+ * with that key, pre-stressed, then 1 s of simulated time by pr_advance */
+static int rate_phase(void)
+{
+    pr_scene sc;
+    pr_sim *sim;
+    pr_stats st;
+    int err = PR_OK;
+#if MCU_HAVE_COUNTERS
+    uint64_t t0, t1;
+#endif
+    put("phase=rate\n");
+    if (!scene(&sc, "reduced", "circle", MCU_TEXT(MCU_N), "6", 0) ||
+        pr_scene_set(&sc, MCU_RATE_KEY, MCU_RATE_VALUE) != PR_OK) { put("error=scene\n"); return 0; }
+    sim = pr_sim_init(sim_memory, sizeof sim_memory, &sc, &err);
+    if (!sim || pr_prestress(sim) != PR_OK) { put("error=setup\n"); return 0; }
+#if MCU_HAVE_COUNTERS
+    t0 = clock_ticks();
+#endif
+    err = pr_advance(sim, (pr_real)1);
+#if MCU_HAVE_COUNTERS
+    t1 = clock_ticks();
+    put_int("ticks_steps", (long long)(t1 - t0));
+#endif
+    pr_get_stats(sim, &st);
+    put_int("steps", st.total_steps);
+    put_int("newton", st.total_newton);
+    put_real("t", pr_time(sim));
+    return err == PR_OK;
+}
+#endif
+
 int main(void)
 {
     pr_scene sc = pr_scene_default();
@@ -253,6 +287,11 @@ int main(void)
         put_int("calibration_insns", 2000000);
         put_int("calibration_ticks", (long long)(c1 - c0));
     }
+#endif
+#ifdef MCU_RATE_KEY
+    ok = rate_phase();
+    put(ok ? "result=ok\n" : "result=FAILED\n");
+    return ok ? 0 : 1;
 #endif
     ok = phase("reduced", "reduced", "circle", MCU_TEXT(MCU_N), "6", 0, 1000);
     ok = phase("full", "full", "circle", MCU_TEXT(MCU_N), "6", 0, MCU_FULL_STEPS) && ok;
