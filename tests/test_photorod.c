@@ -5954,6 +5954,44 @@ static void test_adaptive_light_quadratic_order(void)
     pr_sim_destroy(s);
 }
 
+/* Jacobian reuse inside the error control (PHYSICS.md section 17): the Fig.
+ * 2 scene at n = 8, rtol 1e-3, to 0.5 s, with the chord steps on the last
+ * step's factors and without (lu_kept cleared before each step). Fewer
+ * factorisations per step with them (at most 0.7x), and the same motion to
+ * a tenth of the tolerance (rtol L / 10: Newton stops at rtol / 10 either way). */
+static void test_adaptive_jacobian_reuse(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s[2];
+    pr_real x[2][27];
+    long f[2], steps[2];
+    double d = 0;
+    int err, k, i, guard;
+    sc.n = 8; sc.rtol = PHOTOROD_R(1e-3); sc.dt = PHOTOROD_R(1e-3);
+    for (k = 0; k < 2; k++) {
+        pr_stats st;
+        long f0;
+        s[k] = pr_sim_create(&sc, &err);
+        if (!s[k]) { CHECK(0); return; }
+        CHECK(pr_prestress(s[k]) == PR_OK);
+        f0 = s[k]->factorisations;
+        for (guard = 0; pr_time(s[k]) < PHOTOROD_R(0.5) && guard < 5000; guard++) {
+            if (k == 1) s[k]->lu_kept = 0;
+            if (pr_advance_step(s[k], PHOTOROD_R(0.5)) != PR_OK) { CHECK(0); break; }
+        }
+        pr_get_stats(s[k], &st);
+        f[k] = s[k]->factorisations - f0; steps[k] = st.total_steps;
+        pr_nodes(s[k], x[k]);
+        pr_sim_destroy(s[k]);
+    }
+    for (i = 0; i < 27; i++) d = fabs((double)(x[0][i] - x[1][i])) > d ? fabs((double)(x[0][i] - x[1][i])) : d;
+    printf("  Fig. 2 scene, n = 8, rtol 1e-3, 0.5 s: %.2f factorisations per step reusing (%ld steps), %.2f without (%ld); "
+           "nodes differ by %.2e m (rtol L / 10 = %.2e m)\n", (double)f[0] / (double)steps[0], steps[0],
+           (double)f[1] / (double)steps[1], steps[1], d, 1e-4 * (double)sc.L);
+    CHECK((double)f[0] / (double)steps[0] < 0.7 * (double)f[1] / (double)steps[1]);
+    CHECK(d < 1e-4 * (double)sc.L);
+}
+
 /* pr_advance_step, stepping the pre-stressed fiber (n = 8) with the light
  * switched on at once at t_on: in the dark the rod is at rest and the steps
  * grow; the switch is a sharp event: a step across it is rejected and the
@@ -6157,7 +6195,7 @@ static const tu_test tu_tests[] = {
     T(test_dyn_full_model_steady_state_matches_reduced), T(test_dyn_turn_drift_symmetries),
     T(test_dyn_slow_eigenvalue_is_the_drift_slope), T(test_dyn_arclength_passes_the_fold),
     T(test_dyn_modes_satisfy_the_pencil),
-    T(test_adaptive_estimator_order), T(test_adaptive_light_quadratic_order), T(test_adaptive_rejects_at_a_sharp_event), T(test_adaptive_error_leaves_state),
+    T(test_adaptive_estimator_order), T(test_adaptive_light_quadratic_order), T(test_adaptive_jacobian_reuse), T(test_adaptive_rejects_at_a_sharp_event), T(test_adaptive_error_leaves_state),
     T(test_adaptive_error_follows_rtol), T(test_prestress_heavy_twist_named_limit),
 };
 
