@@ -1027,6 +1027,22 @@ PHOTOROD_DEF int pr_steady_residual(pr_sim *sim, pr_steady *res);
  * also when the branch would go below Lambda = 0. */
 #define PHOTOROD_CONTINUE_SIZE(n) (3 * (9 * (n) + 4))
 PHOTOROD_DEF int pr_photostationary_continue(pr_sim *sim, pr_real ds, pr_real lambda_ref, pr_real *mem, pr_steady *res);
+/* The same in any scene key the steady state depends on without moving the
+ * clamps (PHYSICS.md 16.5): "intensity" (the call above, p_ref its
+ * lambda_ref), "psi1", "psi2", "E", "nu", "alpha", "lambda", and with the
+ * reduced light model the section's "D" (circle), "thickness" (rect,
+ * square), "width" (rect) and "depth". p = value / p_ref (SI; an angle in
+ * radians; the same p_ref on every call of one walk); p_ref 0: 1 rad for an
+ * angle, else the key's default (pr_scene_default). dR/dp by a central
+ * difference. mem as above (a new zero tangent for a new key). On
+ * success the scene's key holds the new value (pr_sim_scene), the sim's
+ * derived quantities (stiffnesses, Gamma) follow it; on error all is left as
+ * it was. Returns the codes above, and PR_ERR_KEY for an unknown key or one
+ * not supported (Lb, phi, L move the clamps; tau, mu, ... do not enter the
+ * steady state; a geometry key the section or light model does not use),
+ * PR_ERR_NEWTON also when the key would leave its range. */
+PHOTOROD_DEF int pr_photostationary_continue_key(pr_sim *sim, const char *key, pr_real ds, pr_real p_ref, pr_real *mem,
+                                                 pr_steady *res);
 
 /* LINEAR STABILITY of the current state taken as steady (at rest, its kappa0;
  * call pr_photostationary first): the eigenvalues lambda [1/s] of the
@@ -8128,14 +8144,87 @@ static void pr__steady_dR_dp(pr_sim *s, pr__ctx *cx, pr_real lref, pr_real *out)
     s->sc.intensity = keep;
 }
 
+/* The continued parameter (PHYSICS.md 16.5): the intensity (key NULL: the
+ * analytic dR/dp above) or a scene key k, p = value / ref. A key's value is
+ * set with the sim's own derivation (pr__derive), keeping the Newton scales
+ * and tolerances of the call's start (fix), so z means one thing in a call. */
+typedef struct pr__cpar {
+    const pr__key *k;   /* NULL: the intensity */
+    pr_real ref;        /* the value's scale */
+    pr_real sF, sT, sG, cX, cL, tol, creg, sreg, rtol; /* the sim's at the start */
+    int adaptive;
+} pr__cpar;
+
+static pr_real pr__cpar_value(const pr_sim *s, const pr__cpar *c)
+{
+    pr_real v;
+    if (!c->k) return s->sc.intensity;
+    memcpy(&v, (const char *)&s->sc + c->k->offset, sizeof v);
+    return v;
+}
+
+/* set the parameter to p (fix 1: the start's scales back after the derivation) */
+static void pr__cpar_set(pr_sim *s, const pr__cpar *c, pr_real p, int fix)
+{
+    pr_real v = p * c->ref;
+    if (!c->k) { s->sc.intensity = v; return; }
+    memcpy((char *)&s->sc + c->k->offset, &v, sizeof v);
+    (void)pr__derive(s); /* checked by the caller's pr__cpar_ok */
+    s->tol = c->tol; s->creg = c->creg; s->sreg = c->sreg; s->rtol = c->rtol; s->adaptive = c->adaptive;
+    if (fix) { s->sF = c->sF; s->sT = c->sT; s->sG = c->sG; s->cX = c->cX; s->cL = c->cL; }
+}
+
+/* the value and everything derived from it as they were at the start */
+static void pr__cpar_restore(pr_sim *s, const pr__cpar *c, pr_real keep)
+{
+    if (!c->k) { s->sc.intensity = keep; return; }
+    memcpy((char *)&s->sc + c->k->offset, &keep, sizeof keep);
+    (void)pr__derive(s);
+    s->tol = c->tol; s->creg = c->creg; s->sreg = c->sreg; s->rtol = c->rtol; s->adaptive = c->adaptive;
+    s->sF = c->sF; s->sT = c->sT; s->sG = c->sG; s->cX = c->cX; s->cL = c->cL;
+}
+
+/* is p a value the scene accepts (the intensity: p >= 0)? */
+static int pr__cpar_ok(pr_sim *s, const pr__cpar *c, pr_real p)
+{
+    pr_section_props pp;
+    pr_section sec;
+    int ok;
+    if (!pr__finite(p)) return 0;
+    if (!c->k) return p >= PHOTOROD_R(0);
+    pr__cpar_set(s, c, p, 1);
+    sec = pr__scene_section(&s->sc);
+    ok = pr__key_ok(c->k, &s->sc) && pr_section_properties(&sec, s->sc.depth, s->sc.alpha, s->sc.lambda, &pp) == PR_OK;
+    return ok;
+}
+
+/* dR/dp at the trial state into out, the parameter at p on return: the
+ * intensity's exactly, a key's by a central difference (step eps^(1/4): its
+ * error h^2 only slows Newton and tilts the predictor, never the root) */
+static void pr__cpar_dR(pr_sim *s, pr__ctx *cx, const pr__cpar *c, pr_real p, pr_real *out)
+{
+    pr_real h = PHOTOROD_SQRT(PHOTOROD_SQRT(PHOTOROD_EPS)) * (PHOTOROD_R(1) + PHOTOROD_FABS(p)), pp = p + h, pm = p - h;
+    int k;
+    if (!c->k) { pr__steady_dR_dp(s, cx, c->ref, out); return; }
+    pr__cpar_set(s, c, pp, 1);
+    pr__steady_kappa0(s, s->qt, cx->qc, s->kt);
+    pr__assemble(s, cx, 0);
+    memcpy(out, s->r, (size_t)s->N * sizeof(pr_real));
+    pr__cpar_set(s, c, pm, 1);
+    pr__steady_kappa0(s, s->qt, cx->qc, s->kt);
+    pr__assemble(s, cx, 0);
+    for (k = 0; k < s->N; k++) out[k] = (out[k] - s->r[k]) / (pp - pm);
+    pr__cpar_set(s, c, p, 1);
+}
+
 /* the unit tangent (dz, dp) at the trial state, J dz + R_p dp = 0: b = J^-1 R_p,
  * t = (-b, 1) / |.|, oriented like old (or toward dp > 0 if old is 0); rp and
  * b are N scratch reals each (b may alias t) */
-static int pr__steady_tangent(pr_sim *s, pr__ctx *cx, pr_real lref, pr_real *rp, pr_real *t)
+static int pr__steady_tangent(pr_sim *s, pr__ctx *cx, const pr__cpar *c, pr_real p, pr_real *rp, pr_real *t)
 {
     pr_real nrm = PHOTOROD_R(1), dot = PHOTOROD_R(0);
     int k, rc, N = s->N;
-    pr__steady_dR_dp(s, cx, lref, rp);
+    pr__cpar_dR(s, cx, c, p, rp);
     pr__steady_kappa0(s, s->qt, cx->qc, s->kt);
     pr__assemble(s, cx, 1);
     pr__steady_coupling(s, cx, PHOTOROD_R(1));
@@ -8145,7 +8234,7 @@ static int pr__steady_tangent(pr_sim *s, pr__ctx *cx, pr_real lref, pr_real *rp,
     for (k = 0; k < N; k++) nrm += rp[k] * rp[k];
     nrm = PHOTOROD_SQRT(nrm);
     for (k = 0; k <= N; k++) dot += t[k] * (k < N ? -rp[k] : PHOTOROD_R(1));
-    if (dot == PHOTOROD_R(0)) dot = PHOTOROD_R(1); /* first call: toward increasing intensity */
+    if (dot == PHOTOROD_R(0)) dot = PHOTOROD_R(1); /* first call: toward increasing p */
     for (k = 0; k < N; k++) t[k] = (dot < PHOTOROD_R(0) ? rp[k] : -rp[k]) / nrm;
     t[N] = (dot < PHOTOROD_R(0) ? PHOTOROD_R(-1) : PHOTOROD_R(1)) / nrm;
     return pr__finite(nrm) ? PR_OK : PR_ERR_NONFINITE;
@@ -8167,24 +8256,18 @@ static int pr__steady_apply(pr_sim *s, const pr__ctx *cx, pr_real *dp, pr_real *
     return k < 0 ? k : PR_OK;
 }
 
-PHOTOROD_DEF int pr_photostationary_continue(pr_sim *s, pr_real ds, pr_real lref, pr_real *t, pr_steady *res)
+/* one step along the branch in the parameter c (checked by the callers) */
+static int pr__continue(pr_sim *s, pr__cpar *c, pr_real ds, pr_real *t, pr_steady *res)
 {
-    pr_steady local;
     pr__ctx cx;
     pr_real *rp, *acc, p0, p, dp, step = PHOTOROD_R(1), keep, tn = PHOTOROD_R(0);
+    const char *why = "pr_photostationary_continue: Newton failed";
     int N, k, it, rc = PR_ERR_NEWTON, maxit = 50;
-    if (!res) res = &local;
-    memset(res, 0, sizeof *res);
-    if (!s || !t || !pr__finite(ds) || ds == PHOTOROD_R(0) || !pr__finite(lref) || lref < PHOTOROD_R(0)) return PR_ERR_ARG;
-    if (pr__unanchored(s)) return pr__fail(s, PR_ERR_BC, "pr_photostationary_continue: a free-free rod has no steady state");
-    if (!pr__steady_model_ok(s) || s->sc.light_model == PR_LIGHT_OFF)
-        return pr__fail(s, PR_ERR_SCENE, "pr_photostationary_continue: needs the light on (reduced, or full with the linear law)");
-    if (lref == PHOTOROD_R(0)) lref = PHOTOROD_R(100);
     N = s->N;
     rp = t + (N + 1);
     acc = t + 2 * (N + 1);
-    keep = s->sc.intensity;
-    p0 = keep / lref;
+    keep = pr__cpar_value(s, c);
+    p0 = keep / c->ref;
     s->st.newton_iters = 0;
     memcpy(s->backup, s->state, s->state_bytes);
     cx = pr__ctx_static(s, s->xc_to, s->qc_to);
@@ -8192,8 +8275,8 @@ PHOTOROD_DEF int pr_photostationary_continue(pr_sim *s, pr_real ds, pr_real lref
     pr__trial_from_state(s);
     for (k = 0; k <= N; k++) tn += t[k] * t[k];
     if (tn == PHOTOROD_R(0)) { /* a first call: the tangent here */
-        rc = pr__steady_tangent(s, &cx, lref, rp, t);
-        if (rc != PR_OK) return pr__fail(s, rc, "pr_photostationary_continue: the tangent");
+        rc = pr__steady_tangent(s, &cx, c, p0, rp, t);
+        if (rc != PR_OK) { pr__cpar_restore(s, c, keep); return pr__fail(s, rc, "pr_photostationary_continue: the tangent"); }
     }
     /* predictor: ds along the tangent (the update subtracts what r holds) */
     for (k = 0; k < N; k++) s->r[k] = -ds * t[k];
@@ -8205,10 +8288,14 @@ PHOTOROD_DEF int pr_photostationary_continue(pr_sim *s, pr_real ds, pr_real lref
     for (it = 0; rc == PR_OK; it++) {
         pr_real nres = -ds, ta = PHOTOROD_R(0), tb = PHOTOROD_R(0), den;
         if (it >= maxit) { rc = PR_ERR_NEWTON; break; }
-        if (!(p >= PHOTOROD_R(0)) || !pr__finite(p)) { rc = PR_ERR_NEWTON; break; } /* below Lambda = 0 */
+        if (!pr__cpar_ok(s, c, p)) { /* below Lambda = 0, or out of the key's range */
+            why = "pr_photostationary_continue: the parameter would leave its range";
+            rc = PR_ERR_NEWTON;
+            break;
+        }
         if (s->st.newton_iters >= cx.budget) { rc = PR_ERR_BUDGET; break; }
-        s->sc.intensity = p * lref;
-        pr__steady_dR_dp(s, &cx, lref, rp);
+        pr__cpar_set(s, c, p, 1);
+        pr__cpar_dR(s, &cx, c, p, rp);
         pr__steady_kappa0(s, s->qt, cx.qc, s->kt);
         pr__assemble(s, &cx, 1);
         pr__steady_coupling(s, &cx, PHOTOROD_R(1));
@@ -8242,13 +8329,17 @@ PHOTOROD_DEF int pr_photostationary_continue(pr_sim *s, pr_real ds, pr_real lref
         acc[N] -= dp;
         if (step < s->tol && PHOTOROD_FABS(dp) < s->tol) break;
     }
-    if (rc == PR_OK && (!(p >= PHOTOROD_R(0)) || !pr__finite(p))) rc = PR_ERR_NEWTON;
+    if (rc == PR_OK && !pr__cpar_ok(s, c, p)) {
+        why = "pr_photostationary_continue: the parameter would leave its range";
+        rc = PR_ERR_NEWTON;
+    }
     if (rc == PR_OK) {
-        s->sc.intensity = p * lref;
-        rc = pr__steady_tangent(s, &cx, lref, rp, t);
+        pr__cpar_set(s, c, p, 1);
+        rc = pr__steady_tangent(s, &cx, c, p, rp, t);
     }
     if (rc == PR_OK) {
         pr__ctx ce;
+        pr__cpar_set(s, c, p, 0); /* the new value's own scales from here on */
         pr__steady_commit(s, &cx);
         rc = pr__state_finite(s) ? PR_OK : PR_ERR_NONFINITE;
         ce = pr__ctx_static(s, s->hd->xc, s->hd->qc);
@@ -8257,8 +8348,87 @@ PHOTOROD_DEF int pr_photostationary_continue(pr_sim *s, pr_real ds, pr_real lref
     }
     if (rc == PR_OK) { s->err = PR_OK; return PR_OK; }
     memcpy(s->state, s->backup, s->state_bytes);
-    s->sc.intensity = keep;
-    return pr__fail(s, rc, "pr_photostationary_continue: Newton failed");
+    pr__cpar_restore(s, c, keep);
+    return pr__fail(s, rc, why);
+}
+
+
+/* the checks both entry points share; NULL if the sim can be continued */
+static const char *pr__continue_refusal(pr_sim *s, int *rc)
+{
+    *rc = PR_ERR_BC;
+    if (pr__unanchored(s)) return "pr_photostationary_continue: a free-free rod has no steady state";
+    *rc = PR_ERR_SCENE;
+    if (!pr__steady_model_ok(s) || s->sc.light_model == PR_LIGHT_OFF)
+        return "pr_photostationary_continue: needs the light on (reduced, or full with the linear law)";
+    *rc = PR_OK;
+    return 0;
+}
+
+static void pr__cpar_start(const pr_sim *s, pr__cpar *c)
+{
+    c->sF = s->sF; c->sT = s->sT; c->sG = s->sG; c->cX = s->cX; c->cL = s->cL;
+    c->tol = s->tol; c->creg = s->creg; c->sreg = s->sreg; c->rtol = s->rtol; c->adaptive = s->adaptive;
+}
+
+PHOTOROD_DEF int pr_photostationary_continue(pr_sim *s, pr_real ds, pr_real lref, pr_real *t, pr_steady *res)
+{
+    pr_steady local;
+    pr__cpar c;
+    const char *why;
+    int rc;
+    if (!res) res = &local;
+    memset(res, 0, sizeof *res);
+    if (!s || !t || !pr__finite(ds) || ds == PHOTOROD_R(0) || !pr__finite(lref) || lref < PHOTOROD_R(0)) return PR_ERR_ARG;
+    if ((why = pr__continue_refusal(s, &rc)) != 0) return pr__fail(s, rc, why);
+    memset(&c, 0, sizeof c);
+    c.ref = lref == PHOTOROD_R(0) ? PHOTOROD_R(100) : lref;
+    pr__cpar_start(s, &c);
+    return pr__continue(s, &c, ds, t, res);
+}
+
+/* the keys the steady problem depends on without moving the clamps; for the
+ * geometry keys, only where the section uses them and the reduced model's
+ * Gamma (the full model's quadrature points are laid out once, at creation) */
+static const char *pr__continue_key_refusal(const pr_sim *s, const char *key)
+{
+    static const char *const always[] = {"intensity", "psi1", "psi2", "E", "nu", "alpha", "lambda"};
+    int i, sec = s->sc.section, reduced = s->sc.light_model == PR_LIGHT_REDUCED;
+    for (i = 0; i < (int)(sizeof always / sizeof always[0]); i++)
+        if (strcmp(key, always[i]) == 0) return 0;
+    if (strcmp(key, "Lb") == 0 || strcmp(key, "phi") == 0 || strcmp(key, "L") == 0)
+        return "pr_photostationary_continue_key: Lb, phi and L move the clamps (not supported)";
+    if (strcmp(key, "D") == 0 || strcmp(key, "width") == 0 || strcmp(key, "thickness") == 0 || strcmp(key, "depth") == 0) {
+        if (!reduced) return "pr_photostationary_continue_key: a geometry key needs the reduced light model";
+        if (strcmp(key, "depth") == 0) return 0;
+        if (strcmp(key, "D") == 0) return sec == PR_SECTION_CIRCLE ? 0 : "pr_photostationary_continue_key: D, but the section is not a circle";
+        if (strcmp(key, "thickness") == 0) return sec != PR_SECTION_CIRCLE ? 0 : "pr_photostationary_continue_key: thickness, but the section is a circle";
+        return sec == PR_SECTION_RECT ? 0 : "pr_photostationary_continue_key: width, but the section is not a rectangle";
+    }
+    if (!pr__key_named(key)) return "pr_photostationary_continue_key: unknown key";
+    return "pr_photostationary_continue_key: the steady state does not depend on this key, or it is not a real one (not supported)";
+}
+
+PHOTOROD_DEF int pr_photostationary_continue_key(pr_sim *s, const char *key, pr_real ds, pr_real pref, pr_real *t,
+                                                 pr_steady *res)
+{
+    pr_steady local;
+    pr__cpar c;
+    const char *why;
+    int rc;
+    if (!res) res = &local;
+    memset(res, 0, sizeof *res);
+    if (!s || !key || !t || !pr__finite(ds) || ds == PHOTOROD_R(0) || !pr__finite(pref) || pref < PHOTOROD_R(0)) return PR_ERR_ARG;
+    if (strcmp(key, "intensity") == 0) return pr_photostationary_continue(s, ds, pref, t, res);
+    if ((why = pr__continue_key_refusal(s, key)) != 0) return pr__fail(s, PR_ERR_KEY, why);
+    if ((why = pr__continue_refusal(s, &rc)) != 0) return pr__fail(s, rc, why);
+    memset(&c, 0, sizeof c);
+    c.k = pr__key_named(key);
+    c.ref = pref;
+    /* the same scale on every call of a walk: 1 rad, or the key's default */
+    if (c.ref == PHOTOROD_R(0)) c.ref = c.k->kind == PR__K_ANGLE ? PHOTOROD_R(1) : PHOTOROD_FABS((pr_real)c.k->f.def);
+    pr__cpar_start(s, &c);
+    return pr__continue(s, &c, ds, t, res);
 }
 
 /* ---- periodic orbits by shooting (PHYSICS.md 16.6) -------------------------- */

@@ -5868,6 +5868,156 @@ static void test_dyn_arclength_passes_the_fold(void)
     pr_sim_destroy(s);
 }
 
+/* the rectangle scene of the fold test (15 x 15.75 um, Fig. 3A light, n = 8) at intensity 5 */
+static pr_sim *tk_rect(pr_scene *sc)
+{
+    pr_sim *s;
+    *sc = pr_scene_default();
+    sc->n = 8; sc->Lb = PHOTOROD_R(0.95); sc->phi = PHOTOROD_R(120) * PHOTOROD__DEG; sc->psi1 = PHOTOROD_R(30) * PHOTOROD__DEG;
+    sc->psi2 = 0; sc->intensity = 5; sc->section = PR_SECTION_RECT; sc->thickness = PHOTOROD_R(15e-6);
+    sc->width = PHOTOROD_R(15.75e-6);
+    s = tp_make(sc, 1);
+    if (s) CHECK(pr_photostationary(s, 0, 0) == PR_OK);
+    return s;
+}
+
+static double tk_node_gap(pr_sim *a, pr_sim *b)
+{
+    pr_real xa[27], xb[27];
+    double g = 0;
+    int k;
+    pr_nodes(a, xa); pr_nodes(b, xb);
+    for (k = 0; k < 27; k++) if (fabs((double)xa[k] - (double)xb[k]) > g) g = fabs((double)xa[k] - (double)xb[k]);
+    return g / (double)pr_sim_scene(a)->L;
+}
+
+/* Continuation in a key other than the intensity.
+ * alpha: kappa0* is linear in alpha Lambda (Gamma ~ alpha lambda, PHYSICS.md
+ * 4), so with p = alpha / alpha0 and p = Lambda / Lambda0 the two walks solve
+ * the same R(z, p) = 0 and, with the same ds, step to the same points: the
+ * alpha walk (dR/dp by differences) tracks the intensity walk (analytic)
+ * through the rectangle's fold, within the tilt of the differenced tangent
+ * (sqrt(eps) relative) times the arclength walked.
+ * psi1: the walk's states match natural steps (pr_photostationary from the
+ * last one, psi1 set with pr_scene_set) within the Newton tolerance.
+ * E: with the clamps fixed, no gravity and kappa0* free of E, the shape does
+ * not depend on E (only the multipliers, in proportion): the walk raises E
+ * and leaves the nodes. */
+static void test_dyn_continue_in_a_scene_key(void)
+{
+    pr_scene sc;
+    pr_sim *a = tk_rect(&sc), *b = tk_rect(&sc), *w;
+    pr_real *ma, *mb;
+    pr_steady st;
+    double pmax = 0, gap = 0, dpw = 0, nat = 0, bound, tol, walked = 0;
+    int k, past = 0, N = PHOTOROD_CONTINUE_SIZE(8);
+    if (!a || !b) return;
+    ma = (pr_real *)calloc((size_t)N, sizeof(pr_real));
+    mb = (pr_real *)calloc((size_t)N, sizeof(pr_real));
+    for (k = 0; k < 120 && !past; k++) {
+        double pa, pb;
+        if (pr_photostationary_continue_key(a, "alpha", PHOTOROD_R(1), 0, ma, &st) != PR_OK) { CHECK(0); break; }
+        if (pr_photostationary_continue(b, PHOTOROD_R(1), 5, mb, 0) != PR_OK) { CHECK(0); break; }
+        walked += 1;
+        pa = (double)pr_sim_scene(a)->alpha / 1e-3;
+        pb = (double)pr_sim_scene(b)->intensity / 5;
+        if (fabs(pa - pb) > dpw) dpw = fabs(pa - pb);
+        if (tk_node_gap(a, b) > gap) gap = tk_node_gap(a, b);
+        if (pa > pmax) pmax = pa;
+        else if (pa < pmax - 1) past = 1;
+    }
+    bound = 10 * walked * sqrt((double)PHOTOROD_EPS) + 10 * (double)TOL(1e-9, 1e-6);
+    printf("  alpha walk: largest alpha %.5g (x Lambda0 = %.3f W/m^2 against the intensity fold), %d steps; vs the "
+           "intensity walk |dp| <= %.2e, |dx|/L <= %.2e (bound %.1e)\n", pmax * 1e-3, pmax * 5, k, dpw, gap, bound);
+    CHECK(past);
+    CHECK(dpw < bound && gap < bound);
+    CHECK(pr_sim_scene(a)->intensity == 5 && pr_sim_scene(b)->alpha == PHOTOROD_R(1e-3));
+    pr_sim_destroy(a); pr_sim_destroy(b);
+
+    /* psi1 against natural steps */
+    a = tk_rect(&sc); w = tk_rect(&sc);
+    memset(ma, 0, sizeof(pr_real) * (size_t)N);
+    tol = (double)TOL(1e-9, 1e-6);
+    for (k = 0; a && w && k < 6; k++) {
+        char text[64];
+        pr_real x[27];
+        pr_quat q[8];
+        pr_sim *v;
+        pr_scene c = *pr_sim_scene(w);
+        if (pr_photostationary_continue_key(a, "psi1", PHOTOROD_R(0.1), 0, ma, 0) != PR_OK) { CHECK(0); break; }
+        sprintf(text, "%.17g", (double)pr_sim_scene(a)->psi1 / (double)PHOTOROD__DEG);
+        CHECK(pr_scene_set(&c, "psi1", text) == PR_OK);
+        v = tp_make(&c, 1);
+        if (!v) break;
+        pr_nodes(w, x); pr_frames(w, q);
+        pr_set_state(v, x, q, 0, 0);
+        CHECK(pr_photostationary(v, 0, 0) == PR_OK);
+        pr_sim_destroy(w);
+        w = v;
+        if (tk_node_gap(a, w) > nat) nat = tk_node_gap(a, w);
+    }
+    printf("  psi1 walk to %.2f deg: natural steps agree to |dx|/L <= %.2e (Newton tolerance %.0e)\n",
+           a ? (double)pr_sim_scene(a)->psi1 / (double)PHOTOROD__DEG : 0.0, nat, tol);
+    CHECK(a && (double)pr_sim_scene(a)->psi1 > 31 * (double)PHOTOROD__DEG);
+    CHECK(nat < 100 * tol);
+    pr_sim_destroy(w);
+
+    /* E: the state does not move */
+    if (a) {
+        pr_real x0[27], x1[27];
+        double moved = 0;
+        memset(ma, 0, sizeof(pr_real) * (size_t)N);
+        pr_nodes(a, x0);
+        for (k = 0; k < 3; k++) CHECK(pr_photostationary_continue_key(a, "E", PHOTOROD_R(0.25), 0, ma, 0) == PR_OK);
+        pr_nodes(a, x1);
+        for (k = 0; k < 27; k++) if (fabs((double)x1[k] - (double)x0[k]) > moved) moved = fabs((double)x1[k] - (double)x0[k]);
+        printf("  E walk: E %.4g Pa after 3 steps of 0.25 (the multipliers move with E), nodes moved %.1e L\n",
+               (double)pr_sim_scene(a)->E, moved / (double)sc.L);
+        CHECK((double)pr_sim_scene(a)->E > 4e9 * 1.001);
+        CHECK(moved / (double)sc.L < 10 * tol);
+    }
+    free(ma); free(mb);
+    pr_sim_destroy(a);
+}
+
+/* Refusals leave the sim exactly as it was: an unknown key, keys that move
+ * the clamps (Lb, phi), keys the steady state does not depend on (tau), a
+ * geometry key the section does not use (D on a rectangle), and a walk
+ * that would take nu past its bound 0.5 (the default; the first tangent
+ * points to increasing nu): PR_ERR_NEWTON, the state, the scene and its
+ * derived scales back (the same residual bit for bit). */
+static void test_dyn_continue_key_refusals(void)
+{
+    pr_scene sc;
+    pr_sim *s;
+    pr_real *mem, x0[27], x1[27];
+    pr_steady r0, r1;
+    pr_scene before;
+    static const char *const bad[] = {"nosuch", "Lb", "phi", "tau", "mu", "D", "n"};
+    int k;
+    s = tk_rect(&sc);
+    if (!s) return;
+    mem = (pr_real *)calloc(PHOTOROD_CONTINUE_SIZE(8), sizeof(pr_real));
+    before = *pr_sim_scene(s);
+    pr_nodes(s, x0);
+    CHECK(pr_steady_residual(s, &r0) == PR_OK);
+    CHECK(pr_photostationary_continue_key(s, 0, PHOTOROD_R(0.1), 0, mem, 0) == PR_ERR_ARG);
+    for (k = 0; k < (int)(sizeof bad / sizeof bad[0]); k++) CHECK(pr_photostationary_continue_key(s, bad[k], PHOTOROD_R(0.1), 0, mem, 0) == PR_ERR_KEY);
+    CHECK(pr_photostationary_continue_key(s, "nu", PHOTOROD_R(0.1), 0, mem, 0) == PR_ERR_NEWTON);
+    pr_nodes(s, x1);
+    CHECK(pr_steady_residual(s, &r1) == PR_OK);
+    CHECK(memcmp(&before, pr_sim_scene(s), sizeof before) == 0);
+    CHECK(memcmp(x0, x1, sizeof x0) == 0);
+    CHECK(r0.residual == r1.residual && r0.residual_torque == r1.residual_torque);
+    {
+        const char *why = 0;
+        CHECK(pr_last_error(s, &why) == PR_ERR_NEWTON && why && strstr(why, "range"));
+        printf("  refusals: PR_ERR_KEY for %d keys; nu above 0.5: %s\n", (int)(sizeof bad / sizeof bad[0]), why ? why : "?");
+    }
+    free(mem);
+    pr_sim_destroy(s);
+}
+
 /* The modes: each returned pair (lambda, y) satisfies the pencil A y = lambda
  * B y (the library's own residual |A y - lambda B y| / |B y|, small against
  * |lambda|), the unstable mode at psi1 = 90 is real (its imaginary part 0
@@ -6348,7 +6498,7 @@ static const tu_test tu_tests[] = {
     T(test_dyn_photostationary_converges), T(test_dyn_eigenvalues_match_dense), T(test_dyn_cantilever_modes_closed_form),
     T(test_dyn_psi1_90_growth_matches_time_domain), T(test_dyn_args_and_state_kept),
     T(test_dyn_full_model_steady_state_matches_reduced), T(test_dyn_turn_drift_symmetries),
-    T(test_dyn_slow_eigenvalue_is_the_drift_slope), T(test_dyn_arclength_passes_the_fold),
+    T(test_dyn_slow_eigenvalue_is_the_drift_slope), T(test_dyn_arclength_passes_the_fold), T(test_dyn_continue_in_a_scene_key), T(test_dyn_continue_key_refusals),
     T(test_dyn_modes_satisfy_the_pencil),
     T(test_adaptive_estimator_order), T(test_adaptive_rejects_at_a_sharp_event), T(test_adaptive_error_leaves_state),
     T(test_adaptive_error_follows_rtol), T(test_prestress_heavy_twist_named_limit),
