@@ -64,7 +64,8 @@
  *               the linearised motion), pr_linear_stability_work_size,
  *               pr_linear_state_size, pr_turn_drift (weak light's drift along a
  *               round fiber's dark circle of equilibria), pr_photostationary_continue
- *               (pseudo-arclength continuation in the intensity), pr_periodic_orbit
+ *               (pseudo-arclength continuation in the intensity),
+ *               pr_photostationary_continue_key (the same in another scene key), pr_periodic_orbit
  *               (a periodic orbit by shooting, its Floquet multipliers),
  *               pr_orbit_work_size, pr_orbit_state_size
  *     parts     pr_v3_*, pr_q_* (unit quaternions), pr_band_* (band LU),
