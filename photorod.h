@@ -8185,15 +8185,16 @@ static void pr__cpar_restore(pr_sim *s, const pr__cpar *c, pr_real keep)
     s->sF = c->sF; s->sT = c->sT; s->sG = c->sG; s->cX = c->cX; s->cL = c->cL;
 }
 
-/* is p a value the scene accepts (the intensity: p >= 0)? */
+/* is p a value the scene accepts (the intensity: p >= 0)? The parameter is
+ * left at p (fix 1) */
 static int pr__cpar_ok(pr_sim *s, const pr__cpar *c, pr_real p)
 {
     pr_section_props pp;
     pr_section sec;
     int ok;
     if (!pr__finite(p)) return 0;
+    pr__cpar_set(s, c, p, 1); /* the caller goes on at p */
     if (!c->k) return p >= PHOTOROD_R(0);
-    pr__cpar_set(s, c, p, 1);
     sec = pr__scene_section(&s->sc);
     ok = pr__key_ok(c->k, &s->sc) && pr_section_properties(&sec, s->sc.depth, s->sc.alpha, s->sc.lambda, &pp) == PR_OK;
     return ok;
@@ -8295,7 +8296,6 @@ static int pr__continue(pr_sim *s, pr__cpar *c, pr_real ds, pr_real *t, pr_stead
             break;
         }
         if (s->st.newton_iters >= cx.budget) { rc = PR_ERR_BUDGET; break; }
-        pr__cpar_set(s, c, p, 1);
         pr__cpar_dR(s, &cx, c, p, rp);
         pr__steady_kappa0(s, s->qt, cx.qc, s->kt);
         pr__assemble(s, &cx, 1);
@@ -8334,10 +8334,7 @@ static int pr__continue(pr_sim *s, pr__cpar *c, pr_real ds, pr_real *t, pr_stead
         why = "pr_photostationary_continue: the parameter would leave its range";
         rc = PR_ERR_NEWTON;
     }
-    if (rc == PR_OK) {
-        pr__cpar_set(s, c, p, 1);
-        rc = pr__steady_tangent(s, &cx, c, p, rp, t);
-    }
+    if (rc == PR_OK) rc = pr__steady_tangent(s, &cx, c, p, rp, t);
     if (rc == PR_OK) {
         pr__ctx ce;
         pr__cpar_set(s, c, p, 0); /* the new value's own scales from here on */
