@@ -156,7 +156,7 @@ enum {
     PR_OK = 0,
     PR_ERR_ARG = -1,        /* a NULL pointer or an out-of-range argument */
     PR_ERR_SINGULAR = -2,   /* a linear system is singular (zero pivot) */
-    PR_ERR_KEY = -3,        /* pr_scene_set: unknown key */
+    PR_ERR_KEY = -3,        /* pr_scene_set: unknown key; pr_photostationary_continue_key: unknown or not supported */
     PR_ERR_VALUE = -4,      /* pr_scene_set: malformed or out-of-range value */
     PR_ERR_SCENE = -5,      /* the scene is inconsistent (see pr_scene_check) */
     PR_ERR_MEMORY = -6,     /* memory block too small, or allocation failed */
@@ -8349,7 +8349,6 @@ static int pr__continue(pr_sim *s, pr__cpar *c, pr_real ds, pr_real *t, pr_stead
     pr__cpar_restore(s, c, keep);
     return pr__fail(s, rc, why);
 }
-
 
 /* the checks both entry points share; NULL if the sim can be continued */
 static const char *pr__continue_refusal(pr_sim *s, int *rc)
