@@ -8032,13 +8032,15 @@ static int pr__lin_ritz(pr__lin_work *w, int m, int mm, int count, pr_real tol, 
     return conv;
 }
 
-/* out = V y for a Ritz vector (mm entries), S entries */
-static void pr__lin_combine(const pr__lin_work *w, int S, int mm, const pr_real *y, pr_real *out)
+/* out = V y: a Ritz vector (y of mm entries) in the full space of S entries,
+ * V the Krylov basis, one column of S after another (the linearisation's
+ * Arnoldi and the monodromy's share it) */
+static void pr__basis_combine(const pr_real *V, int S, int mm, const pr_real *y, pr_real *out)
 {
     int j, k;
     memset(out, 0, (size_t)S * sizeof(pr_real));
     for (j = 0; j < mm; j++)
-        for (k = 0; k < S; k++) out[k] += y[j] * w->V[(size_t)j * (size_t)S + (size_t)k];
+        for (k = 0; k < S; k++) out[k] += y[j] * V[(size_t)j * (size_t)S + (size_t)k];
 }
 
 /* lambda = sigma + 1 / theta of selected Ritz value c */
@@ -8056,8 +8058,8 @@ static void pr__lin_mode(const pr__lin_work *w, int S, int m, int mm, int c, pr_
 {
     pr_real *re = out, *im = out + S, nrm = PHOTOROD_R(0), big = -PHOTOROD_R(1), cr = PHOTOROD_R(1), ci = PHOTOROD_R(0);
     int k;
-    pr__lin_combine(w, S, mm, w->yr + (size_t)c * (size_t)m, re);
-    pr__lin_combine(w, S, mm, w->yi + (size_t)c * (size_t)m, im);
+    pr__basis_combine(w->V, S, mm, w->yr + (size_t)c * (size_t)m, re);
+    pr__basis_combine(w->V, S, mm, w->yi + (size_t)c * (size_t)m, im);
     for (k = 0; k < S; k++) {
         pr_real a = re[k] * re[k] + im[k] * im[k];
         nrm += a;
@@ -8148,9 +8150,9 @@ PHOTOROD_DEF int pr_linear_stability(pr_sim *s, const pr_linear_opts *opts, void
         /* explicit restart from the sum of the wanted Ritz vectors */
         memset(w.V, 0, (size_t)S * sizeof(pr_real));
         for (c = 0; c < (o.count > mm ? mm : o.count); c++) {
-            pr__lin_combine(&w, S, mm, w.yr + (size_t)c * (size_t)m, w.f);
+            pr__basis_combine(w.V, S, mm, w.yr + (size_t)c * (size_t)m, w.f);
             for (k = 0; k < S; k++) w.V[k] += w.f[k];
-            pr__lin_combine(&w, S, mm, w.yi + (size_t)c * (size_t)m, w.f);
+            pr__basis_combine(w.V, S, mm, w.yi + (size_t)c * (size_t)m, w.f);
             for (k = 0; k < S; k++) w.V[k] += w.f[k];
         }
     }
@@ -8732,15 +8734,6 @@ static int pr__map_arnoldi(int S, int m, pr__map_fn map, void *ctx, pr__map_eig 
     return PR_OK;
 }
 
-/* the full-space vector V y (y of mm entries) into out */
-static void pr__map_ritz_vector(const pr__map_eig *w, int S, int mm, const pr_real *y, pr_real *out)
-{
-    int j, k;
-    memset(out, 0, (size_t)S * sizeof(pr_real));
-    for (j = 0; j < mm; j++)
-        for (k = 0; k < S; k++) out[k] += y[j] * w->V[(size_t)j * (size_t)S + (size_t)k];
-}
-
 /* the layout of pr__map_eig in base (or only its size) */
 static size_t pr__map_eig_layout(size_t S, size_t m, unsigned char *base, pr__map_eig *w)
 {
@@ -8920,8 +8913,8 @@ static int pr__orb_multipliers(pr_sim *s, pr__orb *o, pr__orb_work *w, int m, pr
     /* the trivial multiplier: the Ritz vector closest to the flow's direction */
     for (k = 0; k < mm; k++) {
         pr_real ar, ai, al;
-        pr__map_ritz_vector(&w->e, o->S, mm, w->e.yr + (size_t)k * (size_t)m, w->t1);
-        pr__map_ritz_vector(&w->e, o->S, mm, w->e.yi + (size_t)k * (size_t)m, w->t2);
+        pr__basis_combine(w->e.V, o->S, mm, w->e.yr + (size_t)k * (size_t)m, w->t1);
+        pr__basis_combine(w->e.V, o->S, mm, w->e.yi + (size_t)k * (size_t)m, w->t2);
         ar = ai = PHOTOROD_R(0);
         for (j = 0; j < o->S; j++) { ar += w->t1[j] * w->fT[j]; ai += w->t2[j] * w->fT[j]; }
         al = PHOTOROD_SQRT(ar * ar + ai * ai) / (fn > PHOTOROD_R(0) ? fn : PHOTOROD_R(1));
@@ -8948,8 +8941,8 @@ static int pr__orb_multipliers(pr_sim *s, pr__orb *o, pr__orb_work *w, int m, pr
         if (c == 0) res->largest = PHOTOROD_SQRT(w->e.wr[k] * w->e.wr[k] + w->e.wi[k] * w->e.wi[k]);
         if (w->e.res[k] > res->ritz_residual) res->ritz_residual = w->e.res[k];
         if (modes) {
-            pr__map_ritz_vector(&w->e, o->S, mm, w->e.yr + (size_t)k * (size_t)m, modes + 2 * (size_t)c * (size_t)o->S);
-            pr__map_ritz_vector(&w->e, o->S, mm, w->e.yi + (size_t)k * (size_t)m, modes + (2 * (size_t)c + 1) * (size_t)o->S);
+            pr__basis_combine(w->e.V, o->S, mm, w->e.yr + (size_t)k * (size_t)m, modes + 2 * (size_t)c * (size_t)o->S);
+            pr__basis_combine(w->e.V, o->S, mm, w->e.yi + (size_t)k * (size_t)m, modes + (2 * (size_t)c + 1) * (size_t)o->S);
         }
     }
     return PR_OK;
