@@ -87,7 +87,7 @@ check-header: | $(BUILD)
 	if command -v g++ >/dev/null 2>&1; then g++ -std=c++11 -Wall -Wextra -Werror -c -o /dev/null $(BUILD)/hdr.cpp; fi
 	@echo "header checks passed"
 
-test: check-header $(TESTS) test-sweep test-parallel test-link test-install quickstart test-m32 test-mcu test-web \
+test: check-header $(TESTS) bench-build test-sweep test-parallel test-link test-install quickstart test-m32 test-mcu test-web \
       test-fuzz-corpus test-examples test-vtk
 	./$(BUILD)/test_photorod
 	./$(BUILD)/test_photorod_float

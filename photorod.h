@@ -7961,13 +7961,30 @@ static void pr__lin_start(int S, pr_real *v)
     }
 }
 
+/* v -= its projections on the basis vectors V[0..j] (S entries each), by
+ * classical Gram-Schmidt done twice, the coefficients added to column j of H
+ * (row stride m): the orthogonalisation of both Arnoldi runs, the
+ * linearisation's and the monodromy's */
+static void pr__orthogonalise(const pr_real *V, int S, int j, pr_real *v, pr_real *H, int m)
+{
+    int i, k, pass;
+    for (pass = 0; pass < 2; pass++)
+        for (i = 0; i <= j; i++) {
+            const pr_real *vi = V + (size_t)i * (size_t)S;
+            pr_real d = PHOTOROD_R(0);
+            for (k = 0; k < S; k++) d += vi[k] * v[k];
+            for (k = 0; k < S; k++) v[k] -= d * vi[k];
+            H[(size_t)i * (size_t)m + (size_t)j] += d;
+        }
+}
+
 /* Arnoldi from the unit vector V[0]: V[0..m], H (m+1 x m, row stride m) with
  * classical Gram-Schmidt done twice; *mm = the dimension reached (less than
  * m on an invariant subspace) */
 static int pr__lin_arnoldi(pr_sim *s, const pr__lin *ln, pr__lin_work *w, int m, int *mm, int *solves)
 {
     const int S = ln->S;
-    int j, i, pass, k, rc;
+    int j, k, rc;
     memset(w->H, 0, (size_t)(m + 1) * (size_t)m * sizeof(pr_real));
     for (j = 0; j < m; j++) {
         pr_real *vn = w->V + (size_t)(j + 1) * (size_t)S, nrm, n0;
@@ -7975,14 +7992,7 @@ static int pr__lin_arnoldi(pr_sim *s, const pr__lin *ln, pr__lin_work *w, int m,
         (*solves)++;
         if (rc != PR_OK) return rc;
         n0 = pr__lin_norm(vn, S);
-        for (pass = 0; pass < 2; pass++)
-            for (i = 0; i <= j; i++) {
-                const pr_real *vi = w->V + (size_t)i * (size_t)S;
-                pr_real d = PHOTOROD_R(0);
-                for (k = 0; k < S; k++) d += vi[k] * vn[k];
-                for (k = 0; k < S; k++) vn[k] -= d * vi[k];
-                w->H[(size_t)i * (size_t)m + (size_t)j] += d;
-            }
+        pr__orthogonalise(w->V, S, j, vn, w->H, m);
         nrm = pr__lin_norm(vn, S);
         w->H[(size_t)(j + 1) * (size_t)m + (size_t)j] = nrm;
         *mm = j + 1;
@@ -8697,21 +8707,14 @@ typedef struct pr__map_eig {
  * the map's error, or PR_ERR_EIGEN (QR not converged). */
 static int pr__map_arnoldi(int S, int m, pr__map_fn map, void *ctx, pr__map_eig *w, int *mm)
 {
-    int j, i, k, pass, rc;
+    int j, i, k, rc;
     *mm = m;
     memset(w->H, 0, (size_t)(m + 1) * (size_t)m * sizeof(pr_real));
     for (j = 0; j < m; j++) {
         pr_real *vj = w->V + (size_t)(j + 1) * (size_t)S, nrm = PHOTOROD_R(0);
         rc = map(ctx, w->V + (size_t)j * (size_t)S, vj);
         if (rc != PR_OK) return rc;
-        for (pass = 0; pass < 2; pass++)
-            for (i = 0; i <= j; i++) {
-                const pr_real *vi = w->V + (size_t)i * (size_t)S;
-                pr_real d = PHOTOROD_R(0);
-                for (k = 0; k < S; k++) d += vi[k] * vj[k];
-                for (k = 0; k < S; k++) vj[k] -= d * vi[k];
-                w->H[i * m + j] += d;
-            }
+        pr__orthogonalise(w->V, S, j, vj, w->H, m);
         for (k = 0; k < S; k++) nrm += vj[k] * vj[k];
         nrm = PHOTOROD_SQRT(nrm);
         w->H[(j + 1) * m + j] = nrm;

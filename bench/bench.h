@@ -18,4 +18,14 @@ static double now(void)
     clock_gettime(CLOCK_MONOTONIC, &t);
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
+
+/* a sim of scene sc, pre-stressed; a bench cannot go on without it (inline:
+ * no warning in the benches that do not use it) */
+static inline pr_sim *bench_prestressed(pr_scene sc)
+{
+    int err;
+    pr_sim *s = pr_sim_create(&sc, &err);
+    if (!s || pr_prestress(s) != PR_OK) { printf("setup failed\n"); exit(1); }
+    return s;
+}
 #endif

@@ -40,9 +40,10 @@ static pr_sim *make(int n, int free_body)
 /* one block of steps: [s] per step, and Newton iterations per step */
 static int block(pr_sim *s, int steps, double *sec, double *its)
 {
-    pr_stats a = {0, 0, 0, 0, 0}, b = {0, 0, 0, 0, 0};
+    pr_stats a, b;
     double t0;
     int k;
+    memset(&a, 0, sizeof a); memset(&b, 0, sizeof b);
     pr_get_stats(s, &a);
     t0 = cpu_now();
     for (k = 0; k < steps; k++)

@@ -24,18 +24,10 @@ static pr_scene fig3(double psi1_deg, double lam)
     return sc;
 }
 
-static pr_sim *make(pr_scene sc)
-{
-    int err;
-    pr_sim *s = pr_sim_create(&sc, &err);
-    if (!s || pr_prestress(s) != PR_OK) { printf("setup failed\n"); exit(1); }
-    return s;
-}
-
 /* the drift's predicted f / Lambda [Hz m^2/W] (0 if G has a zero) */
 static double predicted(void)
 {
-    pr_sim *s = make(fig3(30, 100));
+    pr_sim *s = bench_prestressed(fig3(30, 100));
     double T = 0;
     int k, K = 720, sign = 0;
     for (k = 0; k < K; k++) {
@@ -52,7 +44,7 @@ static double predicted(void)
 static double measured_frequency(double lam, double f_guess)
 {
     pr_scene sc = fig3(30, lam);
-    pr_sim *s = make(sc);
+    pr_sim *s = bench_prestressed(sc);
     pr_motion m;
     pr_motion_result r;
     double T = 1 / f_guess, t_end = 4.5 * T + 1;
@@ -70,7 +62,7 @@ static double measured_frequency(double lam, double f_guess)
 static pr_sim *branch180(double lam)
 {
     pr_scene sc = fig3(90, 10);
-    pr_sim *s = make(sc);
+    pr_sim *s = bench_prestressed(sc);
     int n = sc.n, i;
     pr_real *x = malloc(sizeof(pr_real) * 3 * (size_t)(n + 1));
     pr_quat *q = malloc(sizeof(pr_quat) * (size_t)n);
@@ -86,7 +78,7 @@ static pr_sim *branch180(double lam)
     for (l = 10;; l += 10) {
         double li = l < lam ? l : lam;
         pr_sim_destroy(s);
-        s = make(fig3(90, li));
+        s = bench_prestressed(fig3(90, li));
         pr_set_state(s, x, q, 0, 0);
         if (pr_photostationary(s, 0, 0) != PR_OK) { printf("branch lost at %g\n", li); exit(1); }
         pr_nodes(s, x); pr_frames(s, q);

@@ -23,19 +23,11 @@ static pr_scene rect(double e, double lam)
     return sc;
 }
 
-static pr_sim *make(pr_scene sc)
-{
-    int err;
-    pr_sim *s = pr_sim_create(&sc, &err);
-    if (!s || pr_prestress(s) != PR_OK) { printf("setup failed\n"); exit(1); }
-    return s;
-}
-
 /* the steady state at lam from shape (x, q); on success (x, q) become it and
  * *re its leading eigenvalue */
 static int steady(double e, double lam, pr_real *x, pr_quat *q, double *re)
 {
-    pr_sim *s = make(rect(e, lam));
+    pr_sim *s = bench_prestressed(rect(e, lam));
     int ok;
     pr_set_state(s, x, q, 0, 0);
     ok = pr_photostationary(s, 0, 0) == PR_OK;
@@ -65,7 +57,7 @@ static int steady(double e, double lam, pr_real *x, pr_quat *q, double *re)
  * end; the walk stops there (the return value is then the last stable point). */
 static double branch_end(double e, double *re_first, double *re_end, double *lam_u)
 {
-    pr_sim *s = make(rect(e, 0));
+    pr_sim *s = bench_prestressed(rect(e, 0));
     int n = 32;
     pr_real *x = malloc(sizeof(pr_real) * 3 * (n + 1)), *xs = malloc(sizeof(pr_real) * 3 * (n + 1));
     pr_quat *q = malloc(sizeof(pr_quat) * n), *qs = malloc(sizeof(pr_quat) * n);
@@ -94,7 +86,7 @@ static double branch_end(double e, double *re_first, double *re_end, double *lam
 static void run(double e, double lam, char *cls, double *f)
 {
     pr_scene sc = rect(e, lam);
-    pr_sim *s = make(sc);
+    pr_sim *s = bench_prestressed(sc);
     pr_motion m;
     pr_motion_result r;
     double t_end = 2 / e > 40 ? 2 / e : 40;

@@ -139,6 +139,28 @@ typedef struct swim_series {
     pr_real mark_transient[3], mark_lost[3]; /* [m] bead position at those times */
 } swim_series;
 
+/* room for rows_max rows of the series (the clamped and the free swimmer alike) */
+static swim_series swim_series_alloc(int rows_max, double t_transient)
+{
+    swim_series s;
+    int c;
+    memset(&s, 0, sizeof s);
+    s.t = ex_alloc((size_t)rows_max, sizeof *s.t);
+    for (c = 0; c < 3; c++) {
+        s.F[c] = ex_alloc((size_t)rows_max, sizeof *s.F[c]);
+        s.bead[c] = ex_alloc((size_t)rows_max, sizeof *s.bead[c]);
+    }
+    s.t_transient = t_transient;
+    s.planar_lost = -1;
+    return s;
+}
+static void swim_series_free(swim_series *s)
+{
+    int c;
+    for (c = 0; c < 3; c++) { free(s->F[c]); free(s->bead[c]); }
+    free(s->t);
+}
+
 /* force_NAME.svg: Fx, Fy, Fz [nN] against t, one panel each, with the means after the transient. */
 static void plot_force(const char *dir, const char *name, const swim_series *s, const double mean[3],
                        const char *caption1, const char *caption2)
@@ -273,15 +295,7 @@ static void swim(const pr_scene *scene, const char *name, double phi, double t_t
     int watch_planar = zmax0 <= planar_tol * ymax; /* it starts in the XY plane: watch it leave */
 
     /* the series for the plots */
-    swim_series s;
-    memset(&s, 0, sizeof s);
-    s.t = ex_alloc((size_t)rows_max, sizeof *s.t);
-    for (c = 0; c < 3; c++) {
-        s.F[c] = ex_alloc((size_t)rows_max, sizeof *s.F[c]);
-        s.bead[c] = ex_alloc((size_t)rows_max, sizeof *s.bead[c]);
-    }
-    s.t_transient = t_transient;
-    s.planar_lost = -1;
+    swim_series s = swim_series_alloc(rows_max, t_transient);
     char file[64];
     snprintf(file, sizeof file, "series_%s.csv", name);
     FILE *csv = out ? ex_open(out, file, "t,Fx,Fy,Fz,bead_x,bead_y,bead_z,mid_x,mid_y,mid_z" EX_EIG_CSV_HEADER) : NULL;
@@ -493,8 +507,8 @@ static void swim(const pr_scene *scene, const char *name, double phi, double t_t
         plot_trail(out, name, &s, caption);
     }
 
-    for (c = 0; c < 3; c++) { free(s.F[c]); free(s.bead[c]); }
-    free(s.t); free(xyz);
+    swim_series_free(&s);
+    free(xyz);
     pr_sim_destroy(sim);
     put_real("wall_s", ex_clock() - wall0);
 }
@@ -549,15 +563,7 @@ static void swim_free(const pr_scene *scene, const char *name, double phi, doubl
     double cs = 4 * mu * (double)props.area * L / n; /* [N m s] spin drag of a segment, 4 pi mu R^2 h */
     double lnr = log(L / sqrt(4 * (double)props.area / EX_PI)), Ct = 2 * EX_PI * mu / (lnr - 0.2);
     pr_real *xyz = ex_alloc(3 * (size_t)(n + 1), sizeof *xyz), *w = ex_alloc(3 * (size_t)n, sizeof *w);
-    swim_series s;
-    memset(&s, 0, sizeof s);
-    s.t = ex_alloc((size_t)rows_max, sizeof *s.t);
-    for (c = 0; c < 3; c++) {
-        s.F[c] = ex_alloc((size_t)rows_max, sizeof *s.F[c]);
-        s.bead[c] = ex_alloc((size_t)rows_max, sizeof *s.bead[c]);
-    }
-    s.t_transient = t_transient;
-    s.planar_lost = -1;
+    swim_series s = swim_series_alloc(rows_max, t_transient);
     char file[64];
     snprintf(file, sizeof file, "series_%s.csv", name);
     FILE *csv = out ? ex_open(out, file, "t,Fx,Fy,Fz,bead_x,bead_y,bead_z,V_x,V_y,V_z,Omega_x,Omega_y,Omega_z,"
@@ -688,8 +694,8 @@ static void swim_free(const pr_scene *scene, const char *name, double phi, doubl
         for (k = 0; k < 6; k++) caption[k] = l[k];
         plot_trail(out, name, &s, caption);
     }
-    for (c = 0; c < 3; c++) { free(s.F[c]); free(s.bead[c]); }
-    free(s.t); free(xyz); free(w);
+    swim_series_free(&s);
+    free(xyz); free(w);
     pr_sim_destroy(sim);
     put_real("wall_s", ex_clock() - wall0);
 }
