@@ -3018,7 +3018,7 @@ struct pr_sim {
     unsigned char *state, *backup;
     size_t state_bytes;
     pr__head *hd;
-    pr_vec3 *x, *v, *w, *lam, *x1, *v1, *w1, *Fnc, *Tnc, *kappa0, *xc_to, *lb_prev;
+    pr_vec3 *x, *v, *w, *lam, *lam1, *x1, *v1, *w1, *Fnc, *Tnc, *kappa0, *xc_to, *lb_prev;
     pr_real *nc;         /* full model: cis fraction, npts per joint slot */
     pr_quat *q, *q1, *qc_to;
     /* work */
@@ -3047,7 +3047,7 @@ struct pr_sim {
 /* byte offsets of every array in the block: one function computes them for
  * pr_sim_size and pr_sim_init alike */
 typedef struct pr__layout {
-    size_t state, backup, state_bytes, x, v, w, lam, x1, v1, w1, Fnc, Tnc, kappa0, q, q1,
+    size_t state, backup, state_bytes, x, v, w, lam, lam1, x1, v1, w1, Fnc, Tnc, kappa0, q, q1,
         xt, lt, Fnew, Tnew, qt, ab, r, ipiv, ek, ew, bB, xc_to, qc_to, lb_prev, nc, kt, lb_now, nct, qy1, qy2, qw, total;
 } pr__layout;
 
@@ -3095,6 +3095,7 @@ static pr__layout pr__layout_for(int n, int npts, int stability, int free_body)
     L.w = pr__take(&at, ns, v3);
     L.w1 = pr__take(&at, ns, v3);
     L.lam = pr__take(&at, ns, v3);
+    L.lam1 = pr__take(&at, ns, v3);
     L.Tnc = pr__take(&at, ns, v3);
     L.q = pr__take(&at, ns, qq);
     L.q1 = pr__take(&at, ns, qq);
@@ -3279,6 +3280,7 @@ PHOTOROD_DEF pr_sim *pr_sim_init(void *mem, size_t bytes, const pr_scene *sc, in
     s->Fnc = PHOTOROD__AT(pr_vec3, L.Fnc); s->kappa0 = PHOTOROD__AT(pr_vec3, L.kappa0);
     s->w = PHOTOROD__AT(pr_vec3, L.w);   s->w1 = PHOTOROD__AT(pr_vec3, L.w1);
     s->lam = PHOTOROD__AT(pr_vec3, L.lam); s->Tnc = PHOTOROD__AT(pr_vec3, L.Tnc);
+    s->lam1 = PHOTOROD__AT(pr_vec3, L.lam1);
     s->q = PHOTOROD__AT(pr_quat, L.q);   s->q1 = PHOTOROD__AT(pr_quat, L.q1);
     s->xc_to = PHOTOROD__AT(pr_vec3, L.xc_to); s->qc_to = PHOTOROD__AT(pr_quat, L.qc_to);
     s->xt = PHOTOROD__AT(pr_vec3, L.xt); s->Fnew = PHOTOROD__AT(pr_vec3, L.Fnew);
@@ -4854,11 +4856,57 @@ static int pr__newton_done(pr_sim *s, const pr__ctx *cx, int factored)
     return PR_OK;
 }
 
+/* Inside the error control the multipliers converge relative to their own
+ * size, as each unknown does in CVODE's weights atol + rtol |y|: their
+ * scaled update counts divided by the largest scaled multiplier (when above
+ * 1). The tension is tens of its scale cL on the Fig. 2 scene, so an
+ * absolute rtol/10 held it to 1e-6 of itself, two or three chord steps
+ * after the positions and frames had converged (PHYSICS.md section 17). */
+static pr_real pr__multiplier_weight(const pr_sim *s)
+{
+    pr_real m = PHOTOROD_R(0);
+    int i;
+    for (i = 0; i < s->n; i++) {
+        pr_real a = PHOTOROD_FABS(s->lt[i].x), b = PHOTOROD_FABS(s->lt[i].y), c = PHOTOROD_FABS(s->lt[i].z);
+        a = a > b ? a : b;
+        a = a > c ? a : c;
+        if (a > m) m = a;
+    }
+    m /= s->cL;
+    return m > PHOTOROD_R(1) ? PHOTOROD_R(1) / m : PHOTOROD_R(1);
+}
+
+/* the largest scaled update of the last solve, the multipliers' rows times
+ * wl (the body's rows, if any, as they are) */
+static pr_real pr__update_size(const pr_sim *s, const pr__ctx *cx, pr_real wl)
+{
+    pr_real m = PHOTOROD_R(0);
+    int k;
+    for (k = 0; k < s->N; k++) {
+        pr_real a = PHOTOROD_FABS(s->r[k]);
+        if ((k % PR_SEGMENT_UNKNOWNS) >= 6) a *= wl;
+        if (a > m) m = a;
+    }
+    if (pr__body_on(s, cx))
+        for (k = 0; k < 6; k++)
+            if (PHOTOROD_FABS(s->br[k]) > m) m = PHOTOROD_FABS(s->br[k]);
+    return m;
+}
+
+/* Inside the error control Newton gives up early on a step it is not
+ * converging on: after PHOTOROD__GIVE_UP updates the residual must have
+ * fallen to a tenth of its first value. The controller then retries a
+ * quarter of the step, which costs less than the 2 x newton_max iterations
+ * (with the soft-tension retry) the fixed steps spend before they split
+ * (measured, Fig. 5B scene at rtol 0.1: 50 iterations per failed step). */
+#define PHOTOROD__GIVE_UP 6
+
 static int pr__newton(pr_sim *s, const pr__ctx *cx, int *iters)
 {
     const pr__coef *c = &cx->c;
     int it, rc, reuse = pr__lu_reusable(s, cx), have_lu = reuse, chord;
-    pr_real step = PHOTOROD_R(1), last = PHOTOROD_R(0), last_step = PHOTOROD_R(1);
+    pr_real step = PHOTOROD_R(1), last = PHOTOROD_R(0), last_step = PHOTOROD_R(1), first = PHOTOROD_R(0);
+    pr_real wl = s->adaptive ? pr__multiplier_weight(s) : PHOTOROD_R(1);
     *iters = 0;
     for (it = 0; it < s->sc.newton_max; it++) {
         pr_real rmax[3], worst = PHOTOROD_R(0);
@@ -4887,6 +4935,8 @@ static int pr__newton(pr_sim *s, const pr__ctx *cx, int *iters)
         for (k = 0; k < 3; k++)
             if (rmax[k] > PHOTOROD_EPS * s->rmag[k]) noise = 0;
         if (noise) return pr__newton_done(s, cx, chord);
+        if (it == 0) first = worst;
+        else if (s->adaptive && it >= PHOTOROD__GIVE_UP && worst > PHOTOROD_R(0.1) * first) return PR_ERR_NEWTON;
         last = worst;
         /* threshold 0: the scaled system has legitimately tiny pivots (the
          * tension behind a large inertia block); a truly singular one shows
@@ -4901,7 +4951,7 @@ static int pr__newton(pr_sim *s, const pr__ctx *cx, int *iters)
         rc = pr__apply_update(s, cx, &step);
         PHOTOROD_TRACE_NEWTON(-1, step, PHOTOROD_R(0), s->tol);
         if (rc < 0) return rc;
-        if (rc == PR_OK && step < s->tol) return pr__newton_done(s, cx, 1);
+        if (rc == PR_OK && (s->adaptive ? pr__update_size(s, cx, wl) : step) < s->tol) return pr__newton_done(s, cx, 1);
         /* a chord step that did not halve the last (on the last step's
          * factors: that did not shrink to 0.3 of it): refactorise next time */
         if (chord && reuse && it > 0 && step > PHOTOROD__CHORD_RATE * last_step) have_lu = reuse = 0;
@@ -4971,7 +5021,7 @@ PHOTOROD__NOINLINE static void pr__commit_dynamic(pr_sim *s, const pr__ctx *cx)
         pr_vec3 wn = pr__new_omega(s, c, i);
         s->q1[i] = s->q[i]; s->w1[i] = s->w[i];
         s->q[i] = s->qt[i]; s->w[i] = wn;
-        s->lam[i] = s->lt[i];
+        s->lam1[i] = s->lam[i]; s->lam[i] = s->lt[i];
         s->Tnc[i] = s->Tnew[i];
     }
     pr__time_add(s->hd, c->dt);
@@ -5008,7 +5058,7 @@ static void pr__commit_static(pr_sim *s, const pr__ctx *cx)
     for (i = 0; i < s->n; i++) {
         s->q[i] = s->q1[i] = s->qt[i];
         s->w[i] = s->w1[i] = pr_v3(0, 0, 0);
-        s->lam[i] = s->lt[i];
+        s->lam[i] = s->lam1[i] = s->lt[i];
         s->Tnc[i] = s->Tnew[i];
     }
     s->hd->have_prev = 0;
@@ -5053,6 +5103,9 @@ static void pr__predict_motion_quadratic(pr_sim *s, pr_real dt)
     for (i = 0; i < s->n; i++) {
         pr_vec3 back = pr__q_rotvec(pr_q_mul(pr_q_conj(s->q[i]), s->q1[i]));
         s->qt[i] = pr__q_update(s->q[i], pr__predict_quadratic(pr_v3(0, 0, 0), s->w[i], back, dt, h1));
+        /* the multipliers (the section forces) on the line through the
+         * last two steps': they have no velocity of their own to carry on */
+        s->lt[i] = pr_v3_add(s->lam[i], pr_v3_scale(pr_v3_sub(s->lam[i], s->lam1[i]), dt / h1));
     }
 }
 
@@ -5848,6 +5901,7 @@ PHOTOROD_DEF int pr_set_state(pr_sim *s, const pr_real *xyz, const pr_quat *q, c
     for (i = 0; i < s->n; i++) {
         s->q[i] = s->q1[i] = pr_q_normalize(q[i]);
         s->w[i] = s->w1[i] = w ? pr_v3(w[3 * i], w[3 * i + 1], w[3 * i + 2]) : pr_v3(0, 0, 0);
+        s->lam1[i] = s->lam[i];
     }
     /* forces at the new state, for the trapezoidal part of the next step */
     {
@@ -5982,7 +6036,7 @@ PHOTOROD_DEF int pr_body_place(pr_sim *s, pr_vec3 centre, pr_quat frame)
     }
     for (i = 0; i < s->n; i++) {
         s->q[i] = pr_q_normalize(pr_q_mul(R, s->q[i])); s->q1[i] = pr_q_normalize(pr_q_mul(R, s->q1[i]));
-        s->lam[i] = pr_q_rotate(R, s->lam[i]);
+        s->lam[i] = pr_q_rotate(R, s->lam[i]); s->lam1[i] = pr_q_rotate(R, s->lam1[i]);
     }
     for (e = 0; e < 2; e++) {
         hd->xc[e] = pr__rigid_point(hd->xc[e], c0, centre, R); hd->qc[e] = pr_q_normalize(pr_q_mul(R, hd->qc[e]));
