@@ -1707,6 +1707,15 @@ static void pr__band_backward(int n, int kl, int ku, const pr_real *ab,
     }
 }
 
+/* one right-hand side x := A^-1 x on factors known to be good (the Newton
+ * solver's own, whose pivots its factorisation checked: the public entry's
+ * scan of ipiv and the diagonal, O(n) branches a solve, is skipped there) */
+static void pr__band_solve_one(int n, int kl, int ku, const pr_real *ab, int ldab, const int *ipiv, pr_real *x)
+{
+    pr__band_forward(n, kl, ku, ab, ldab, ipiv, x);
+    pr__band_backward(n, kl, ku, ab, ldab, x);
+}
+
 PHOTOROD_DEF int pr_band_solve(int n, int kl, int ku, const pr_real *ab,
                                int ldab, const int *ipiv, pr_real *b, int ldb,
                                int nrhs)
@@ -1719,11 +1728,7 @@ PHOTOROD_DEF int pr_band_solve(int n, int kl, int ku, const pr_real *ab,
     if (rc != PR_OK) return rc;
     /* each column of B is an independent right-hand side; solving one
      * contiguous vector at a time keeps the inner loops stride-1 */
-    for (k = 0; k < nrhs; k++) {
-        pr_real *x = b + (size_t)k * (size_t)ldb;
-        pr__band_forward(n, kl, ku, ab, ldab, ipiv, x);
-        pr__band_backward(n, kl, ku, ab, ldab, x);
-    }
+    for (k = 0; k < nrhs; k++) pr__band_solve_one(n, kl, ku, ab, ldab, ipiv, b + (size_t)k * (size_t)ldb);
     return PR_OK;
 }
 
@@ -3009,7 +3014,7 @@ struct pr_sim {
     pr_real rmag[3];     /* largest scaled term of the last residual assembly, per
                             row kind: node force, torque, constraint */
     pr_real rtol;        /* Newton also stops when the scaled residual is below this */
-    int adaptive;        /* inside an error-controlled pr_advance: the quadratic predictor */
+    int adaptive;        /* inside an error-controlled pr_advance: the predictors, Newton's stop and give-up (section 17) */
     int lu_kept;         /* the band holds the factors of the last error-controlled step's Newton */
     pr_real lu_print;    /* ... with this fingerprint (pr__lu_fingerprint) */
     long factorisations; /* Newton's band factorisations since creation (bench, tests) */
@@ -4408,7 +4413,8 @@ static int pr__newton_solve(pr_sim *s, const pr__ctx *cx, int factor)
         if (pr__body_on(s, cx) && (rc = pr__body_factor(s)) != PR_OK) return rc;
     }
     if (pr__body_on(s, cx)) return pr__body_solve(s);
-    return pr_band_solve(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, s->r, s->N, 1);
+    pr__band_solve_one(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, s->r);
+    return PR_OK;
 }
 
 /* the body rows' residual in the Newton's stopping test (rows of kind 0, 1) */
@@ -4856,12 +4862,17 @@ static int pr__newton_done(pr_sim *s, const pr__ctx *cx, int factored)
     return PR_OK;
 }
 
-/* Inside the error control the multipliers converge relative to their own
- * size, as each unknown does in CVODE's weights atol + rtol |y|: their
- * scaled update counts divided by the largest scaled multiplier (when above
- * 1). The tension is tens of its scale cL on the Fig. 2 scene, so an
- * absolute rtol/10 held it to 1e-6 of itself, two or three chord steps
- * after the positions and frames had converged (PHYSICS.md section 17). */
+/* Inside the error control the multipliers converge relative to their size,
+ * in the spirit of CVODE's weights atol + rtol |y|, with one weight for the
+ * whole rod: their scaled update counts divided by the largest scaled
+ * multiplier (when above 1). The tension is tens of its scale cL on the
+ * Fig. 2 scene, so an absolute rtol/10 held it to 1e-6 of itself, two or
+ * three chord steps after the positions and frames had converged
+ * (PHYSICS.md section 17). Not on a step much shorter than the one before
+ * (one that lands on a target): the next step, many times longer, carries
+ * its error on amplified by about h / (2 h_short) through the two-step
+ * formula, and the relative stop then cost 9% of the midpoint's
+ * displacement with output slivers of 1e-5 s (measured, Fig. 2 scene). */
 static pr_real pr__multiplier_weight(const pr_sim *s)
 {
     pr_real m = PHOTOROD_R(0);
@@ -4895,18 +4906,20 @@ static pr_real pr__update_size(const pr_sim *s, const pr__ctx *cx, pr_real wl)
 
 /* Inside the error control Newton gives up early on a step it is not
  * converging on: after PHOTOROD__GIVE_UP updates the residual must have
- * fallen to a tenth of its first value. The controller then retries a
- * quarter of the step, which costs less than the 2 x newton_max iterations
- * (with the soft-tension retry) the fixed steps spend before they split
- * (measured, Fig. 5B scene at rtol 0.1: 50 iterations per failed step). */
+ * fallen to PHOTOROD__GIVE_UP_DROP of its first value. The controller then
+ * retries a quarter of the step, which costs less than the 2 x newton_max
+ * iterations (with the soft-tension retry) the fixed steps spend before
+ * they split (measured, Fig. 5B scene at rtol 0.1: 50 iterations per failed
+ * step; PHYSICS.md section 17). */
 #define PHOTOROD__GIVE_UP 6
+#define PHOTOROD__GIVE_UP_DROP PHOTOROD_R(0.1)
 
 static int pr__newton(pr_sim *s, const pr__ctx *cx, int *iters)
 {
     const pr__coef *c = &cx->c;
     int it, rc, reuse = pr__lu_reusable(s, cx), have_lu = reuse, chord;
     pr_real step = PHOTOROD_R(1), last = PHOTOROD_R(0), last_step = PHOTOROD_R(1), first = PHOTOROD_R(0);
-    pr_real wl = s->adaptive ? pr__multiplier_weight(s) : PHOTOROD_R(1);
+    pr_real wl = s->adaptive && PHOTOROD_R(1.5) * c->dt >= s->hd->dt_prev ? pr__multiplier_weight(s) : PHOTOROD_R(1);
     *iters = 0;
     for (it = 0; it < s->sc.newton_max; it++) {
         pr_real rmax[3], worst = PHOTOROD_R(0);
@@ -4936,7 +4949,7 @@ static int pr__newton(pr_sim *s, const pr__ctx *cx, int *iters)
             if (rmax[k] > PHOTOROD_EPS * s->rmag[k]) noise = 0;
         if (noise) return pr__newton_done(s, cx, chord);
         if (it == 0) first = worst;
-        else if (s->adaptive && it >= PHOTOROD__GIVE_UP && worst > PHOTOROD_R(0.1) * first) return PR_ERR_NEWTON;
+        else if (s->adaptive && it >= PHOTOROD__GIVE_UP && worst > PHOTOROD__GIVE_UP_DROP * first) return PR_ERR_NEWTON;
         last = worst;
         /* threshold 0: the scaled system has legitimately tiny pivots (the
          * tension behind a large inertia block); a truly singular one shows
@@ -5021,7 +5034,9 @@ PHOTOROD__NOINLINE static void pr__commit_dynamic(pr_sim *s, const pr__ctx *cx)
         pr_vec3 wn = pr__new_omega(s, c, i);
         s->q1[i] = s->q[i]; s->w1[i] = s->w[i];
         s->q[i] = s->qt[i]; s->w[i] = wn;
-        s->lam1[i] = s->lam[i]; s->lam[i] = s->lt[i];
+        /* no slope for the multipliers' predictor without a history */
+        s->lam1[i] = s->hd->have_prev ? s->lam[i] : s->lt[i];
+        s->lam[i] = s->lt[i];
         s->Tnc[i] = s->Tnew[i];
     }
     pr__time_add(s->hd, c->dt);
@@ -5104,7 +5119,7 @@ static void pr__predict_motion_quadratic(pr_sim *s, pr_real dt)
         pr_vec3 back = pr__q_rotvec(pr_q_mul(pr_q_conj(s->q[i]), s->q1[i]));
         s->qt[i] = pr__q_update(s->q[i], pr__predict_quadratic(pr_v3(0, 0, 0), s->w[i], back, dt, h1));
         /* the multipliers (the section forces) on the line through the
-         * last two steps': they have no velocity of their own to carry on */
+         * last two steps: they have no velocity of their own to carry on */
         s->lt[i] = pr_v3_add(s->lam[i], pr_v3_scale(pr_v3_sub(s->lam[i], s->lam1[i]), dt / h1));
     }
 }
@@ -5474,9 +5489,10 @@ static int pr__adaptive_steps(pr_sim *s, pr_real t, int one)
     return PR_OK;
 }
 
-/* Inside the error control Newton starts from the quadratic predictor and,
- * with the automatic newton_tol, stops at a scaled update of rtol / 10
- * (lengths / L: a tenth of the error the step may make; CVODE's rule) */
+/* Inside the error control Newton starts from the predictors and, with the
+ * automatic newton_tol, stops at a scaled update of rtol / 10 (lengths / L:
+ * a tenth of the error the step may make; CVODE's rule; the multipliers
+ * relative to their size, pr__multiplier_weight) */
 static int pr__advance_adaptive(pr_sim *s, pr_real t, int one)
 {
     pr_real tol = s->tol;

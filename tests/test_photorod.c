@@ -6330,6 +6330,62 @@ static void test_adaptive_error_follows_rtol(void)
     CHECK(steps[0] < steps[1]);
 }
 
+/* Output times that force slivers (issue 17): the Fig. 2 scene at n = 8,
+ * rtol 1e-3, to 0.5 s, reported every 10 ms, once as pr_advance(t) alone
+ * and once as pr_advance(t - 1e-5) then pr_advance(t). The 1e-5 s landing
+ * step is followed by one hundreds of times longer, which carries its error
+ * on amplified through the two-step formula (PHYSICS.md section 17): the
+ * largest node error against fixed steps of tau/400, over the 50 reports,
+ * must stay within 2x that of the run without slivers (or rtol L, if
+ * larger). A landing step converged its multipliers only relative to their
+ * size once, and was 15x off. */
+static double ts_largest_error(const pr_scene *sc, double sliver, pr_real ref[50][27], long *steps)
+{
+    pr_sim *s;
+    pr_stats st;
+    pr_real x[27];
+    double d = 0;
+    int err, c, i;
+    s = pr_sim_create(sc, &err);
+    if (!s) { CHECK(0); return 1; }
+    CHECK(pr_prestress(s) == PR_OK);
+    for (c = 0; c < 50; c++) {
+        double t = 0.01 * (c + 1);
+        if (sliver > 0) CHECK(pr_advance(s, (pr_real)(t - sliver)) == PR_OK);
+        CHECK(pr_advance(s, (pr_real)t) == PR_OK);
+        pr_nodes(s, x);
+        for (i = 0; i < 27; i++) d = fabs((double)(x[i] - ref[c][i])) > d ? fabs((double)(x[i] - ref[c][i])) : d;
+    }
+    pr_get_stats(s, &st);
+    *steps = st.total_steps;
+    pr_sim_destroy(s);
+    return d;
+}
+static void test_adaptive_output_slivers(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    static pr_real ref[50][27];
+    double e0, e1;
+    long n0, n1;
+    int err, c, i;
+    sc.n = 8; sc.dt = PHOTOROD_R(2.5e-4);
+    s = pr_sim_create(&sc, &err);
+    if (!s) { CHECK(0); return; }
+    CHECK(pr_prestress(s) == PR_OK);
+    for (c = 0; c < 50; c++) {
+        for (i = 0; i < 40; i++) CHECK(pr_step(s, sc.dt) == PR_OK);
+        pr_nodes(s, ref[c]);
+    }
+    pr_sim_destroy(s);
+    sc.rtol = PHOTOROD_R(1e-3); sc.dt = PHOTOROD_R(1e-3);
+    e0 = ts_largest_error(&sc, 0, ref, &n0);
+    e1 = ts_largest_error(&sc, 1e-5, ref, &n1);
+    printf("  Fig. 2 scene, n = 8, rtol 1e-3, reports every 10 ms to 0.5 s: largest node error %.2e m (%ld steps), "
+           "with 1e-5 s slivers %.2e m (%ld steps); rtol L = %.2e m\n", e0, n0, e1, n1, 1e-3 * (double)sc.L);
+    CHECK(e1 <= 2 * (e0 > 1e-3 * (double)sc.L ? e0 : 1e-3 * (double)sc.L));
+}
+
 /* A heavily twisted rod (issue 17): 10 turns on L = 0.1 m, D = 0.7 mm, Lb
  * 0.97. The discrete twist torque of a joint, (GJ / l) sin(theta), peaks at
  * theta = 90 deg; the continuation stops when a joint passes 80 deg. At n =
@@ -6609,7 +6665,7 @@ static const tu_test tu_tests[] = {
     T(test_dyn_slow_eigenvalue_is_the_drift_slope), T(test_dyn_arclength_passes_the_fold), T(test_dyn_continue_in_a_scene_key), T(test_dyn_continue_key_refusals),
     T(test_dyn_modes_satisfy_the_pencil),
     T(test_adaptive_estimator_order), T(test_adaptive_light_quadratic_order), T(test_adaptive_jacobian_reuse), T(test_adaptive_rejects_at_a_sharp_event), T(test_adaptive_error_leaves_state),
-    T(test_adaptive_error_follows_rtol), T(test_prestress_heavy_twist_named_limit),
+    T(test_adaptive_error_follows_rtol), T(test_adaptive_output_slivers), T(test_prestress_heavy_twist_named_limit),
     T(test_orbit_arnoldi_known_monodromy), T(test_orbit_small_whirl), T(test_orbit_errors_keep_the_state),
 };
 
