@@ -77,6 +77,21 @@ EX_FN void ex_check(const pr_sim *sim, int rc, const char *what)
     ex_die(3, "%s: %s", what, pr_error_string(rc));
 }
 
+/* Step `step` (> 0) of an example's time loop that started at t0: one step
+ * of dt, or with the scene's rtol > 0 the error-controlled steps to t0 +
+ * step dt (pr_advance, PHYSICS.md section 17): dt is then the interval at
+ * which the example samples, not the step. The name of the call, for
+ * ex_check, in *what. */
+EX_FN int ex_advance(pr_sim *sim, const pr_scene *sc, double t0, long step, const char **what)
+{
+    if (sc->rtol > 0) {
+        *what = "pr_advance";
+        return pr_advance(sim, (pr_real)(t0 + (double)step * (double)sc->dt));
+    }
+    *what = "pr_step";
+    return pr_step(sim, sc->dt);
+}
+
 /* calloc that exits 3 on failure (count elements of size bytes, zeroed). */
 EX_FN void *ex_alloc(size_t count, size_t size)
 {

@@ -207,9 +207,10 @@ int main(int argc, char **argv)
     ex_check(sim, pr_motion_init(&planar, sim, mid, (pr_real)t_transient), "pr_motion_init");
     ex_check(sim, pr_motion_init(&whole, sim, mid, (pr_real)t_transient), "pr_motion_init");
     long step;
+    const char *what = "pr_step";
     for (step = 0; step <= nsteps; step++) {
         double t, ymax, zmax;
-        if (step > 0) ex_check(sim, pr_step(sim, sc.dt), "pr_step");
+        if (step > 0) { int rc_step = ex_advance(sim, &sc, 0, step, &what); ex_check(sim, rc_step, what); }
         t = (double)pr_time(sim);
         ex_check(sim, pr_nodes(sim, xyz), "pr_nodes");
         largest_y_z(xyz, n, &ymax, &zmax);
@@ -310,6 +311,10 @@ int main(int argc, char **argv)
         ex_put_real("after_bulge_radius_max_m", (double)res_after.bulge_radius_max);
     }
     ex_put_int("steps", nsteps);
+    if (sc.rtol > 0) { /* error-controlled: the steps taken, not the samples */
+        ex_put_int("steps_taken", st.total_steps);
+        ex_put_int("steps_rejected", st.rejected);
+    }
     ex_put_int("newton_iters", st.total_newton);
     ex_eig_put(&eig);
     if (vtk) ex_put_str("vtk", vtk);
@@ -335,7 +340,10 @@ int main(int argc, char **argv)
             ex_check(replay, pr_prestress(replay), "pr_prestress (replay)");
             for (k = 0; k < K; k++) {
                 long target = start + (long)((double)k * (double)cycle_steps / K + 0.5); /* <= start + cycle_steps */
-                for (; done < target; done++) ex_check(replay, pr_step(replay, sc.dt), "pr_step (replay)");
+                for (; done < target; done++) {
+                    int rc_step = ex_advance(replay, &sc, 0, done + 1, &what);
+                    ex_check(replay, rc_step, what);
+                }
                 take_snapshot(replay, xyz, snap, snap_r, k);
             }
             t_cycle = (double)start * dt;

@@ -230,8 +230,10 @@ int main(int argc, char **argv)
     pr_motion m;
     ex_check(sim, pr_motion_init(&m, sim, mid, (pr_real)t_transient), "pr_motion_init");
     long step;
+    const double t0 = (double)pr_time(sim);
+    const char *what = "pr_step";
     for (step = 0; step <= nsteps; step++) {
-        if (step > 0) ex_check(sim, pr_step(sim, sc.dt), "pr_step");
+        if (step > 0) { int rc_step = ex_advance(sim, &sc, t0, step, &what); ex_check(sim, rc_step, what); }
         ex_check(sim, pr_motion_update(&m, sim, NULL), "pr_motion_update");
         ex_eig_step(&eig, sim, step);
         ex_check(sim, pr_nodes(sim, xyz), "pr_nodes");
@@ -288,7 +290,10 @@ int main(int argc, char **argv)
         int k;
         for (k = 1; k < K; k++) {
             long target = (long)((double)k * (double)cycle_steps / K + 0.5); /* <= cycle_steps */
-            for (; done < target; done++) ex_check(sim, pr_step(sim, sc.dt), "pr_step (cycle)");
+            for (; done < target; done++) {
+                int rc_step = ex_advance(sim, &sc, t_main, done + 1, &what);
+                ex_check(sim, rc_step, what);
+            }
             take_snapshot(sim, xyz, snap, snap_r, k);
         }
         nsnap = K;
@@ -315,6 +320,10 @@ int main(int argc, char **argv)
     uniformity_put(&uni, res.motion);                                   /* Fig. 2 J-L, after the transient */
     ex_put_real("speed_end_m_s", (double)res.speed_end);
     ex_put_int("steps", nsteps);
+    if (sc.rtol > 0) { /* error-controlled: the steps taken, not the samples */
+        ex_put_int("steps_taken", st.total_steps);
+        ex_put_int("steps_rejected", st.rejected);
+    }
     ex_put_int("newton_iters", newton_iters);
     ex_eig_put(&eig);
     if (vtk) ex_put_str("vtk", vtk);

@@ -287,6 +287,24 @@ run "$B/swim" $FQ --out "$dir/fo"
 check "swim --free 1 --out: the series, the force and the trail" \
     eval 'is 0 && [ -s "$dir/fo/series_spatial.csv" ] && [ -s "$dir/fo/trail_spatial.svg" ] && [ -s "$dir/fo/force_spatial.svg" ]'
 
+# ---- error-controlled steps in the examples (issue 17): --rtol, dt the sampling interval ----------
+# the Fig. 2 whirl at n 12 over 3 s: fixed steps of tau/100 as the reference, then rtol 1e-3 sampled
+# every 10 ms; the frequencies agree to 10 rtol (bench/RESULTS.md measures 1.3e-3 at rtol 1e-3)
+run "$B/whirl" --n 12 --t_end 3 --dt 0.001
+f_fixed=$(val frequency_hz)
+run "$B/whirl" --n 12 --t_end 3 --dt 0.01 --rtol 1e-3
+check "whirl --rtol 1e-3 --dt 0.01 runs, whirls and reports the steps it took" \
+    eval 'is 0 && has "motion=whirling" && [ -n "$(val steps_taken)" ] && no_nan'
+check "whirl --rtol 1e-3: the frequency of fixed steps of tau/100 to 1e-2 ($f_fixed Hz, $(val frequency_hz) Hz)" \
+    awk -v a="$f_fixed" -v b="$(val frequency_hz)" 'BEGIN { d = (b - a) / a; exit !(a > 0 && d < 1e-2 && d > -1e-2) }'
+took() { grep -q "steps_taken=[1-9]" "$dir/out"; } # (swim's keys carry the swimmer's name)
+for e in flap swim; do
+    run "$B/$e" --n 8 --t_end 1 --dt 0.01 --rtol 1e-2
+    check "$e --rtol 1e-2 --dt 0.01 runs and reports the steps it took" eval 'is 0 && took && no_nan'
+done
+run "$B/swim" --n 8 --t_end 1 --dt 0.01 --rtol 1e-2 --free 1
+check "swim --free 1 --rtol 1e-2 runs and reports the steps it took" eval 'is 0 && took && no_nan'
+
 # ---- the periodic orbit (build/orbit, PHYSICS.md 16.6): a small whirl, n 8, dt 2 ms ---------
 OQ="--n 8 --dt 0.002 --t_run 4 --multipliers 4 --krylov 12"
 for v in -1 0 nan inf 1e300 x ""; do
