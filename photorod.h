@@ -4840,7 +4840,8 @@ static pr_real pr__lu_fingerprint(const pr_sim *s)
  * with chord steps on the factors of the last step's (a modified Newton,
  * as CVODE does), while each update is below 0.3 of the one before; else
  * it refactorises. Measured on the Fig. 2 scene, n = 24: 0.8 instead of
- * 2.2 factorisations per step, 5.9 instead of 3.1 iterations. */
+ * 2.2 factorisations per step, 5.9 instead of 3.1 iterations (3.7 with the
+ * multipliers' predictor and relative stop below). */
 #define PHOTOROD__CHORD_RATE PHOTOROD_R(0.3)
 static int pr__lu_reusable(pr_sim *s, const pr__ctx *cx)
 {

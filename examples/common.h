@@ -92,6 +92,14 @@ EX_FN int ex_advance(pr_sim *sim, const pr_scene *sc, double t0, long step, cons
     return pr_step(sim, sc->dt);
 }
 
+/* For the examples that take fixed steps of dt only (orbit: the periodic
+ * orbit is one of the fixed-step map; mix: its tracers ride the flow of each
+ * step): --rtol > 0 exits 2 rather than being ignored. */
+EX_FN void ex_refuse_rtol(const pr_scene *sc)
+{
+    if (sc->rtol > 0) ex_die(2, "--rtol: this example takes fixed steps of --dt (whirl, flap, swim and sweep take --rtol)");
+}
+
 /* calloc that exits 3 on failure (count elements of size bytes, zeroed). */
 EX_FN void *ex_alloc(size_t count, size_t size)
 {
@@ -136,6 +144,9 @@ EX_FN void ex_usage(const char *about, const ex_opt *opts)
     for (; opts && opts->name; opts++) printf("  --%-12s %s\n", opts->name, opts->help ? opts->help : "");
     printf("  --%-12s %s\n\nscene parameters (the library's scene table; SI units, angles in degrees):\n",
            "help", "print this text");
+    printf("  (with --rtol > 0, whirl, flap, swim and sweep sample every --dt and the error control picks the\n"
+           "  steps in between: counts in steps, such as --eig_every and --vtk_every, then count samples;\n"
+           "  orbit and mix refuse --rtol)\n");
     for (i = 0; (f = pr_scene_field_info(i)) != NULL; i++) {
         if (f->names) {
             const char *p = f->names;

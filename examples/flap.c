@@ -323,7 +323,9 @@ int main(int argc, char **argv)
     if (out) {
         /* cycle.svg and radial.svg show the last whole period the tracker measured. By t_end the
          * fiber no longer flaps in the plane, so a second simulation replays the run up to that
-         * period (the run is deterministic: it retraces the first exactly) and takes K snapshots. */
+         * period (the run is deterministic: it retraces the first exactly; with --rtol only
+         * without --eig_every, whose analyses end the carrying of the LU from step to step) and
+         * takes K snapshots. */
         double period = res.frequency > 0 && res.periods > 0 ? 1 / (double)res.frequency : 0; /* [s] */
         double t_cycle = period > 0 ? (double)res.t_last - period : (double)sc.t_end;           /* [s] */
         int nsnap = 1;
@@ -342,7 +344,7 @@ int main(int argc, char **argv)
                 long target = start + (long)((double)k * (double)cycle_steps / K + 0.5); /* <= start + cycle_steps */
                 for (; done < target; done++) {
                     int rc_step = ex_advance(replay, &sc, 0, done + 1, &what);
-                    ex_check(replay, rc_step, what);
+                    ex_check(replay, rc_step, sc.rtol > 0 ? "pr_advance (replay)" : "pr_step (replay)");
                 }
                 take_snapshot(replay, xyz, snap, snap_r, k);
             }

@@ -524,6 +524,7 @@ int main(int argc, char **argv)
     /* the preset first, so that scene keys on the command line change it */
     for (i = 1; i + 1 < argc; i++) if (strcmp(argv[i], "--scene") == 0) preset(&sc, argv[i + 1]);
     ex_parse(argc, argv, &sc, opts, "The fiber as a micromixer: the flow it drives, tracers in it, how well they mix.");
+    ex_refuse_rtol(&sc);
     o.wall = o.wall_z == o.wall_z;
     if (o.ftle_n % 2) ex_die(2, "--ftle %d: use an even number", o.ftle_n);
     if (o.ftle_n && o.ftle_periods > o.periods) ex_die(2, "--ftle_periods %g: more than --periods %g", o.ftle_periods, o.periods);

@@ -54,6 +54,7 @@ int main(int argc, char **argv)
         {NULL, 0, NULL, NULL, 0, 0}};
     ex_parse(argc, argv, &sc, opts, "A whirl or flap as a periodic orbit by shooting, and its Floquet multipliers.");
     if (multipliers >= krylov) ex_die(2, "--multipliers must be below --krylov");
+    ex_refuse_rtol(&sc);
     ex_steps(t_run, (double)sc.dt);
     if (out) ex_mkdir(out);
     s = pr_sim_create(&sc, &err);

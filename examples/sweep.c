@@ -28,6 +28,8 @@
  * ((max - min) / max of it: above 0.1 the tracker calls a turning motion
  * coupled flapping-whirling), bulge_x_min_m, bulge_x_max_m (where along X
  * the farthest node travels), steps, newton_iters (pre-stress and run), status.
+ * With --rtol > 0 the error control picks the steps and dt is the interval
+ * at which the point is sampled (steps counts samples).
  * With --orbit 1, before status: orbit_period_s and orbit_largest_mu (the
  * periodic orbit computed from t_end by shooting, pr_periodic_orbit, and its
  * largest non-trivial Floquet multiplier's modulus; above 1: unstable) and
@@ -264,6 +266,8 @@ static void point_orbit(pr_sim *sim, const pr_motion *m, const pr_motion_result 
     double level, y, yp, dt = (double)pr_sim_scene(sim)->dt;
     r->orbit_period = r->orbit_mu = NAN;
     r->orbit_rc = 1;
+    /* a swept rtol > 0: dt is the sampling interval, not a step of the orbit's map */
+    if (pr_sim_scene(sim)->rtol > 0) { r->orbit_rc = PR_ERR_ARG; return; }
     if (!(res->frequency > 0) || res->motion == PR_MOTION_STATIONARY || res->motion == PR_MOTION_UNKNOWN ||
         !(m->y_mean_t > 0))
         return;
@@ -700,6 +704,7 @@ int main(int argc, char **argv)
     nkeys = take_sweep_args(argc, argv, rest, &nrest, sweep_text);
     ex_parse(nrest, rest, &sc, opts, about);
     if (nkeys == 0) ex_die(2, "no --sweep KEY=START:STOP:COUNT given (try --help)");
+    if (sweep_orbit && sc.rtol > 0) ex_die(2, "--orbit 1: the periodic orbit needs fixed steps of --dt (--rtol 0)");
     for (k = 0; k < nkeys; k++) {
         parse_sweep(sweep_text[k], &keys[k], &sc);
         if (k == 1 && strcmp(keys[0].name, keys[1].name) == 0) ex_die(2, "--sweep %s: given twice", keys[1].name);

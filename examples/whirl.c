@@ -292,7 +292,7 @@ int main(int argc, char **argv)
             long target = (long)((double)k * (double)cycle_steps / K + 0.5); /* <= cycle_steps */
             for (; done < target; done++) {
                 int rc_step = ex_advance(sim, &sc, t_main, done + 1, &what);
-                ex_check(sim, rc_step, what);
+                ex_check(sim, rc_step, sc.rtol > 0 ? "pr_advance (cycle)" : "pr_step (cycle)");
             }
             take_snapshot(sim, xyz, snap, snap_r, k);
         }

@@ -288,22 +288,34 @@ check "swim --free 1 --out: the series, the force and the trail" \
     eval 'is 0 && [ -s "$dir/fo/series_spatial.csv" ] && [ -s "$dir/fo/trail_spatial.svg" ] && [ -s "$dir/fo/force_spatial.svg" ]'
 
 # ---- error-controlled steps in the examples (issue 17): --rtol, dt the sampling interval ----------
-# the Fig. 2 whirl at n 12 over 3 s: fixed steps of tau/100 as the reference, then rtol 1e-3 sampled
-# every 10 ms; the frequencies agree to 10 rtol (bench/RESULTS.md measures 1.3e-3 at rtol 1e-3)
+# the Fig. 2 whirl at n 12 over 3 s: fixed steps of tau/100 as the reference; rtol 1e-3 sampled
+# every 0.1 s must match it to 10 rtol (bench/RESULTS.md measures 1.3e-3 at rtol 1e-3) in more
+# steps than samples, where fixed steps of 0.1 s are far off (so the check can tell them apart)
 run "$B/whirl" --n 12 --t_end 3 --dt 0.001
 f_fixed=$(val frequency_hz)
-run "$B/whirl" --n 12 --t_end 3 --dt 0.01 --rtol 1e-3
-check "whirl --rtol 1e-3 --dt 0.01 runs, whirls and reports the steps it took" \
-    eval 'is 0 && has "motion=whirling" && [ -n "$(val steps_taken)" ] && no_nan'
-check "whirl --rtol 1e-3: the frequency of fixed steps of tau/100 to 1e-2 ($f_fixed Hz, $(val frequency_hz) Hz)" \
+run "$B/whirl" --n 12 --t_end 3 --dt 0.1
+f_coarse=$(val frequency_hz)
+check "whirl --dt 0.1 (fixed) is more than 5% off fixed tau/100 steps ($f_coarse against $f_fixed Hz)" \
+    awk -v a="$f_fixed" -v b="$f_coarse" 'BEGIN { d = (b - a) / a; exit !(a > 0 && (d > 0.05 || d < -0.05)) }'
+run "$B/whirl" --n 12 --t_end 3 --dt 0.1 --rtol 1e-3
+check "whirl --rtol 1e-3 --dt 0.1 runs, whirls, and takes more steps than it samples" \
+    eval 'is 0 && has "motion=whirling" && [ "$(val steps_taken)" -gt "$(val steps)" ] && no_nan'
+check "whirl --rtol 1e-3 --dt 0.1: the frequency of fixed tau/100 steps to 1e-2 ($(val frequency_hz) Hz)" \
     awk -v a="$f_fixed" -v b="$(val frequency_hz)" 'BEGIN { d = (b - a) / a; exit !(a > 0 && d < 1e-2 && d > -1e-2) }'
-took() { grep -q "steps_taken=[1-9]" "$dir/out"; } # (swim's keys carry the swimmer's name)
-for e in flap swim; do
-    run "$B/$e" --n 8 --t_end 1 --dt 0.01 --rtol 1e-2
-    check "$e --rtol 1e-2 --dt 0.01 runs and reports the steps it took" eval 'is 0 && took && no_nan'
+# more steps taken than samples (swim's keys carry the swimmer's name: PREFIX)
+took() { [ "$(val "$1"steps_taken)" -gt "$(val "$1"steps)" ]; }
+run "$B/flap" --n 8 --t_end 1 --dt 0.1 --rtol 1e-2
+check "flap --rtol 1e-2 --dt 0.1 runs in more steps than samples" eval 'is 0 && took "" && no_nan'
+run "$B/swim" --n 8 --t_end 1 --dt 0.1 --rtol 1e-2
+check "swim --rtol 1e-2 --dt 0.1 runs in more steps than samples" eval 'is 0 && took planar_ && took spatial_ && no_nan'
+run "$B/swim" --n 8 --t_end 1 --dt 0.1 --rtol 1e-2 --free 1
+check "swim --free 1 --rtol 1e-2 runs in more steps than samples" eval 'is 0 && has "free=1" && took planar_ && took spatial_ && no_nan'
+for e in orbit mix; do
+    run "$B/$e" --rtol 1e-3
+    check "$e --rtol 1e-3 exits 2: it takes fixed steps" eval 'refused && says "fixed steps"'
 done
-run "$B/swim" --n 8 --t_end 1 --dt 0.01 --rtol 1e-2 --free 1
-check "swim --free 1 --rtol 1e-2 runs and reports the steps it took" eval 'is 0 && took && no_nan'
+run "$B/sweep" --n 4 --t_end 0.2 --dt 0.05 --rtol 1e-3 --orbit 1 --sweep intensity=100:200:2
+check "sweep --orbit 1 --rtol 1e-3 exits 2: the orbit needs fixed steps" eval 'refused && says "fixed steps"'
 
 # ---- the periodic orbit (build/orbit, PHYSICS.md 16.6): a small whirl, n 8, dt 2 ms ---------
 OQ="--n 8 --dt 0.002 --t_run 4 --multipliers 4 --krylov 12"
