@@ -5035,7 +5035,8 @@ PHOTOROD__NOINLINE static void pr__commit_dynamic(pr_sim *s, const pr__ctx *cx)
         pr_vec3 wn = pr__new_omega(s, c, i);
         s->q1[i] = s->q[i]; s->w1[i] = s->w[i];
         s->q[i] = s->qt[i]; s->w[i] = wn;
-        /* no slope for the multipliers' predictor without a history */
+        /* lam1 is read only with a history (the predictor), and this is
+         * where one begins: no slope for the multipliers without one */
         s->lam1[i] = s->hd->have_prev ? s->lam[i] : s->lt[i];
         s->lam[i] = s->lt[i];
         s->Tnc[i] = s->Tnew[i];
@@ -5074,7 +5075,7 @@ static void pr__commit_static(pr_sim *s, const pr__ctx *cx)
     for (i = 0; i < s->n; i++) {
         s->q[i] = s->q1[i] = s->qt[i];
         s->w[i] = s->w1[i] = pr_v3(0, 0, 0);
-        s->lam[i] = s->lam1[i] = s->lt[i];
+        s->lam[i] = s->lt[i];
         s->Tnc[i] = s->Tnew[i];
     }
     s->hd->have_prev = 0;
@@ -5918,7 +5919,6 @@ PHOTOROD_DEF int pr_set_state(pr_sim *s, const pr_real *xyz, const pr_quat *q, c
     for (i = 0; i < s->n; i++) {
         s->q[i] = s->q1[i] = pr_q_normalize(q[i]);
         s->w[i] = s->w1[i] = w ? pr_v3(w[3 * i], w[3 * i + 1], w[3 * i + 2]) : pr_v3(0, 0, 0);
-        s->lam1[i] = s->lam[i];
     }
     /* forces at the new state, for the trapezoidal part of the next step */
     {

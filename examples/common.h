@@ -80,16 +80,24 @@ EX_FN void ex_check(const pr_sim *sim, int rc, const char *what)
 /* Step `step` (> 0) of an example's time loop that started at t0: one step
  * of dt, or with the scene's rtol > 0 the error-controlled steps to t0 +
  * step dt (pr_advance, PHYSICS.md section 17): dt is then the interval at
- * which the example samples, not the step. The name of the call, for
- * ex_check, in *what. */
-EX_FN int ex_advance(pr_sim *sim, const pr_scene *sc, double t0, long step, const char **what)
+ * which the example samples, not the step. */
+EX_FN int ex_advance(pr_sim *sim, const pr_scene *sc, double t0, long step)
 {
-    if (sc->rtol > 0) {
-        *what = "pr_advance";
-        return pr_advance(sim, (pr_real)(t0 + (double)step * (double)sc->dt));
-    }
-    *what = "pr_step";
+    if (sc->rtol > 0) return pr_advance(sim, (pr_real)(t0 + (double)step * (double)sc->dt));
     return pr_step(sim, sc->dt);
+}
+
+/* The same through ex_check: an error exits 3 naming the call, and the
+ * loop (where, e.g. "cycle"; NULL for the main loop). */
+EX_FN void ex_advance_checked(pr_sim *sim, const pr_scene *sc, double t0, long step, const char *where)
+{
+    char what[64];
+    const char *call = sc->rtol > 0 ? "pr_advance" : "pr_step";
+    int rc = ex_advance(sim, sc, t0, step);
+    if (rc == PR_OK) return;
+    if (where) snprintf(what, sizeof what, "%s (%s)", call, where);
+    else snprintf(what, sizeof what, "%s", call);
+    ex_check(sim, rc, what);
 }
 
 /* For the examples that take fixed steps of dt only (orbit: the periodic

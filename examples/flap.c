@@ -207,10 +207,9 @@ int main(int argc, char **argv)
     ex_check(sim, pr_motion_init(&planar, sim, mid, (pr_real)t_transient), "pr_motion_init");
     ex_check(sim, pr_motion_init(&whole, sim, mid, (pr_real)t_transient), "pr_motion_init");
     long step;
-    const char *what = "pr_step";
     for (step = 0; step <= nsteps; step++) {
         double t, ymax, zmax;
-        if (step > 0) { int rc_step = ex_advance(sim, &sc, 0, step, &what); ex_check(sim, rc_step, what); }
+        if (step > 0) ex_advance_checked(sim, &sc, 0, step, NULL);
         t = (double)pr_time(sim);
         ex_check(sim, pr_nodes(sim, xyz), "pr_nodes");
         largest_y_z(xyz, n, &ymax, &zmax);
@@ -342,10 +341,7 @@ int main(int argc, char **argv)
             ex_check(replay, pr_prestress(replay), "pr_prestress (replay)");
             for (k = 0; k < K; k++) {
                 long target = start + (long)((double)k * (double)cycle_steps / K + 0.5); /* <= start + cycle_steps */
-                for (; done < target; done++) {
-                    int rc_step = ex_advance(replay, &sc, 0, done + 1, &what);
-                    ex_check(replay, rc_step, sc.rtol > 0 ? "pr_advance (replay)" : "pr_step (replay)");
-                }
+                for (; done < target; done++) ex_advance_checked(replay, &sc, 0, done + 1, "replay");
                 take_snapshot(replay, xyz, snap, snap_r, k);
             }
             t_cycle = (double)start * dt;

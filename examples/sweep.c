@@ -320,8 +320,7 @@ static void run_point(const pr_scene *base, const sweep_key *keys, int nkeys, lo
     if (rc == PR_OK) rc = pr_prestress(sim);
     if (rc == PR_OK) rc = pr_motion_init(&m, sim, -1, (pr_real)t_transient);
     for (step = 0; rc == PR_OK && step <= nsteps; step++) {
-        const char *what;
-        if (step > 0) rc = ex_advance(sim, &sc, 0, step, &what);
+        if (step > 0) rc = ex_advance(sim, &sc, 0, step);
         if (rc == PR_OK) rc = pr_propulsive_force(sim, &F);
         if (rc == PR_OK) rc = pr_motion_update(&m, sim, &F);
     }

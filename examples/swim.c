@@ -324,12 +324,11 @@ static void swim(const pr_scene *scene, const char *name, double phi, double t_t
     pr_vec3 F = pr_v3(0, 0, 0), F_prev, bead = pr_v3(0, 0, 0);
     double t = 0, t_prev, mid_y_prev = 0;
     long step;
-    const char *what = "pr_step";
     ex_check(sim, pr_motion_init(&m, sim, mid, (pr_real)t_transient), "pr_motion_init");
     for (step = 0; step <= nsteps; step++) {
         double I_prev[3];
         F_prev = F; t_prev = t;
-        if (step > 0) { int rc_step = ex_advance(sim, &sc, 0, step, &what); ex_check(sim, rc_step, what); }
+        if (step > 0) ex_advance_checked(sim, &sc, 0, step, NULL);
         ex_eig_step(&eig, sim, step);
         if (vtk_dir && (step % vtk_k == 0 || step == nsteps)) vtk_frame(&vs, sim);
         t = (double)pr_time(sim);
@@ -585,10 +584,9 @@ static void swim_free(const pr_scene *scene, const char *name, double phi, doubl
     ex_check(sim, pr_nodes(sim, xyz), "pr_nodes");
     clamp0 = pr_v3(xyz[0], xyz[1], xyz[2]);
     ang = body_whirl_angle(xyz, mid, clamp0, q);
-    const char *what = "pr_step";
     for (step = 0; step <= nsteps; step++) {
         double P = 0;
-        if (step > 0) { int rc_step = ex_advance(sim, &sc, 0, step, &what); ex_check(sim, rc_step, what); }
+        if (step > 0) ex_advance_checked(sim, &sc, 0, step, NULL);
         t = (double)pr_time(sim);
         ex_check(sim, pr_propulsive_force(sim, &F), "pr_propulsive_force");
         ex_check(sim, pr_bead(sim, &trail, NULL), "pr_bead");

@@ -231,9 +231,8 @@ int main(int argc, char **argv)
     ex_check(sim, pr_motion_init(&m, sim, mid, (pr_real)t_transient), "pr_motion_init");
     long step;
     const double t0 = (double)pr_time(sim);
-    const char *what = "pr_step";
     for (step = 0; step <= nsteps; step++) {
-        if (step > 0) { int rc_step = ex_advance(sim, &sc, t0, step, &what); ex_check(sim, rc_step, what); }
+        if (step > 0) ex_advance_checked(sim, &sc, t0, step, NULL);
         ex_check(sim, pr_motion_update(&m, sim, NULL), "pr_motion_update");
         ex_eig_step(&eig, sim, step);
         ex_check(sim, pr_nodes(sim, xyz), "pr_nodes");
@@ -290,10 +289,7 @@ int main(int argc, char **argv)
         int k;
         for (k = 1; k < K; k++) {
             long target = (long)((double)k * (double)cycle_steps / K + 0.5); /* <= cycle_steps */
-            for (; done < target; done++) {
-                int rc_step = ex_advance(sim, &sc, t_main, done + 1, &what);
-                ex_check(sim, rc_step, sc.rtol > 0 ? "pr_advance (cycle)" : "pr_step (cycle)");
-            }
+            for (; done < target; done++) ex_advance_checked(sim, &sc, t_main, done + 1, "cycle");
             take_snapshot(sim, xyz, snap, snap_r, k);
         }
         nsnap = K;
