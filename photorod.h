@@ -1596,20 +1596,31 @@ static PHOTOROD__INLINE void pr__band_axpy(pr_real *PHOTOROD__RESTRICT y, const 
 /* One elimination step below pivot (j,j): the multipliers
  * l_r = A(j+r,j) / A(j,j), r = 1..km, overwrite the entries they annihilate,
  * then rows j+1..j+km of columns j+1..ju lose l_r times row j.  Column by
- * column, so the inner loop runs over contiguous memory. */
-static void pr__band_eliminate(pr_real *ab, int ldab, int kv, int j, int km,
-                               int ju)
+ * column, so the inner loop runs over contiguous memory.
+ * The KKT bands are sparse inside: a column's last multipliers are often
+ * exact zeros (no coupling that far down), and the update stops at the last
+ * nonzero one, whose index it returns. Leaving out y -= 0 u changes no bit
+ * of a finite y. With utop, utop[c] becomes j where U(j,c) is column c's
+ * first nonzero above its diagonal: row j is final once swapped, and the
+ * steps run down the rows. */
+static int pr__band_eliminate(pr_real *ab, int ldab, int kv, int j, int km,
+                              int ju, int *utop)
 {
     pr_real *cj = pr__band_col(ab, ldab, j);
     pr_real piv = cj[kv];
-    int c, r;
-    for (r = 1; r <= km; r++) cj[kv + r] /= piv;
+    int c, r, last = 0;
+    for (r = 1; r <= km; r++) {
+        cj[kv + r] /= piv;
+        if (cj[kv + r] != PHOTOROD_R(0.0)) last = r;
+    }
     for (c = j + 1; c <= ju; c++) {
         pr_real *cc = pr__band_col(ab, ldab, c);
         pr_real u = cc[kv + j - c]; /* U(j,c) */
         if (u == PHOTOROD_R(0.0)) continue; /* common in sparse KKT bands */
-        pr__band_axpy(cc + kv + j + 1 - c, cj + kv + 1, u, km);
+        if (utop && utop[c] > j) utop[c] = j;
+        pr__band_axpy(cc + kv + j + 1 - c, cj + kv + 1, u, last);
     }
+    return last;
 }
 
 PHOTOROD_DEF int pr_band_factor(int n, int kl, int ku, pr_real *ab, int ldab,
@@ -1624,12 +1635,19 @@ PHOTOROD_DEF int pr_band_factor(int n, int kl, int ku, pr_real *ab, int ldab,
  * tiny, or not finite, is PR_ERR_SINGULAR. The Newton solver calls it
  * directly with tiny = 0 (pr__newton): the public entry's scan of the whole
  * band for inf and NaN cost 8% of a step (Fig. 2, n = 24, tau/10), and a
- * NaN there shows up as a NaN pivot or a NaN update, which Newton refuses. */
+ * NaN there shows up as a NaN pivot or a NaN update, which Newton refuses.
+ * With ext (2n ints, or NULL) it also records the factors' extents for
+ * pr__band_solve_one: ext[j] multipliers in column j up to its last nonzero,
+ * and ext[n + j] the first row of U's column j that is not an exact zero
+ * (j itself if none). */
 static int pr__band_factor_checked(int n, int kl, int ku, pr_real *ab, int ldab, int *ipiv, pr_real tiny,
-                                   pr_real thresh)
+                                   pr_real thresh, int *ext)
 {
-    int kv = kl + ku, j, ju = 0;
+    int kv = kl + ku, j, ju = 0, last;
+    int *utop = ext ? ext + n : 0;
     pr__band_clear_fill(n, kl, ab, ldab);
+    if (utop)
+        for (j = 0; j < n; j++) utop[j] = j;
     for (j = 0; j < n; j++) {
         /* candidates: rows j..j+km of column j (the band ends km below) */
         int km = pr__band_imin(kl, n - 1 - j);
@@ -1644,7 +1662,8 @@ static int pr__band_factor_checked(int n, int kl, int ku, pr_real *ab, int ldab,
          * overflow) */
         ju = pr__band_imax(ju, j + pr__band_imin(ku + p, n - 1 - j));
         if (p != 0) pr__band_swap_rows(ab, ldab, kv, j, p, ju);
-        pr__band_eliminate(ab, ldab, kv, j, km, ju);
+        last = pr__band_eliminate(ab, ldab, kv, j, km, ju, utop);
+        if (ext) ext[j] = last;
     }
     return PR_OK;
 }
@@ -1658,7 +1677,7 @@ PHOTOROD_DEF int pr_band_factor_tol(int n, int kl, int ku, pr_real *ab, int ldab
     amax = pr__band_maxabs(n, kl, ku, ab, ldab);
     if (amax < PHOTOROD_R(0.0)) return PR_ERR_SINGULAR; /* inf or NaN in A */
     if (!(rel_tol >= PHOTOROD_R(0.0)) || !pr__band_finite(rel_tol)) return PR_ERR_ARG;
-    return pr__band_factor_checked(n, kl, ku, ab, ldab, ipiv, rel_tol * amax, PHOTOROD_R(1));
+    return pr__band_factor_checked(n, kl, ku, ab, ldab, ipiv, rel_tol * amax, PHOTOROD_R(1), 0);
 }
 
 /* ---- solve helpers ---- */
@@ -1681,14 +1700,15 @@ static int pr__band_check_factors(int n, int kl, int ku, const pr_real *ab,
 }
 
 /* x := L^{-1} P x, replaying the row exchanges and eliminations of the
- * factorization in the same order on the right-hand side. */
+ * factorization in the same order on the right-hand side (with the
+ * extents ext of pr__band_factor_checked, or NULL: the whole band). */
 static void pr__band_forward(int n, int kl, int ku, const pr_real *ab,
-                             int ldab, const int *ipiv, pr_real *x)
+                             int ldab, const int *ipiv, const int *ext, pr_real *x)
 {
     int kv = kl + ku, j;
     for (j = 0; j < n - 1; j++) {
         const pr_real *cj = pr__band_ccol(ab, ldab, j);
-        int km = pr__band_imin(kl, n - 1 - j), p = ipiv[j];
+        int km = ext ? ext[j] : pr__band_imin(kl, n - 1 - j), p = ipiv[j];
         pr_real t = x[p];
         x[p] = x[j];
         x[j] = t;
@@ -1698,10 +1718,11 @@ static void pr__band_forward(int n, int kl, int ku, const pr_real *ab,
 }
 
 /* x := U^{-1} x, back substitution by columns: once x[j] is known its
- * multiple of column j of U (rows j-kv..j-1) is removed from the rows above,
- * which again walks contiguous memory. */
+ * multiple of column j of U (rows j-kv..j-1; from utop[j], the first that is
+ * not an exact zero, with the extents) is removed from the rows above, which
+ * again walks contiguous memory. */
 static void pr__band_backward(int n, int kl, int ku, const pr_real *ab,
-                              int ldab, pr_real *x)
+                              int ldab, const int *utop, pr_real *x)
 {
     int kv = kl + ku, i, j;
     for (j = n - 1; j >= 0; j--) {
@@ -1709,18 +1730,23 @@ static void pr__band_backward(int n, int kl, int ku, const pr_real *ab,
         pr_real t = x[j] / cj[kv];
         x[j] = t;
         if (t == PHOTOROD_R(0.0)) continue;
-        i = pr__band_imax(0, j - kv);
+        i = utop ? utop[j] : pr__band_imax(0, j - kv);
         pr__band_axpy(x + i, cj + kv + i - j, t, j - i);
     }
 }
 
 /* one right-hand side x := A^-1 x on factors known to be good (the Newton
  * solver's own, whose pivots its factorisation checked: the public entry's
- * scan of ipiv and the diagonal, O(n) branches a solve, is skipped there) */
-static void pr__band_solve_one(int n, int kl, int ku, const pr_real *ab, int ldab, const int *ipiv, pr_real *x)
+ * scan of ipiv and the diagonal, O(n) branches a solve, is skipped there).
+ * With the factors' extents ext (pr__band_factor_checked; NULL: the whole
+ * band) the substitutions leave out the exact zeros at the ends of L's and
+ * U's columns, the same bits: on the Fig. 2 scene (n = 48, rtol 1e-3) they
+ * are half of U's band and a fifth of L's. */
+static void pr__band_solve_one(int n, int kl, int ku, const pr_real *ab, int ldab, const int *ipiv, const int *ext,
+                               pr_real *x)
 {
-    pr__band_forward(n, kl, ku, ab, ldab, ipiv, x);
-    pr__band_backward(n, kl, ku, ab, ldab, x);
+    pr__band_forward(n, kl, ku, ab, ldab, ipiv, ext, x);
+    pr__band_backward(n, kl, ku, ab, ldab, ext ? ext + n : 0, x);
 }
 
 PHOTOROD_DEF int pr_band_solve(int n, int kl, int ku, const pr_real *ab,
@@ -1735,7 +1761,7 @@ PHOTOROD_DEF int pr_band_solve(int n, int kl, int ku, const pr_real *ab,
     if (rc != PR_OK) return rc;
     /* each column of B is an independent right-hand side; solving one
      * contiguous vector at a time keeps the inner loops stride-1 */
-    for (k = 0; k < nrhs; k++) pr__band_solve_one(n, kl, ku, ab, ldab, ipiv, b + (size_t)k * (size_t)ldb);
+    for (k = 0; k < nrhs; k++) pr__band_solve_one(n, kl, ku, ab, ldab, ipiv, 0, b + (size_t)k * (size_t)ldb);
     return PR_OK;
 }
 
@@ -3035,11 +3061,13 @@ struct pr_sim {
     pr_quat *q, *q1, *qc_to;
     /* work */
     pr_vec3 *xt, *lt, *Fnew, *Tnew, *kt, *lb_now;
+    pr_vec3 *yb;         /* the frames' step back in the chart, once a step (pr__coef.yb) */
     pr_real *nct, *qy1, *qy2, *qw; /* full model: trial n_c; the section rule */
     int npts;            /* full model: points per joint slot (0: reduced) */
     pr_quat *qt;
     pr_real *ab, *r;
     int *ipiv;
+    int *lu_ext;         /* the Newton factors' extents: N multiplier counts, N first rows of U (pr__band_factor_checked) */
     pr_real *ek;         /* stability: the symmetric KKT matrix, 12 diagonals (see pr__eig_build) */
     /* free swimmer (PHYSICS.md section 12): the body's trial state and its bordered Newton system */
     pr_vec3 btc;         /* [m] trial reference point of the body */
@@ -3060,7 +3088,7 @@ struct pr_sim {
  * pr_sim_size and pr_sim_init alike */
 typedef struct pr__layout {
     size_t state, backup, state_bytes, x, v, w, lam, lam1, x1, v1, w1, Fnc, Tnc, kappa0, q, q1,
-        xt, lt, Fnew, Tnew, qt, ab, r, ipiv, ek, ew, bB, xc_to, qc_to, lb_prev, nc, kt, lb_now, nct, qy1, qy2, qw, total;
+        xt, lt, Fnew, Tnew, yb, qt, ab, r, ipiv, lu_ext, ek, ew, bB, xc_to, qc_to, lb_prev, nc, kt, lb_now, nct, qy1, qy2, qw, total;
 } pr__layout;
 
 /* Sizes are checked: a product or sum that does not fit a size_t (a 32-bit
@@ -3121,6 +3149,7 @@ static pr__layout pr__layout_for(int n, int npts, int stability, int free_body)
     L.Fnew = pr__take(&at, nn, v3);
     L.lt = pr__take(&at, ns, v3);
     L.Tnew = pr__take(&at, ns, v3);
+    L.yb = pr__take(&at, ns, v3);
     L.qt = pr__take(&at, ns, qq);
     L.kt = pr__take(&at, nn, v3);
     L.lb_now = pr__take(&at, nn, v3);
@@ -3131,6 +3160,7 @@ static pr__layout pr__layout_for(int n, int npts, int stability, int free_body)
     L.r = pr__take(&at, N, sizeof(pr_real));
     L.ab = pr__take(&at, pr__size_mul(N, ldab), sizeof(pr_real));
     L.ipiv = pr__take(&at, N, sizeof(int));
+    L.lu_ext = pr__take(&at, pr__size_mul(2, N), sizeof(int));
     L.ek = pr__take(&at, stability ? pr__size_mul(N, (size_t)(kl + 1)) : 0, sizeof(pr_real));
     L.ew = pr__take(&at, stability ? pr__size_mul(4, N) : 0, sizeof(pr_real));
     L.bB = pr__take(&at, free_body ? pr__size_mul(6, N) : 0, sizeof(pr_real));
@@ -3297,6 +3327,7 @@ PHOTOROD_DEF pr_sim *pr_sim_init(void *mem, size_t bytes, const pr_scene *sc, in
     s->xc_to = PHOTOROD__AT(pr_vec3, L.xc_to); s->qc_to = PHOTOROD__AT(pr_quat, L.qc_to);
     s->xt = PHOTOROD__AT(pr_vec3, L.xt); s->Fnew = PHOTOROD__AT(pr_vec3, L.Fnew);
     s->lt = PHOTOROD__AT(pr_vec3, L.lt); s->Tnew = PHOTOROD__AT(pr_vec3, L.Tnew);
+    s->yb = PHOTOROD__AT(pr_vec3, L.yb);
     s->qt = PHOTOROD__AT(pr_quat, L.qt);
     s->lb_prev = PHOTOROD__AT(pr_vec3, L.lb_prev);
     s->nc = PHOTOROD__AT(pr_real, L.nc);
@@ -3316,6 +3347,7 @@ PHOTOROD_DEF pr_sim *pr_sim_init(void *mem, size_t bytes, const pr_scene *sc, in
     s->r = PHOTOROD__AT(pr_real, L.r);
     s->ab = PHOTOROD__AT(pr_real, L.ab);
     s->ipiv = PHOTOROD__AT(int, L.ipiv);
+    s->lu_ext = PHOTOROD__AT(int, L.lu_ext);
     s->ek = PHOTOROD__AT(pr_real, L.ek);
     s->ew = PHOTOROD__AT(pr_real, L.ew);
     s->bB = PHOTOROD__AT(pr_real, L.bB);
@@ -3380,7 +3412,10 @@ PHOTOROD_DEF void pr_sim_destroy(pr_sim *s)
 /* One time step of a linear two-step method on every first-order equation
  * y' = f:  a2 y_{n+1} + a1 y_n + a0 y_{n-1} = dt (b2 f_{n+1} + b1 f_n).
  * Static solves set dynamic = 0 (no inertia, no drag, f at the new state). */
-typedef struct pr__coef { pr_real a2, a1, a0, b2, b1, dt; int dynamic; } pr__coef;
+/* yb: the frames' step back in the chart, rotvec(q_n* q_{n-1}) per segment,
+ * computed once a step (pr__try_step; it does not change while Newton
+ * iterates), or NULL: computed where it is read (pr__chart_back) */
+typedef struct pr__coef { pr_real a2, a1, a0, b2, b1, dt; int dynamic; const pr_vec3 *yb; } pr__coef;
 
 /* the terms of the residual, as bits of pr__ctx.terms */
 enum {
@@ -3404,7 +3439,7 @@ typedef struct pr__ctx {
 static pr__coef pr__coef_static(void)
 {
     pr__coef c;
-    c.a2 = c.b2 = PHOTOROD_R(1); c.a1 = c.a0 = c.b1 = c.dt = PHOTOROD_R(0); c.dynamic = 0;
+    c.a2 = c.b2 = PHOTOROD_R(1); c.a1 = c.a0 = c.b1 = c.dt = PHOTOROD_R(0); c.dynamic = 0; c.yb = 0;
     return c;
 }
 
@@ -3419,7 +3454,7 @@ static pr__coef pr__coef_dynamic(const pr_sim *s, pr_real dt)
 {
     pr__coef c;
     pr_real cb = PHOTOROD_R(0), w;
-    c.dt = dt; c.dynamic = 1;
+    c.dt = dt; c.dynamic = 1; c.yb = 0;
     if (s->sc.stepper == PR_STEPPER_EULER) cb = PHOTOROD_R(1);
     else if (s->sc.stepper == PR_STEPPER_BDF2)
         cb = (PHOTOROD_R(1) - s->sc.rho_inf) / (PHOTOROD_R(1) + s->sc.rho_inf);
@@ -3464,13 +3499,18 @@ static pr_vec3 pr__new_velocity(const pr_sim *s, const pr__coef *c, int i)
     return pr_v3_scale(u, PHOTOROD_R(1) / (c->dt * c->b2));
 }
 
+/* segment i's frame one step back in the chart of q_n: rotvec(q_n* q_{n-1}) */
+static pr_vec3 pr__chart_back(const pr_sim *s, const pr__coef *c, int i)
+{
+    return c->yb ? c->yb[i] : pr__q_rotvec(pr_q_mul(pr_q_conj(s->q[i]), s->q1[i]));
+}
+
 /* The same equation for the frames, in the local chart y = rotation vector
  * from q_n: u = dy/dt at the new time (before the chart's Jacobian). */
 static pr_vec3 pr__chart_rate(const pr_sim *s, const pr__coef *c, int i, pr_vec3 y)
 {
     pr_vec3 u = pr_v3_scale(y, c->a2);
-    if (c->a0 != PHOTOROD_R(0))
-        u = pr_v3_add(u, pr_v3_scale(pr__q_rotvec(pr_q_mul(pr_q_conj(s->q[i]), s->q1[i])), c->a0));
+    if (c->a0 != PHOTOROD_R(0)) u = pr_v3_add(u, pr_v3_scale(pr__chart_back(s, c, i), c->a0));
     u = pr_v3_sub(u, pr_v3_scale(s->w[i], c->dt * c->b1));
     return pr_v3_scale(u, PHOTOROD_R(1) / (c->dt * c->b2));
 }
@@ -4380,13 +4420,14 @@ static void pr__dense6_solve(pr_real a[6][6], const int *piv, pr_real *b)
 }
 
 /* Block elimination of the bordered system [A B; C D] (PHYSICS.md section
- * 12.3), after A's band LU: Z = A^-1 B (six band solves, into bB) and the
- * Schur complement S = D - C Z (6 x 6, factored). O(n). */
+ * 12.3), after A's band LU (the Newton's own, checked, with its extents):
+ * Z = A^-1 B (six band solves, into bB) and the Schur complement
+ * S = D - C Z (6 x 6, factored). O(n). */
 PHOTOROD__NOINLINE static int pr__body_factor(pr_sim *s)
 {
-    int rc, j, k, m;
-    rc = pr_band_solve(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, s->bB, s->N, 6);
-    if (rc != PR_OK) return rc;
+    int j, k, m;
+    for (k = 0; k < 6; k++)
+        pr__band_solve_one(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, s->lu_ext, s->bB + (size_t)k * (size_t)s->N);
     for (j = 0; j < 6; j++)
         for (k = 0; k < 6; k++)
             for (m = 0; m < s->bCn; m++) s->bS[j][k] -= s->bCv[j][m] * s->bB[(size_t)k * (size_t)s->N + (size_t)s->bCc[m]];
@@ -4397,9 +4438,8 @@ PHOTOROD__NOINLINE static int pr__body_factor(pr_sim *s)
  * z - Z y and y = S^-1 (br - C z), z = A^-1 r */
 PHOTOROD__NOINLINE static int pr__body_solve(pr_sim *s)
 {
-    int rc, j, m, k;
-    rc = pr_band_solve(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, s->r, s->N, 1);
-    if (rc != PR_OK) return rc;
+    int j, m, k;
+    pr__band_solve_one(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, s->lu_ext, s->r);
     for (j = 0; j < 6; j++)
         for (m = 0; m < s->bCn; m++) s->br[j] -= s->bCv[j][m] * s->r[s->bCc[m]];
     pr__dense6_solve(s->bS, s->bpiv, s->br);
@@ -4412,9 +4452,9 @@ PHOTOROD__NOINLINE static int pr__body_solve(pr_sim *s)
  * (pr__band_pivot): a swap only where the diagonal is below a tenth of the
  * largest candidate, as UMFPACK's default. Fewer swaps keep U's rows
  * shorter, so the elimination updates fewer entries; how many fewer depends
- * on the rod and the step (PHYSICS.md 17). The substitutions sweep the whole
- * band either way. Fixed steps keep partial pivoting, so their results stay
- * the same bits. */
+ * on the rod and the step (PHYSICS.md 17). (The substitutions' work follows
+ * the factors' extents, pr__band_solve_one.) Fixed steps keep partial
+ * pivoting, so their results stay the same bits. */
 #define PHOTOROD__PIVOT_THRESHOLD PHOTOROD_R(0.1)
 
 /* The linear algebra of one Newton iteration (factor unless a chord step,
@@ -4425,12 +4465,12 @@ static int pr__newton_solve(pr_sim *s, const pr__ctx *cx, int factor)
     if (factor) {
         s->factorisations++;
         rc = pr__band_factor_checked(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, PHOTOROD_R(0),
-                                     s->adaptive ? PHOTOROD__PIVOT_THRESHOLD : PHOTOROD_R(1));
+                                     s->adaptive ? PHOTOROD__PIVOT_THRESHOLD : PHOTOROD_R(1), s->lu_ext);
         if (rc != PR_OK) return rc;
         if (pr__body_on(s, cx) && (rc = pr__body_factor(s)) != PR_OK) return rc;
     }
     if (pr__body_on(s, cx)) return pr__body_solve(s);
-    pr__band_solve_one(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, s->r);
+    pr__band_solve_one(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, s->lu_ext, s->r);
     return PR_OK;
 }
 
@@ -5129,13 +5169,13 @@ static pr_vec3 pr__predict_quadratic(pr_vec3 x0, pr_vec3 v0, pr_vec3 back, pr_re
  * through the last two states with the last velocity (positions, and the
  * frames in body rotation vectors, theta(-h1) = rotvec(q* q1)), one order
  * closer than x + dt v: 10-15% fewer Newton iterations (bench_adaptive) */
-static void pr__predict_motion_quadratic(pr_sim *s, pr_real dt)
+static void pr__predict_motion_quadratic(pr_sim *s, const pr__coef *c, pr_real dt)
 {
     pr_real h1 = s->hd->dt_prev;
     int i;
     for (i = 0; i <= s->n; i++) s->xt[i] = pr__predict_quadratic(s->x[i], s->v[i], s->x1[i], dt, h1);
     for (i = 0; i < s->n; i++) {
-        pr_vec3 back = pr__q_rotvec(pr_q_mul(pr_q_conj(s->q[i]), s->q1[i]));
+        pr_vec3 back = pr__chart_back(s, c, i);
         s->qt[i] = pr__q_update(s->q[i], pr__predict_quadratic(pr_v3(0, 0, 0), s->w[i], back, dt, h1));
         /* the multipliers (the section forces) on the line through the
          * last two steps: they have no velocity of their own to carry on */
@@ -5152,7 +5192,7 @@ PHOTOROD__NOINLINE static void pr__predict_motion(pr_sim *s, const pr__ctx *cx, 
     int i;
     if (!s->hd->have_prev) return;
     if (s->adaptive && s->hd->dt_prev > PHOTOROD_R(0)) {
-        pr__predict_motion_quadratic(s, dt);
+        pr__predict_motion_quadratic(s, &cx->c, dt);
         if (s->end[0].pos_fixed) s->xt[0] = cx->xc[0];
         if (s->end[1].pos_fixed) s->xt[s->n] = cx->xc[1];
         return;
@@ -5218,6 +5258,17 @@ static int pr__solve_with_retry(pr_sim *s, pr__ctx *cx, int *iters)
     return rc; /* pr__newton counted the iterations in the stats */
 }
 
+/* The frames' step back, read by every residual's rotational inertia and
+ * by the predictor: once a step instead of at every Newton iteration (an
+ * atan2 a segment; the same bits). Not inlined: its frame is gone before
+ * Newton's deepest calls (the step path's stack, tests/test_mcu.sh). */
+PHOTOROD__NOINLINE static const pr_vec3 *pr__chart_back_all(pr_sim *s)
+{
+    int i;
+    for (i = 0; i < s->n; i++) s->yb[i] = pr__q_rotvec(pr_q_mul(pr_q_conj(s->q[i]), s->q1[i]));
+    return s->yb;
+}
+
 /* one step of length dt from the committed state, the ends at fraction f1
  * of the pr_step: the light explicitly, then the mechanics implicitly with
  * the new kappa0 (PHYSICS.md section 14) */
@@ -5226,6 +5277,7 @@ PHOTOROD__NOINLINE static int pr__try_step(pr_sim *s, const pr__span *sp, pr_rea
     pr__ctx cx = pr__ctx_static(s, s->hd->xc, s->hd->qc);
     int it = 0, rc;
     cx.c = pr__coef_dynamic(s, dt);
+    if (s->hd->have_prev) cx.c.yb = pr__chart_back_all(s);
     pr__clamps_at(s, sp, f1, &cx);
     pr__trial_from_state(s);
     pr__predict_motion(s, &cx, dt);

@@ -64,8 +64,9 @@ typedef struct run_out {
     int nmid, cap;
 } run_out;
 
-/* one run: fixed steps of dt (rtol 0) or error-controlled (rtol > 0, dt the first step) */
-static run_out run(const scene_def *d, int n, double dt, double rtol, int keep_mid, double t_end)
+/* one run: fixed steps of dt (rtol 0) or error-controlled (rtol > 0, dt the first step), the
+ * stepper bdf2 with rho_inf (0: BDF2 itself, the default) */
+static run_out run(const scene_def *d, int n, double dt, double rtol, double rho_inf, int keep_mid, double t_end)
 {
     pr_scene sc = pr_scene_default();
     pr_sim *s;
@@ -79,7 +80,7 @@ static run_out run(const scene_def *d, int n, double dt, double rtol, int keep_m
     double t0, t_prev = 0, y_prev = 0, Fx_int = 0, t_up0 = -1, t_up1 = -1;
     memset(&o, 0, sizeof o);
     for (k = 0; k < 5; k++) pr_scene_set(&sc, d->keys[k][0], d->keys[k][1]);
-    sc.n = n; sc.dt = (pr_real)dt; sc.rtol = (pr_real)rtol;
+    sc.n = n; sc.dt = (pr_real)dt; sc.rtol = (pr_real)rtol; sc.rho_inf = (pr_real)rho_inf;
     if (keep_mid) { o.cap = 4096; o.mid = (double *)malloc(sizeof(double) * 3 * (size_t)o.cap); }
     t0 = now();
     s = pr_sim_create(&sc, &err);
@@ -144,9 +145,9 @@ static void ref_at(const run_out *ref, double t, double *y, double *z)
 
 typedef struct row { double param, wall, newton, ef, em, eF, emax; long steps, rejected; int ok, adaptive; } row;
 
-static row measure(const scene_def *d, int n, const run_out *ref, double dt, double rtol)
+static row measure(const scene_def *d, int n, const run_out *ref, double dt, double rtol, double rho_inf)
 {
-    run_out o = run(d, n, dt, rtol, 1, d->t_end);
+    run_out o = run(d, n, dt, rtol, rho_inf, 1, d->t_end);
     row w;
     int k;
     memset(&w, 0, sizeof w);
@@ -190,30 +191,30 @@ typedef struct curve { char label[32]; row fx[5], ad[7]; } curve;
 static curve curves[3];
 static int ncurves;
 
-static int study(const scene_def *d, int n)
+static int study(const scene_def *d, int n, double rho)
 {
     static const double divs[] = {5, 10, 20, 50, 100};
     static const double rtols[] = {1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 3e-4, 1e-4};
     row fx[5], ad[7];
-    run_out ref = run(d, n, TAU / 400, 0, 1, d->t_end);
+    run_out ref = run(d, n, TAU / 400, 0, rho, 1, d->t_end);
     int k;
     if (!ref.ok) { printf("%s n %d: reference run failed\n", d->name, n); return 3; }
     for (k = 0; k < ref.nmid; k++) {
         double r = hypot(ref.mid[3 * k + 1], ref.mid[3 * k + 2]);
         if (r > ref.mid_r) ref.mid_r = r;
     }
-    printf("\n### %s, n = %d, %s: reference dt = tau/400: f = %.6f Hz, mean Fx = %.6e N (%.1f s wall)\n\n", d->name, n,
-           sizeof(pr_real) == sizeof(float) ? "float" : "double", ref.f, ref.Fx, ref.wall);
+    printf("\n### %s, n = %d, %s, rho_inf = %g: reference dt = tau/400: f = %.6f Hz, mean Fx = %.6e N (%.1f s wall)\n\n",
+           d->name, n, sizeof(pr_real) == sizeof(float) ? "float" : "double", rho, ref.f, ref.Fx, ref.wall);
     printf("| setting | wall (s) for %.0f s | steps | rejected | Newton/step | err f | err midpoint | err mean Fx | largest | fixed dt's wall at that error / adaptive's | the same for Newton iterations (all attempts) |\n", d->t_end);
     printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (k = 0; k < 5; k++) {
-        fx[k] = measure(d, n, &ref, TAU / divs[k], 0);
+        fx[k] = measure(d, n, &ref, TAU / divs[k], 0, rho);
         printf("| dt = tau/%g | %.3f | %ld | - | %.2f | %.2e | %.2e | %.2e | %.2e |%s |\n", divs[k], fx[k].wall, fx[k].steps,
                fx[k].newton, fx[k].ef, fx[k].em, fx[k].eF, fx[k].emax, fx[k].ok ? "" : " failed");
     }
     for (k = 0; k < 7; k++) {
         double wf, nf;
-        ad[k] = measure(d, n, &ref, 1e-3, rtols[k]);
+        ad[k] = measure(d, n, &ref, 1e-3, rtols[k], rho);
         wf = fixed_cost_at(fx, 5, ad[k].emax, 0);
         nf = fixed_cost_at(fx, 5, ad[k].emax, 1);
         printf("| rtol = %.0e | %.3f | %ld | %ld | %.2f | %.2e | %.2e | %.2e | %.2e | ", rtols[k], ad[k].wall, ad[k].steps,
@@ -308,20 +309,25 @@ static int ref_read(run_out *r, const char *path)
 /* mode 0: compute the reference; 1: and write it to path; 2: read it from path */
 static int converged(int mode, const char *path)
 {
-    static const struct { int n; double dt, rtol; } cand[] = {
-        {16, TAU / 10, 0}, {24, TAU / 10, 0}, {24, TAU / 20, 0}, {32, TAU / 20, 0}, {24, TAU / 100, 0}, {32, TAU / 100, 0},
-        {40, TAU / 100, 0}, {48, TAU / 100, 0}, {40, 1e-3, 3e-3}, {40, 1e-3, 1e-2}, {48, 1e-3, 3e-3}, {48, 1e-3, 1e-2},
-        {16, 1e-3, 1e-2}, {16, 1e-3, 3e-3}, {16, 1e-3, 1e-3}, {20, 1e-3, 1e-2}, {20, 1e-3, 3e-3}, {20, 1e-3, 1e-3},
-        {24, 1e-3, 1e-2}, {24, 1e-3, 3e-3}, {24, 1e-3, 1e-3}, {24, 1e-3, 3e-4}, {32, 1e-3, 1e-3}, {32, 1e-3, 3e-4},
-        {40, 1e-3, 1e-3}, {40, 1e-3, 3e-4}, {40, 1e-3, 1e-4}, {44, 1e-3, 1e-3}, {44, 1e-3, 5e-4}, {48, 1e-3, 1e-3},
-        {48, 1e-3, 7e-4}, {48, 1e-3, 5e-4}, {48, 1e-3, 3e-4},
+    /* rho: the stepper's rho_inf (0: BDF2, the default) */
+    static const struct { int n; double dt, rtol, rho; } cand[] = {
+        {16, TAU / 10, 0, 0}, {24, TAU / 10, 0, 0}, {24, TAU / 20, 0, 0}, {32, TAU / 20, 0, 0}, {24, TAU / 100, 0, 0},
+        {32, TAU / 100, 0, 0}, {40, TAU / 100, 0, 0}, {48, TAU / 100, 0, 0}, {40, 1e-3, 3e-3, 0}, {40, 1e-3, 1e-2, 0},
+        {48, 1e-3, 3e-3, 0}, {48, 1e-3, 1e-2, 0}, {16, 1e-3, 1e-2, 0}, {16, 1e-3, 3e-3, 0}, {16, 1e-3, 1e-3, 0},
+        {20, 1e-3, 1e-2, 0}, {20, 1e-3, 3e-3, 0}, {20, 1e-3, 1e-3, 0}, {24, 1e-3, 1e-2, 0}, {24, 1e-3, 3e-3, 0},
+        {24, 1e-3, 1e-3, 0}, {24, 1e-3, 3e-4, 0}, {32, 1e-3, 1e-3, 0}, {32, 1e-3, 3e-4, 0}, {40, 1e-3, 1e-3, 0},
+        {40, 1e-3, 3e-4, 0}, {40, 1e-3, 1e-4, 0}, {44, 1e-3, 1e-3, 0}, {44, 1e-3, 5e-4, 0}, {48, 1e-3, 1e-3, 0},
+        {48, 1e-3, 7e-4, 0}, {48, 1e-3, 5e-4, 0}, {48, 1e-3, 3e-4, 0},
+        /* the trapezoid-weighted members (PHYSICS.md section 17) */
+        {24, 1e-3, 1e-3, 0.7}, {32, 1e-3, 1e-3, 0.7}, {40, 1e-3, 3e-3, 0.7}, {44, 1e-3, 3e-3, 0.5},
+        {44, 1e-3, 3e-3, 0.7}, {44, 1e-3, 5e-3, 0.7}, {48, 1e-3, 5e-3, 0.7}, {48, 1e-3, 1e-3, 0.7},
     };
     run_out ref;
     int k, m;
     if (mode == 2) {
         if (!ref_read(&ref, path)) { printf("cannot read the reference from %s\n", path); return 3; }
     } else {
-        ref = run(&scenes[0], 128, TAU / 400, 0, 1, scenes[0].t_end);
+        ref = run(&scenes[0], 128, TAU / 400, 0, 0, 1, scenes[0].t_end);
         if (!ref.ok) { printf("reference run failed\n"); return 3; }
         if (mode == 1 && !ref_write(&ref, path)) { printf("cannot write the reference to %s\n", path); return 3; }
     }
@@ -333,9 +339,11 @@ static int converged(int mode, const char *path)
            sizeof(pr_real) == sizeof(float) ? "float" : "double", mode == 2 ? ", read from a file" : "", ref.f, ref.Fx);
     printf("| setting | wall (s) for 6 s | steps | Newton/step | err f | err midpoint | err mean Fx | largest |\n|---|---|---|---|---|---|---|---|\n");
     for (m = 0; m < (int)(sizeof cand / sizeof cand[0]); m++) {
-        row w = measure(&scenes[0], cand[m].n, &ref, cand[m].dt, cand[m].rtol);
-        if (cand[m].rtol > 0) printf("| n = %d, rtol = %.0e |", cand[m].n, cand[m].rtol);
-        else printf("| n = %d, dt = tau/%g |", cand[m].n, TAU / cand[m].dt);
+        row w = measure(&scenes[0], cand[m].n, &ref, cand[m].dt, cand[m].rtol, cand[m].rho);
+        if (cand[m].rtol > 0) printf("| n = %d, rtol = %.0e", cand[m].n, cand[m].rtol);
+        else printf("| n = %d, dt = tau/%g", cand[m].n, TAU / cand[m].dt);
+        if (cand[m].rho > 0) printf(", rho_inf = %g |", cand[m].rho);
+        else printf(" |");
         printf(" %.3f | %ld | %.2f | %.2e | %.2e | %.2e | %.2e |\n", w.wall, w.steps, w.newton, w.ef, w.em, w.eF, w.emax);
     }
     free(ref.mid);
@@ -351,7 +359,7 @@ typedef struct fl_count { double flops, reach, swaps; } fl_count;
 
 static fl_count factor_flops(const pr_sim *s, const pr_real *ab0, pr_real thresh, pr_real *work)
 {
-    int n = s->N, kl = s->kl, ku = s->ku, ldab = s->ldab, kv = kl + ku, j, ju = 0, c;
+    int n = s->N, kl = s->kl, ku = s->ku, ldab = s->ldab, kv = kl + ku, j, ju = 0, c, last;
     fl_count o = {0, 0, 0};
     memcpy(work, ab0, sizeof(pr_real) * (size_t)ldab * (size_t)n);
     pr__band_clear_fill(n, kl, work, ldab);
@@ -363,23 +371,25 @@ static fl_count factor_flops(const pr_sim *s, const pr_real *ab0, pr_real thresh
         if (p != 0) { pr__band_swap_rows(work, ldab, kv, j, p, ju); o.swaps++; }
         o.reach += ju - j;
         o.flops += km;
+        /* row j (U's) is final here: the elimination changes only the rows below */
+        last = pr__band_eliminate(work, ldab, kv, j, km, ju, 0);
         for (c = j + 1; c <= ju; c++)
-            if (pr__band_col(work, ldab, c)[kv + j - c] != PHOTOROD_R(0)) o.flops += 2.0 * km;
-        pr__band_eliminate(work, ldab, kv, j, km, ju);
+            if (pr__band_col(work, ldab, c)[kv + j - c] != PHOTOROD_R(0)) o.flops += 2.0 * last;
     }
     o.reach /= n; o.swaps /= n;
     return o;
 }
 
-/* flops of one solve on the factors: forward 2 km a column, backward a
- * division and 2 (j - i) */
+/* flops of one solve on the factors in s (the Newton solver's, with their
+ * extents): forward 2 a multiplier up to a column's last nonzero, backward a
+ * division and 2 an entry of U's column from its first nonzero */
 static double solve_flops(const pr_sim *s)
 {
     int n = s->N, j;
     double f = 0;
     for (j = 0; j < n; j++) {
-        f += 2.0 * pr__band_imin(s->kl, n - 1 - j);
-        f += 1.0 + 2.0 * (j - pr__band_imax(0, j - s->kl - s->ku));
+        if (j < n - 1) f += 2.0 * s->lu_ext[j];
+        f += 1.0 + 2.0 * (j - s->lu_ext[n + j]);
     }
     return f;
 }
@@ -397,7 +407,8 @@ static double time_it(pr_sim *s, const pr__ctx *cx, const pr_real *ab0, t_what w
     for (k = 0; k < s->N; k++) rhs[k] = (pr_real)1e-3 * (pr_real)((k * 7919) % 1000 - 500);
     if (what == T_SOLVE) {
         memcpy(s->ab, ab0, len);
-        pr__band_factor_checked(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, PHOTOROD_R(0), PHOTOROD__PIVOT_THRESHOLD);
+        pr__band_factor_checked(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, PHOTOROD_R(0), PHOTOROD__PIVOT_THRESHOLD,
+                                s->lu_ext);
     }
     while (t < 0.05) {
         if (what == T_FAC_PARTIAL || what == T_FAC_THRESH) memcpy(s->ab, ab0, len);
@@ -405,9 +416,9 @@ static double time_it(pr_sim *s, const pr__ctx *cx, const pr_real *ab0, t_what w
         t0 = now();
         if (what == T_JAC) pr__assemble(s, cx, 1);
         else if (what == T_RES) pr__assemble(s, cx, 0);
-        else if (what == T_SOLVE) pr__band_solve_one(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, s->r);
+        else if (what == T_SOLVE) pr__band_solve_one(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, s->lu_ext, s->r);
         else pr__band_factor_checked(s->N, s->kl, s->ku, s->ab, s->ldab, s->ipiv, PHOTOROD_R(0),
-                                     what == T_FAC_THRESH ? PHOTOROD__PIVOT_THRESHOLD : PHOTOROD_R(1));
+                                     what == T_FAC_THRESH ? PHOTOROD__PIVOT_THRESHOLD : PHOTOROD_R(1), s->lu_ext);
         t += now() - t0;
         reps++;
     }
@@ -450,10 +461,10 @@ static int floor_study(int n, double rtol)
     memcpy(ab0, s->ab, len);
     cp = factor_flops(s, ab0, PHOTOROD_R(1), work);
     ct = factor_flops(s, ab0, PHOTOROD__PIVOT_THRESHOLD, work);
-    fs = solve_flops(s);
     tJ = time_it(s, &cx, ab0, T_JAC); tR = time_it(s, &cx, ab0, T_RES);
     tFp = time_it(s, &cx, ab0, T_FAC_PARTIAL); tFt = time_it(s, &cx, ab0, T_FAC_THRESH);
     tS = time_it(s, &cx, ab0, T_SOLVE);
+    fs = solve_flops(s); /* on the threshold factors T_SOLVE made */
     printf("### the floor of a step: Fig. 2, n = %d (N = %d unknowns, kl = ku = %d), rtol = %g, %s\n\n", n, s->N, s->kl,
            rtol, sizeof(pr_real) == sizeof(float) ? "float" : "double");
     printf("measured over 0.5 .. 1 s: %.0f steps, %.2f Newton iterations and %.2f factorisations a step, %.1f us a step\n\n",
@@ -485,13 +496,18 @@ int main(int argc, char **argv)
         const scene_def *d = strcmp(argv[2], "fig5b") == 0 ? &scenes[1] : &scenes[0];
         int n = atoi(argv[3]);
         double v = atof(argv[5]), t_end = argc >= 7 ? atof(argv[6]) : d->t_end;
-        run_out o = strcmp(argv[4], "rtol") == 0 ? run(d, n, 1e-3, v, 0, t_end) : run(d, n, v, 0, 0, t_end);
-        printf("%s n %d %s %s: ok %d f %.6f Hz mean Fx %.6e N steps %ld rejected %ld newton/step %.2f wall %.3f s\n", d->name,
-               n, argv[4], argv[5], o.ok, o.f, o.Fx, o.steps, o.rejected, o.newton, o.wall);
+        double rho = argc >= 8 ? atof(argv[7]) : 0;
+        run_out o = strcmp(argv[4], "rtol") == 0 ? run(d, n, 1e-3, v, rho, 0, t_end) : run(d, n, v, 0, rho, 0, t_end);
+        printf("%s n %d %s %s rho_inf %g: ok %d f %.6f Hz mean Fx %.6e N steps %ld rejected %ld newton/step %.2f wall %.4f s\n", d->name,
+               n, argv[4], argv[5], rho, o.ok, o.f, o.Fx, o.steps, o.rejected, o.newton, o.wall);
         return o.ok ? 0 : 3;
     }
     printf("# bench_adaptive: error-controlled steps against fixed steps at the same n\n");
-    if (study(&scenes[0], 24) || study(&scenes[0], 32) || study(&scenes[1], 32)) return 3;
+    if (argc >= 3 && strcmp(argv[1], "rho_inf") == 0) { /* the study with that rho_inf, no diagram */
+        double rho = atof(argv[2]);
+        return study(&scenes[0], 24, rho) || study(&scenes[0], 32, rho) || study(&scenes[1], 32, rho) ? 3 : 0;
+    }
+    if (study(&scenes[0], 24, 0) || study(&scenes[0], 32, 0) || study(&scenes[1], 32, 0)) return 3;
     diagram();
     return 0;
 }

@@ -722,7 +722,7 @@ static void test_band_kkt(void)
 static int tband_factor_thresh(tband_sys *s, pr_real thresh)
 {
     memcpy(s->ab, s->ab0, (size_t)s->ldab * (size_t)s->n * sizeof(pr_real));
-    return pr__band_factor_checked(s->n, s->kl, s->ku, s->ab, s->ldab, s->ipiv, PHOTOROD_R(0), thresh);
+    return pr__band_factor_checked(s->n, s->kl, s->ku, s->ab, s->ldab, s->ipiv, PHOTOROD_R(0), thresh, 0);
 }
 
 /* the largest |multiplier| of the factors in s (the L part of each column) */
@@ -770,9 +770,9 @@ static void test_band_threshold_pivot(void)
         CHECK(pr_band_add(ab, ldab, 2, 1, 1, 1, 1, PHOTOROD_R(2.0)) == PR_OK);
         b[0] = (pr_real)(a11[c] + 8.0);
         b[1] = PHOTOROD_R(9.0);
-        CHECK(pr__band_factor_checked(2, 1, 1, ab, ldab, ipiv, PHOTOROD_R(0), PHOTOROD_R(0.1)) == PR_OK);
+        CHECK(pr__band_factor_checked(2, 1, 1, ab, ldab, ipiv, PHOTOROD_R(0), PHOTOROD_R(0.1), 0) == PR_OK);
         CHECK(ipiv[0] == (c == 0 ? 0 : 1));
-        pr__band_solve_one(2, 1, 1, ab, ldab, ipiv, b);
+        pr__band_solve_one(2, 1, 1, ab, ldab, ipiv, 0, b);
         CHECK_NEAR(b[0], 1.0, TOL(1e-14, 1e-5));
         CHECK_NEAR(b[1], 2.0, TOL(1e-14, 1e-5));
     }
@@ -797,7 +797,7 @@ static void test_band_threshold_pivot(void)
             CHECK(x != NULL && b != NULL && xd != NULL && a != NULL);
             if (x && b && xd && a) {
                 for (i = 0; i < s.n; i++) { x[i] = (pr_real)tband_unif(&g); b[i] = xd[i] = (double)x[i]; }
-                pr__band_solve_one(s.n, s.kl, s.ku, s.ab, s.ldab, s.ipiv, x);
+                pr__band_solve_one(s.n, s.kl, s.ku, s.ab, s.ldab, s.ipiv, 0, x);
                 CHECK(tband_dense_solve(s.n, a, xd, 1) == 0);
                 tband_record(tband_relres(&s, x, b), tband_reldiff(s.n, x, xd));
             }
@@ -807,6 +807,70 @@ static void test_band_threshold_pivot(void)
     }
     /* the point of the threshold: fewer row exchanges than partial pivoting */
     CHECK(swaps_thresh < swaps_partial);
+}
+
+/* The factors' extents (the Newton solver's substitutions, PHYSICS.md
+ * 14.5): ext[j] multipliers in L's column j up to its last nonzero, ext[n+j]
+ * the first row of U's column j that is not an exact zero. On KKT bands,
+ * under both pivotings: everything outside the extents is an exact zero and
+ * the entry at each end is not; the factors are the same bits with and
+ * without recording them; the solve on the extents gives the same bits as
+ * the solve over the whole band; and the extents leave out part of the band
+ * (the point of them). */
+static void test_band_extents(void)
+{
+    static const tband_kkt cases[] = {{50, 3, 1, 0, 1.0}, {120, 3, 2, 0, 3.0}, {400, 3, 2, 0, 0.1}, {286, 4, 3, 0, 2.0}};
+    int c, t;
+    for (c = 0; c < (int)(sizeof cases / sizeof cases[0]); c++)
+        for (t = 0; t < 2; t++) {
+            pr_real thresh = t ? PHOTOROD_R(0.1) : PHOTOROD_R(1);
+            tband_sys s;
+            tband_rng g;
+            size_t len;
+            pr_real *ab1 = 0, *x = 0, *y = 0;
+            int *ext = 0, *ipiv1 = 0, i, j, kv, outside_zero = 1, ends_nonzero = 1, in_range = 1;
+            long full = 0, kept = 0;
+            if (!tband_kkt_build(&s, &cases[c], 7300u + (unsigned)c)) { CHECK(0); tband_free(&s); continue; }
+            kv = s.kl + s.ku;
+            len = (size_t)s.ldab * (size_t)s.n;
+            ab1 = (pr_real *)malloc(len * sizeof(pr_real));
+            ipiv1 = (int *)malloc((size_t)s.n * sizeof(int));
+            ext = (int *)malloc(2 * (size_t)s.n * sizeof(int));
+            x = (pr_real *)malloc((size_t)s.n * sizeof(pr_real));
+            y = (pr_real *)malloc((size_t)s.n * sizeof(pr_real));
+            CHECK(ab1 && ipiv1 && ext && x && y);
+            if (ab1 && ipiv1 && ext && x && y) {
+                CHECK(tband_factor_thresh(&s, thresh) == PR_OK);
+                memcpy(ab1, s.ab, len * sizeof(pr_real));
+                memcpy(ipiv1, s.ipiv, (size_t)s.n * sizeof(int));
+                memcpy(s.ab, s.ab0, len * sizeof(pr_real));
+                CHECK(pr__band_factor_checked(s.n, s.kl, s.ku, s.ab, s.ldab, s.ipiv, PHOTOROD_R(0), thresh, ext) == PR_OK);
+                CHECK(memcmp(ab1, s.ab, len * sizeof(pr_real)) == 0);
+                CHECK(memcmp(ipiv1, s.ipiv, (size_t)s.n * sizeof(int)) == 0);
+                for (j = 0; j < s.n; j++) {
+                    const pr_real *cj = s.ab + (size_t)j * (size_t)s.ldab;
+                    int km = s.kl < s.n - 1 - j ? s.kl : s.n - 1 - j, lo = j - kv > 0 ? j - kv : 0, top = ext[s.n + j];
+                    if (ext[j] < 0 || ext[j] > km || top < lo || top > j) { in_range = 0; continue; }
+                    for (i = ext[j] + 1; i <= km; i++) outside_zero &= cj[kv + i] == PHOTOROD_R(0);
+                    for (i = lo; i < top; i++) outside_zero &= cj[kv + i - j] == PHOTOROD_R(0);
+                    if (ext[j] > 0) ends_nonzero &= cj[kv + ext[j]] != PHOTOROD_R(0);
+                    if (top < j) ends_nonzero &= cj[kv + top - j] != PHOTOROD_R(0);
+                    full += km + (j - lo);
+                    kept += ext[j] + (j - top);
+                }
+                CHECK(in_range && outside_zero && ends_nonzero);
+                CHECK(kept < full);
+                g.s = 7400u + (unsigned)c;
+                for (i = 0; i < s.n; i++) x[i] = y[i] = (pr_real)tband_unif(&g);
+                pr__band_solve_one(s.n, s.kl, s.ku, s.ab, s.ldab, s.ipiv, 0, x);
+                pr__band_solve_one(s.n, s.kl, s.ku, s.ab, s.ldab, s.ipiv, ext, y);
+                CHECK(memcmp(x, y, (size_t)s.n * sizeof(pr_real)) == 0);
+                if (c == 2) printf("  KKT band n = %d, thresh %.1f: the substitutions' extents keep %ld of %ld entries\n", s.n,
+                                   (double)thresh, kept, full);
+            }
+            free(ab1); free(ipiv1); free(ext); free(x); free(y);
+            tband_free(&s);
+        }
 }
 
 /* ---- (c) several right-hand sides at once ---- */
@@ -1054,6 +1118,7 @@ static void test_band_add_outside(void)
  *   test_band_scaled
  *   test_band_kkt
  *   test_band_threshold_pivot
+ *   test_band_extents
  *   test_band_multi_rhs
  *   test_band_singular_zero_column
  *   test_band_singular_equal_rows
@@ -6164,25 +6229,30 @@ static void ta_translation(pr_sim *s, pr_real h, double v0, double T)
     for (i = 0; i <= s->n; i++) {
         s->x[i] = pr_v3(s->h * (pr_real)i, 0, 0); s->v[i] = pr_v3(0, (pr_real)v0, 0);
         s->x1[i] = pr_v3(s->h * (pr_real)i, (pr_real)yb, 0); s->v1[i] = pr_v3(0, (pr_real)vb, 0);
-        s->Fnc[i] = pr_v3(0, 0, 0);
+        /* the drag at t = 0, which the trapezoid part (rho_inf > 0) weights by b1 */
+        s->Fnc[i] = pr_v3(0, -pr__node_length(s, i) * s->Cn * (pr_real)v0, 0);
     }
     for (i = 0; i < s->n; i++) { s->q1[i] = s->q[i]; s->w[i] = s->w1[i] = s->lam[i] = pr_v3(0, 0, 0); }
     s->hd->t = 0; s->hd->t_c = 0;
     s->hd->dt_prev = h; s->hd->have_prev = 1;
 }
 
-/* The estimator's order and constant on that closed form: one BDF2 step
- * of h from the exact history; the true local error |x - y(h)| against the
+/* The estimator's order and constant on that closed form: one step of h
+ * from the exact history; the true local error |x - y(h)| against the
  * estimate (atol 1 m, rtol 0: the RMS estimate in metres). Both must fall as
  * h^3, and the estimate must be the error, to O(h): C / (C + Cp) = 2/5 of
- * the predictor-corrector difference. */
-static void test_adaptive_estimator_order(void)
+ * the predictor-corrector difference for BDF2. The same for the family's
+ * member rho_inf = 0.5 (c = 1/3: C = 1/7, PHYSICS.md section 17), whose true
+ * error must then be C(1/3) / C(BDF2) = 9/14 of BDF2's at the same h: the
+ * smaller constant is why the trapezoid-weighted members are more accurate
+ * at the same steps. */
+static void ta_estimator_order(double rho_inf, double tru[3])
 {
     pr_scene sc = pr_scene_default();
     pr_sim *s;
-    double T, v0 = 1, est[3], tru[3];
+    double T, v0 = 1, est[3];
     int k, i;
-    sc.n = 8; sc.bc = PR_BC_FREE_FREE; sc.Lb = 1; sc.phi = 0;
+    sc.n = 8; sc.bc = PR_BC_FREE_FREE; sc.Lb = 1; sc.phi = 0; sc.rho_inf = (pr_real)rho_inf;
     s = tr_make(&sc);
     if (!s) return;
     T = (double)s->mline / (double)s->Cn;
@@ -6198,8 +6268,8 @@ static void test_adaptive_estimator_order(void)
         tru[k] = sqrt(sum / (3.0 * (s->n + 1)));
         est[k] = (double)pr__step_error(s, h, 1, 1);
     }
-    printf("  sideways drag, T = %.3e s, h = T/4, T/8, T/16: true local error %.3e %.3e %.3e m, estimate %.3e %.3e %.3e m\n",
-           T, tru[0], tru[1], tru[2], est[0], est[1], est[2]);
+    printf("  sideways drag, rho_inf %.1f, T = %.3e s, h = T/4, T/8, T/16: true local error %.3e %.3e %.3e m, estimate %.3e %.3e %.3e m\n",
+           rho_inf, T, tru[0], tru[1], tru[2], est[0], est[1], est[2]);
     printf("  orders: true %.2f %.2f, estimate %.2f %.2f; estimate / true %.3f %.3f %.3f\n", log(tru[0] / tru[1]) / log(2.0),
            log(tru[1] / tru[2]) / log(2.0), log(est[0] / est[1]) / log(2.0), log(est[1] / est[2]) / log(2.0),
            est[0] / tru[0], est[1] / tru[1], est[2] / tru[2]);
@@ -6211,6 +6281,16 @@ static void test_adaptive_estimator_order(void)
     }
     for (k = 0; k < (TU_IS_FLOAT ? 2 : 3); k++) CHECK(est[k] / tru[k] > 0.7 && est[k] / tru[k] < 1.4);
     pr_sim_destroy(s);
+}
+static void test_adaptive_estimator_order(void)
+{
+    double bdf2[3] = {0, 0, 0}, half[3] = {0, 0, 0};
+    int k = TU_IS_FLOAT ? 1 : 2; /* the shortest step float resolves */
+    ta_estimator_order(0, bdf2);
+    ta_estimator_order(0.5, half);
+    printf("  true local error, rho_inf 0.5 over BDF2: %.3f %.3f %.3f (9/14 = %.3f)\n", half[0] / bdf2[0],
+           half[1] / bdf2[1], half[2] / bdf2[2], 9.0 / 14.0);
+    CHECK(fabs(half[k] / bdf2[k] - 9.0 / 14.0) < 0.1 * 9.0 / 14.0);
 }
 
 /* The light half inside the error control (PHYSICS.md section 17): the
@@ -6378,7 +6458,7 @@ static void test_adaptive_error_leaves_state(void)
 /* Tolerance proportionality: the Fig. 2 scene at n = 8 to 1 s, the
  * midpoint against a fixed-step run of dt = tau/400 (the same n): the
  * largest node error over the run (at every 0.05 s) at rtol 1e-4 at least
- * 10x below that at rtol 1e-2, the steps fewer at the looser tolerance.
+ * 10x below that at rtol 1e-2 (BDF2), the steps fewer at the looser tolerance.
  * (The largest over the run, not the error at one instant: with the light
  * half of PHYSICS.md section 17 the error at 0.5 s alone sat in a dip of
  * the rtol 1e-2 run, 3x below its largest.) */
@@ -6387,14 +6467,13 @@ static void tp_nodes_at(pr_sim *s, int c, pr_real *x)
     CHECK(pr_advance(s, (pr_real)(0.05 * (c + 1))) == PR_OK);
     pr_nodes(s, x);
 }
-static void test_adaptive_error_follows_rtol(void)
+static void ta_error_follows_rtol(double rho_inf, double e[2])
 {
     static const double rtols[2] = {1e-2, 1e-4};
     pr_scene sc = pr_scene_default();
     pr_sim *s;
     static pr_real ref[20][27];
     pr_real x[27];
-    double e[2];
     long steps[2];
     int err, k, i, c;
     sc.n = 8; sc.dt = PHOTOROD_R(2.5e-4);
@@ -6409,7 +6488,7 @@ static void test_adaptive_error_follows_rtol(void)
     for (k = 0; k < 2; k++) {
         pr_stats st;
         double d = 0;
-        sc.rtol = (pr_real)rtols[k]; sc.dt = PHOTOROD_R(1e-3);
+        sc.rtol = (pr_real)rtols[k]; sc.dt = PHOTOROD_R(1e-3); sc.rho_inf = (pr_real)rho_inf;
         s = pr_sim_create(&sc, &err);
         if (!s) { CHECK(0); return; }
         CHECK(pr_prestress(s) == PR_OK);
@@ -6421,10 +6500,23 @@ static void test_adaptive_error_follows_rtol(void)
         e[k] = d; steps[k] = st.total_steps;
         pr_sim_destroy(s);
     }
-    printf("  Fig. 2 scene, n = 8, 1 s: largest node error %.2e m (rtol 1e-2, %ld steps), %.2e m (rtol 1e-4, %ld steps)\n",
-           e[0], steps[0], e[1], steps[1]);
-    CHECK(e[1] < e[0] / 10);
+    printf("  Fig. 2 scene, n = 8, 1 s, rho_inf %.1f: largest node error %.2e m (rtol 1e-2, %ld steps), %.2e m (rtol 1e-4, %ld steps)\n",
+           rho_inf, e[0], steps[0], e[1], steps[1]);
     CHECK(steps[0] < steps[1]);
+}
+/* With rho_inf = 0.5 (the trapezoid-weighted member of the 1% settings,
+ * PHYSICS.md section 17) the error falls with rtol too, though less steeply
+ * (7x here: its error at rtol 1e-2 is already 4x below BDF2's), and at both
+ * tolerances it is below BDF2's: the steps are the same (they follow the
+ * light's share), the error constant smaller. */
+static void test_adaptive_error_follows_rtol(void)
+{
+    double bdf2[2] = {1, 1}, half[2] = {1, 1};
+    ta_error_follows_rtol(0, bdf2);
+    CHECK(bdf2[1] < bdf2[0] / 10);
+    ta_error_follows_rtol(0.5, half);
+    CHECK(half[1] < half[0] / 5);
+    CHECK(half[0] < bdf2[0] && half[1] < bdf2[1]);
 }
 
 /* Output times that force slivers (issue 17): the Fig. 2 scene at n = 8,
@@ -6721,7 +6813,7 @@ static void test_orbit_errors_keep_the_state(void)
 static const tu_test tu_tests[] = {
     T(test_quat_hamilton_convention), T(test_quat_exp_log_roundtrip), T(test_quat_many_updates),
     T(test_quat_curvature_second_order),
-    T(test_band_random_small), T(test_band_random_large), T(test_band_scaled), T(test_band_kkt), T(test_band_threshold_pivot),
+    T(test_band_random_small), T(test_band_random_large), T(test_band_scaled), T(test_band_kkt), T(test_band_threshold_pivot), T(test_band_extents),
     T(test_band_multi_rhs), T(test_band_singular_zero_column), T(test_band_singular_equal_rows),
     T(test_band_singular_kkt), T(test_band_singular_misc), T(test_band_hand), T(test_band_bad_args),
     T(test_band_add_outside),

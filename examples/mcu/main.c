@@ -232,7 +232,8 @@ static int phase(const char *name, const char *light_model, const char *section,
 #ifdef MCU_RATE_KEY
 /* bench/bench_mcu_rate.sh: with MCU_RATE_KEY and MCU_RATE_VALUE (e.g. "rtol",
  * "3e-3"; or "dt", "0.01") main runs only this: the Fig. 2 scene at n = MCU_N
- * with that key, pre-stressed, then 1 s of simulated time by pr_advance */
+ * with that key (and the stepper's rho_inf MCU_RATE_RHO, if defined),
+ * pre-stressed, then 1 s of simulated time by pr_advance */
 static int rate_phase(void)
 {
     pr_scene sc;
@@ -245,6 +246,9 @@ static int rate_phase(void)
     put("phase=rate\n");
     if (!scene(&sc, "reduced", "circle", MCU_TEXT(MCU_N), "6", 0) ||
         pr_scene_set(&sc, MCU_RATE_KEY, MCU_RATE_VALUE) != PR_OK) { put("error=scene\n"); return 0; }
+#ifdef MCU_RATE_RHO
+    if (pr_scene_set(&sc, "rho_inf", MCU_RATE_RHO) != PR_OK) { put("error=scene\n"); return 0; }
+#endif
     sim = pr_sim_init(sim_memory, sizeof sim_memory, &sc, &err);
     if (!sim || pr_prestress(sim) != PR_OK) { put("error=setup\n"); return 0; }
 #if MCU_HAVE_COUNTERS
