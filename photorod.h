@@ -1597,28 +1597,34 @@ static PHOTOROD__INLINE void pr__band_axpy(pr_real *PHOTOROD__RESTRICT y, const 
  * l_r = A(j+r,j) / A(j,j), r = 1..km, overwrite the entries they annihilate,
  * then rows j+1..j+km of columns j+1..ju lose l_r times row j.  Column by
  * column, so the inner loop runs over contiguous memory.
- * The KKT bands are sparse inside: a column's last multipliers are often
- * exact zeros (no coupling that far down), and the update stops at the last
- * nonzero one, whose index it returns. Leaving out y -= 0 u changes no bit
- * of a finite y. With utop, utop[c] becomes j where U(j,c) is column c's
- * first nonzero above its diagonal: row j is final once swapped, and the
- * steps run down the rows. */
+ * It returns the index of the last nonzero multiplier: the KKT bands are
+ * sparse inside, and a column's last multipliers are often exact zeros (no
+ * coupling that far down). With utop (the Newton solver's factorisation,
+ * which records the extents) the update stops there, and utop[c] becomes j
+ * where U(j,c) is column c's first nonzero above its diagonal (row j is
+ * final once swapped, and the steps run down the rows). Leaving out
+ * y -= 0 u leaves every finite y as it was, up to the sign of an exact zero
+ * (-0 - (-0) is +0). Without utop (the public factorisation) the update
+ * covers the whole column, as LAPACK's: an overflow inside the elimination
+ * then still ends as a NaN pivot (0 inf), PR_ERR_SINGULAR. In the Newton
+ * solver it ends as a non-finite update, which Newton refuses. */
 static int pr__band_eliminate(pr_real *ab, int ldab, int kv, int j, int km,
                               int ju, int *utop)
 {
     pr_real *cj = pr__band_col(ab, ldab, j);
     pr_real piv = cj[kv];
-    int c, r, last = 0;
+    int c, r, last = 0, rows;
     for (r = 1; r <= km; r++) {
         cj[kv + r] /= piv;
         if (cj[kv + r] != PHOTOROD_R(0.0)) last = r;
     }
+    rows = utop ? last : km;
     for (c = j + 1; c <= ju; c++) {
         pr_real *cc = pr__band_col(ab, ldab, c);
         pr_real u = cc[kv + j - c]; /* U(j,c) */
         if (u == PHOTOROD_R(0.0)) continue; /* common in sparse KKT bands */
-        if (utop && utop[c] > j) utop[c] = j;
-        pr__band_axpy(cc + kv + j + 1 - c, cj + kv + 1, u, last);
+        if (utop && utop[c] > j) utop[c] = j; /* the first j that reaches column c */
+        pr__band_axpy(cc + kv + j + 1 - c, cj + kv + 1, u, rows);
     }
     return last;
 }
@@ -1637,9 +1643,9 @@ PHOTOROD_DEF int pr_band_factor(int n, int kl, int ku, pr_real *ab, int ldab,
  * band for inf and NaN cost 8% of a step (Fig. 2, n = 24, tau/10), and a
  * NaN there shows up as a NaN pivot or a NaN update, which Newton refuses.
  * With ext (2n ints, or NULL) it also records the factors' extents for
- * pr__band_solve_one: ext[j] multipliers in column j up to its last nonzero,
- * and ext[n + j] the first row of U's column j that is not an exact zero
- * (j itself if none). */
+ * pr__band_solve_one, and stops each update at them (pr__band_eliminate):
+ * ext[j] multipliers in column j up to its last nonzero, and ext[n + j] the
+ * first row of U's column j that is not an exact zero (j itself if none). */
 static int pr__band_factor_checked(int n, int kl, int ku, pr_real *ab, int ldab, int *ipiv, pr_real tiny,
                                    pr_real thresh, int *ext)
 {
@@ -1700,15 +1706,16 @@ static int pr__band_check_factors(int n, int kl, int ku, const pr_real *ab,
 }
 
 /* x := L^{-1} P x, replaying the row exchanges and eliminations of the
- * factorization in the same order on the right-hand side (with the
- * extents ext of pr__band_factor_checked, or NULL: the whole band). */
+ * factorization in the same order on the right-hand side (column j's
+ * multipliers up to llen[j], the extents' first half, or with NULL all of
+ * them; the row exchange happens either way). */
 static void pr__band_forward(int n, int kl, int ku, const pr_real *ab,
-                             int ldab, const int *ipiv, const int *ext, pr_real *x)
+                             int ldab, const int *ipiv, const int *llen, pr_real *x)
 {
     int kv = kl + ku, j;
     for (j = 0; j < n - 1; j++) {
         const pr_real *cj = pr__band_ccol(ab, ldab, j);
-        int km = ext ? ext[j] : pr__band_imin(kl, n - 1 - j), p = ipiv[j];
+        int km = llen ? llen[j] : pr__band_imin(kl, n - 1 - j), p = ipiv[j];
         pr_real t = x[p];
         x[p] = x[j];
         x[j] = t;
@@ -1740,8 +1747,9 @@ static void pr__band_backward(int n, int kl, int ku, const pr_real *ab,
  * scan of ipiv and the diagonal, O(n) branches a solve, is skipped there).
  * With the factors' extents ext (pr__band_factor_checked; NULL: the whole
  * band) the substitutions leave out the exact zeros at the ends of L's and
- * U's columns, the same bits: on the Fig. 2 scene (n = 48, rtol 1e-3) they
- * are half of U's band and a fifth of L's. */
+ * U's columns, the same values up to the sign of an exact zero: on the
+ * Fig. 2 scene (n = 48, rtol 1e-3) they are half of U's band and a fifth of
+ * L's. */
 static void pr__band_solve_one(int n, int kl, int ku, const pr_real *ab, int ldab, const int *ipiv, const int *ext,
                                pr_real *x)
 {
@@ -5258,10 +5266,11 @@ static int pr__solve_with_retry(pr_sim *s, pr__ctx *cx, int *iters)
     return rc; /* pr__newton counted the iterations in the stats */
 }
 
-/* The frames' step back, read by every residual's rotational inertia and
- * by the predictor: once a step instead of at every Newton iteration (an
- * atan2 a segment; the same bits). Not inlined: its frame is gone before
- * Newton's deepest calls (the step path's stack, tests/test_mcu.sh). */
+/* The frames' step back, read by the rotational inertia of every residual
+ * of a two-step method (a0 != 0) and by the error control's predictor:
+ * once a step instead of at every Newton iteration (an atan2 a segment; the
+ * same bits). Not inlined: its frame is gone before Newton's deepest calls
+ * (the step path's stack, tests/test_mcu.sh). */
 PHOTOROD__NOINLINE static const pr_vec3 *pr__chart_back_all(pr_sim *s)
 {
     int i;
@@ -5277,7 +5286,7 @@ PHOTOROD__NOINLINE static int pr__try_step(pr_sim *s, const pr__span *sp, pr_rea
     pr__ctx cx = pr__ctx_static(s, s->hd->xc, s->hd->qc);
     int it = 0, rc;
     cx.c = pr__coef_dynamic(s, dt);
-    if (s->hd->have_prev) cx.c.yb = pr__chart_back_all(s);
+    if (s->hd->have_prev && (cx.c.a0 != PHOTOROD_R(0) || s->adaptive)) cx.c.yb = pr__chart_back_all(s);
     pr__clamps_at(s, sp, f1, &cx);
     pr__trial_from_state(s);
     pr__predict_motion(s, &cx, dt);

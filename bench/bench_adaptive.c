@@ -360,7 +360,10 @@ typedef struct fl_count { double flops, reach, swaps; } fl_count;
 static fl_count factor_flops(const pr_sim *s, const pr_real *ab0, pr_real thresh, pr_real *work)
 {
     int n = s->N, kl = s->kl, ku = s->ku, ldab = s->ldab, kv = kl + ku, j, ju = 0, c, last;
+    int *utop = (int *)malloc(sizeof(int) * (size_t)n); /* as the Newton solver's: updates stop at the extents */
     fl_count o = {0, 0, 0};
+    if (!utop) { printf("out of memory\n"); exit(1); }
+    for (j = 0; j < n; j++) utop[j] = j;
     memcpy(work, ab0, sizeof(pr_real) * (size_t)ldab * (size_t)n);
     pr__band_clear_fill(n, kl, work, ldab);
     for (j = 0; j < n; j++) {
@@ -372,11 +375,12 @@ static fl_count factor_flops(const pr_sim *s, const pr_real *ab0, pr_real thresh
         o.reach += ju - j;
         o.flops += km;
         /* row j (U's) is final here: the elimination changes only the rows below */
-        last = pr__band_eliminate(work, ldab, kv, j, km, ju, 0);
+        last = pr__band_eliminate(work, ldab, kv, j, km, ju, utop);
         for (c = j + 1; c <= ju; c++)
             if (pr__band_col(work, ldab, c)[kv + j - c] != PHOTOROD_R(0)) o.flops += 2.0 * last;
     }
     o.reach /= n; o.swaps /= n;
+    free(utop);
     return o;
 }
 

@@ -809,6 +809,64 @@ static void test_band_threshold_pivot(void)
     CHECK(swaps_thresh < swaps_partial);
 }
 
+/* The frames' step back once a step (pr__coef.yb, pr__try_step): on the
+ * Fig. 2 fiber after 20 steps of 1 ms (q_n != q_{n-1}), the residual and
+ * the Newton matrix assembled with the step back read from the array
+ * pr__chart_back_all fills are the same bytes as with it computed where it
+ * is read (yb NULL), and so is the error control's predictor; with a wrong
+ * array (zeros) the residual differs, so the array is what is read. */
+static void test_chart_back_cache(void)
+{
+    pr_scene sc = pr_scene_default();
+    pr_sim *s;
+    pr__ctx cx;
+    pr_real *r0 = 0, *ab0 = 0;
+    pr_quat *q0 = 0;
+    size_t lab;
+    double back = 0;
+    int err, i;
+    sc.n = 8;
+    s = pr_sim_create(&sc, &err);
+    if (!s) { CHECK(0); return; }
+    CHECK(pr_prestress(s) == PR_OK);
+    for (i = 0; i < 20; i++) CHECK(pr_step(s, PHOTOROD_R(1e-3)) == PR_OK);
+    lab = (size_t)s->N * (size_t)s->ldab;
+    r0 = (pr_real *)malloc(sizeof(pr_real) * (size_t)s->N);
+    ab0 = (pr_real *)malloc(sizeof(pr_real) * lab);
+    q0 = (pr_quat *)malloc(sizeof(pr_quat) * (size_t)s->n);
+    if (!r0 || !ab0 || !q0) { CHECK(0); free(r0); free(ab0); free(q0); pr_sim_destroy(s); return; }
+    cx = pr__ctx_static(s, s->hd->xc, s->hd->qc);
+    cx.c = pr__coef_dynamic(s, PHOTOROD_R(1e-3));
+    CHECK(cx.c.a0 != PHOTOROD_R(0) && cx.c.yb == 0);
+    /* computed where read: the residual and matrix at the trial = the state, and the predictor */
+    pr__trial_from_state(s);
+    pr__assemble(s, &cx, 1);
+    memcpy(r0, s->r, sizeof(pr_real) * (size_t)s->N);
+    memcpy(ab0, s->ab, sizeof(pr_real) * lab);
+    s->adaptive = 1;
+    pr__predict_motion(s, &cx, PHOTOROD_R(1e-3));
+    memcpy(q0, s->qt, sizeof(pr_quat) * (size_t)s->n);
+    /* read from the array */
+    cx.c.yb = pr__chart_back_all(s);
+    for (i = 0; i < s->n; i++)
+        back = fmax(back, fmax(fabs((double)s->yb[i].x), fmax(fabs((double)s->yb[i].y), fabs((double)s->yb[i].z))));
+    CHECK(back > 0);
+    pr__predict_motion(s, &cx, PHOTOROD_R(1e-3));
+    CHECK(memcmp(q0, s->qt, sizeof(pr_quat) * (size_t)s->n) == 0);
+    s->adaptive = 0;
+    pr__trial_from_state(s);
+    pr__assemble(s, &cx, 1);
+    CHECK(memcmp(r0, s->r, sizeof(pr_real) * (size_t)s->N) == 0);
+    CHECK(memcmp(ab0, s->ab, sizeof(pr_real) * lab) == 0);
+    /* a wrong array changes the residual */
+    for (i = 0; i < s->n; i++) s->yb[i] = pr_v3(0, 0, 0);
+    pr__assemble(s, &cx, 0);
+    CHECK(memcmp(r0, s->r, sizeof(pr_real) * (size_t)s->N) != 0);
+    printf("  largest step back %.3e rad: the cached and the computed step back give the same bytes\n", back);
+    free(r0); free(ab0); free(q0);
+    pr_sim_destroy(s);
+}
+
 /* The factors' extents (the Newton solver's substitutions, PHYSICS.md
  * 14.5): ext[j] multipliers in L's column j up to its last nonzero, ext[n+j]
  * the first row of U's column j that is not an exact zero. On KKT bands,
@@ -1119,6 +1177,7 @@ static void test_band_add_outside(void)
  *   test_band_kkt
  *   test_band_threshold_pivot
  *   test_band_extents
+ *   test_chart_back_cache
  *   test_band_multi_rhs
  *   test_band_singular_zero_column
  *   test_band_singular_equal_rows
@@ -6243,9 +6302,9 @@ static void ta_translation(pr_sim *s, pr_real h, double v0, double T)
  * h^3, and the estimate must be the error, to O(h): C / (C + Cp) = 2/5 of
  * the predictor-corrector difference for BDF2. The same for the family's
  * member rho_inf = 0.5 (c = 1/3: C = 1/7, PHYSICS.md section 17), whose true
- * error must then be C(1/3) / C(BDF2) = 9/14 of BDF2's at the same h: the
- * smaller constant is why the trapezoid-weighted members are more accurate
- * at the same steps. */
+ * error must then be C(1/3) / C(BDF2) = 9/14 of BDF2's at the same h: part
+ * of why the trapezoid-weighted members are more accurate at the same steps
+ * (over a run they gain more than this ratio, section 17). */
 static void ta_estimator_order(double rho_inf, double tru[3])
 {
     pr_scene sc = pr_scene_default();
@@ -6504,11 +6563,14 @@ static void ta_error_follows_rtol(double rho_inf, double e[2])
            rho_inf, e[0], steps[0], e[1], steps[1]);
     CHECK(steps[0] < steps[1]);
 }
-/* With rho_inf = 0.5 (the trapezoid-weighted member of the 1% settings,
- * PHYSICS.md section 17) the error falls with rtol too, though less steeply
- * (7x here: its error at rtol 1e-2 is already 4x below BDF2's), and at both
- * tolerances it is below BDF2's: the steps are the same (they follow the
- * light's share), the error constant smaller. */
+/* With rho_inf = 0.5 (a trapezoid-weighted member, as the 1% setting's,
+ * PHYSICS.md section 17) the error must fall with rtol too, and be below
+ * BDF2's at both tolerances: the steps are the same (they follow the light's
+ * share), the error constant smaller. A second-order method's error would
+ * fall as rtol^(2/3), 21x here; BDF2 is held to 10x. This member's error at
+ * rtol 1e-2 is already several times below BDF2's and falls less steeply
+ * (measured about 7x in double, 9x in float), so it is held to 5x: a
+ * control that ignored rtol would fail it. */
 static void test_adaptive_error_follows_rtol(void)
 {
     double bdf2[2] = {1, 1}, half[2] = {1, 1};
@@ -6813,7 +6875,7 @@ static void test_orbit_errors_keep_the_state(void)
 static const tu_test tu_tests[] = {
     T(test_quat_hamilton_convention), T(test_quat_exp_log_roundtrip), T(test_quat_many_updates),
     T(test_quat_curvature_second_order),
-    T(test_band_random_small), T(test_band_random_large), T(test_band_scaled), T(test_band_kkt), T(test_band_threshold_pivot), T(test_band_extents),
+    T(test_band_random_small), T(test_band_random_large), T(test_band_scaled), T(test_band_kkt), T(test_band_threshold_pivot), T(test_band_extents), T(test_chart_back_cache),
     T(test_band_multi_rhs), T(test_band_singular_zero_column), T(test_band_singular_equal_rows),
     T(test_band_singular_kkt), T(test_band_singular_misc), T(test_band_hand), T(test_band_bad_args),
     T(test_band_add_outside),
