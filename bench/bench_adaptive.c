@@ -21,9 +21,11 @@
  * included: a cost that does not depend on the machine's load),
  * and draws bench/adaptive_<precision>.svg (error against wall time).
  *   build/bench_adaptive                  the study (a minute or two)
- *   build/bench_adaptive one SCENE N KEY VALUE [T_END]   one run (KEY dt or
- *                                         rtol), its figures on one line: to time
- *                                         it as a process against another setting
+ *   build/bench_adaptive rho_inf R        the same with the stepper's rho_inf R
+ *                                         for every run (no diagram)
+ *   build/bench_adaptive one SCENE N KEY VALUE [T_END [RHO_INF]]   one run (KEY
+ *                                         dt or rtol), its figures on one line: to
+ *                                         time it as a process against another setting
  *   build/bench_adaptive converged        the Fig. 2 settings near 1% against
  *                                         the converged reference (n = 128, dt =
  *                                         tau/400; about a minute)
@@ -277,8 +279,6 @@ static void diagram(void)
     fclose(f);
 }
 
-/* The Fig. 2 scene against the converged reference of bench_workprec (n =
- * 128, dt = tau/400): the settings near 1% in every error */
 /* the reference as text: "f Fx nmid", then nmid lines "t y z" */
 static int ref_write(const run_out *r, const char *path)
 {
@@ -306,7 +306,9 @@ static int ref_read(run_out *r, const char *path)
     return ok;
 }
 
-/* mode 0: compute the reference; 1: and write it to path; 2: read it from path */
+/* The Fig. 2 scene against the converged reference of bench_workprec (n =
+ * 128, dt = tau/400): the settings near 1% in every error. mode 0: compute
+ * the reference; 1: and write it to path; 2: read it from path */
 static int converged(int mode, const char *path)
 {
     /* rho: the stepper's rho_inf (0: BDF2, the default) */
@@ -506,12 +508,13 @@ int main(int argc, char **argv)
                n, argv[4], argv[5], rho, o.ok, o.f, o.Fx, o.steps, o.rejected, o.newton, o.wall);
         return o.ok ? 0 : 3;
     }
-    printf("# bench_adaptive: error-controlled steps against fixed steps at the same n\n");
-    if (argc >= 3 && strcmp(argv[1], "rho_inf") == 0) { /* the study with that rho_inf, no diagram */
-        double rho = atof(argv[2]);
-        return study(&scenes[0], 24, rho) || study(&scenes[0], 32, rho) || study(&scenes[1], 32, rho) ? 3 : 0;
+    {
+        /* the study, with rho_inf R (no diagram) or BDF2's 0 (the diagram) */
+        int given = argc >= 3 && strcmp(argv[1], "rho_inf") == 0;
+        double rho = given ? atof(argv[2]) : 0;
+        printf("# bench_adaptive: error-controlled steps against fixed steps at the same n\n");
+        if (study(&scenes[0], 24, rho) || study(&scenes[0], 32, rho) || study(&scenes[1], 32, rho)) return 3;
+        if (!given) diagram();
     }
-    if (study(&scenes[0], 24, 0) || study(&scenes[0], 32, 0) || study(&scenes[1], 32, 0)) return 3;
-    diagram();
     return 0;
 }
